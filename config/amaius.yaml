@@ -1,0 +1,28 @@
+# amaius settings. Every setting is listed with its default; a key that is absent keeps it.
+# Any value can be overridden on the command line with --set SECTION.KEY=VALUE.
+
+log:
+  level: info   # trace, debug, info, warn, error, critical or off (--log-level)
+  file: ""      # also write the log to this file; "" logs to stderr only (--log-file)
+
+camera:
+  profile: tello  # a profile in config/cameras/ (tello, bebop2) or a path to a profile file
+
+video:
+  decoder_threads: 1          # libavcodec decoding threads (1..16); 1 adds no frame latency
+  drop_corrupt_frames: true   # skip frames the decoder had to conceal after data loss
+  error_log_interval_s: 5.0   # at most one decoder error line per interval; the rest are counted
+
+detector:
+  model: yolo-fastest-1.1-xl  # NAME looks for NAME.cfg + NAME.weights; or a path to a .cfg (--model)
+  model_dir: ""               # first folder searched; then $AMAIUS_MODELS, then the project's models/
+  input_width_px: 0           # network input, a multiple of 32; 0 takes the cfg's [net] width
+  input_height_px: 0          # 0 takes the cfg's [net] height
+  letterbox: true             # scale keeping the aspect ratio and pad; false stretches the frame
+  confidence_threshold: 0.25  # minimum objectness x class probability
+  nms_iou_threshold: 0.45     # boxes overlapping more than this are suppressed
+  nms_per_class: true         # suppress only within a class; false suppresses across classes
+  workers: 1                  # detector threads, one network each (1..64)
+  # COCO classes kept as obstacles; [] keeps all 80.
+  obstacle_classes: [bench, chair, couch, potted plant, bed, dining table, toilet, tv,
+                     refrigerator, oven, sink, suitcase, backpack, bicycle, umbrella, vase]

@@ -1,0 +1,81 @@
+#include "core/settings.h"
+
+#include "core/config_reader.h"
+
+namespace amaius {
+namespace {
+
+void Bind(ConfigReader& reader, LogSettings& log) {
+  reader.ReadChoice("level", log.level, {"trace", "debug", "info", "warn", "error", "critical", "off"});
+  reader.Read("file", log.file);
+}
+
+void Bind(ConfigReader& reader, CameraSettings& camera) {
+  reader.Read("profile", camera.profile);
+  if (camera.profile.empty()) reader.Fail("profile", "a camera profile name or path");
+}
+
+void Bind(ConfigReader& reader, VideoSettings& video) {
+  reader.Read("decoder_threads", video.decoder_threads, 1, 16);
+  reader.Read("drop_corrupt_frames", video.drop_corrupt_frames);
+  reader.Read("error_log_interval_s", video.error_log_interval_s, 0.0, 3600.0);
+}
+
+void Bind(ConfigReader& reader, DetectorSettings& detector) {
+  reader.Read("model", detector.model);
+  if (detector.model.empty()) reader.Fail("model", "a model name or a .cfg path");
+  reader.Read("model_dir", detector.model_dir);
+  // Darknet nets downsample by 32.
+  reader.Read("input_width_px", detector.input_width_px, 0, 4096);
+  reader.Read("input_height_px", detector.input_height_px, 0, 4096);
+  if (detector.input_width_px % 32 != 0) reader.Fail("input_width_px", "0 or a multiple of 32");
+  if (detector.input_height_px % 32 != 0) reader.Fail("input_height_px", "0 or a multiple of 32");
+  reader.Read("letterbox", detector.letterbox);
+  reader.Read("confidence_threshold", detector.confidence_threshold, 0.0, 1.0);
+  reader.Read("nms_iou_threshold", detector.nms_iou_threshold, 0.0, 1.0);
+  reader.Read("nms_per_class", detector.nms_per_class);
+  reader.Read("workers", detector.workers, 1, 64);
+  reader.Read("obstacle_classes", detector.obstacle_classes);
+  for (const auto& name : detector.obstacle_classes) {
+    if (!CocoClassId(name)) {
+      reader.Fail("obstacle_classes", "COCO class names ('" + name + "' is not one)");
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+std::filesystem::path DefaultConfigDir() { return AMAIUS_CONFIG_DIR; }
+
+namespace {
+
+Settings BindSettings(YAML::Node root, const std::string& source,
+                      const std::vector<std::string>& overrides) {
+  std::set<std::string> overridden;
+  for (const auto& assignment : overrides) overridden.insert(ApplyOverride(root, assignment));
+
+  Settings settings;
+  ConfigReader reader(root, source, std::move(overridden));
+  reader.Section("log", [&](ConfigReader& r) { Bind(r, settings.log); });
+  reader.Section("camera", [&](ConfigReader& r) { Bind(r, settings.camera); });
+  reader.Section("video", [&](ConfigReader& r) { Bind(r, settings.video); });
+  reader.Section("detector", [&](ConfigReader& r) { Bind(r, settings.detector); });
+  reader.Finish();
+  return settings;
+}
+
+}  // namespace
+
+Settings LoadSettings(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides) {
+  if (file.empty()) return BindSettings(YAML::Node(YAML::NodeType::Map), "defaults", overrides);
+  return BindSettings(LoadYamlFile(file), file.string(), overrides);
+}
+
+Settings ParseSettings(const std::string& text, const std::string& source,
+                       const std::vector<std::string>& overrides) {
+  return BindSettings(ParseYaml(text, source), source, overrides);
+}
+
+}  // namespace amaius

@@ -1,0 +1,64 @@
+// The settings of amaius with their defaults; config/amaius.yaml documents each one.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/coco_classes.h"
+
+namespace amaius {
+
+struct LogSettings {
+  std::string level = "info";  // trace, debug, info, warn, error, critical, off
+  std::string file;            // also log to this file when not empty
+  bool operator==(const LogSettings&) const = default;
+};
+
+struct CameraSettings {
+  std::string profile = "tello";  // a name in config/cameras/ or a path to a profile file
+  bool operator==(const CameraSettings&) const = default;
+};
+
+struct VideoSettings {
+  int decoder_threads = 1;            // libavcodec threads; 1 adds no latency
+  bool drop_corrupt_frames = true;    // do not emit frames the decoder had to conceal
+  double error_log_interval_s = 5.0;  // at most one decoder error line per interval
+  bool operator==(const VideoSettings&) const = default;
+};
+
+struct DetectorSettings {
+  std::string model = "yolo-fastest-1.1-xl";  // NAME (NAME.cfg + NAME.weights) or a .cfg path
+  std::string model_dir;                      // first place to look for models
+  int input_width_px = 0;                     // 0: the cfg's [net] width
+  int input_height_px = 0;                    // 0: the cfg's [net] height
+  bool letterbox = true;                      // keep the aspect ratio, pad the rest
+  double confidence_threshold = 0.25;
+  double nms_iou_threshold = 0.45;
+  bool nms_per_class = true;
+  int workers = 1;  // detector threads, one network each
+  std::vector<std::string> obstacle_classes = DefaultObstacleClasses();  // [] keeps all
+  bool operator==(const DetectorSettings&) const = default;
+};
+
+struct Settings {
+  LogSettings log;
+  CameraSettings camera;
+  VideoSettings video;
+  DetectorSettings detector;
+  bool operator==(const Settings&) const = default;
+};
+
+// The folder of the shipped configuration (config/ in the source tree).
+std::filesystem::path DefaultConfigDir();
+
+// Loads file (an empty path: the defaults) and applies the KEY=VALUE overrides.
+// Throws ConfigError naming the file, line, key and what was expected.
+Settings LoadSettings(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides = {});
+
+// The same from YAML text; source names it in messages.
+Settings ParseSettings(const std::string& text, const std::string& source,
+                       const std::vector<std::string>& overrides = {});
+
+}  // namespace amaius
