@@ -1,7 +1,8 @@
 # Helpers shared by every module: warnings, sanitizers, unit tests, fuzz targets.
 
 set(AMAIUS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-    -Wcast-align -Woverloaded-virtual -Wformat=2 -Werror)
+    -Wcast-align -Woverloaded-virtual -Wformat=2
+    -Wno-missing-field-initializers -Werror)
 
 if(AMAIUS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -33,7 +34,8 @@ function(amaius_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
   target_compile_definitions(${name} PRIVATE
-      AMAIUS_CONFIG_DIR="${AMAIUS_CONFIG_DIR}" AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}")
+      AMAIUS_CONFIG_DIR="${AMAIUS_CONFIG_DIR}" AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}"
+      AMAIUS_MODEL_DIR="${AMAIUS_MODEL_DIR}")
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

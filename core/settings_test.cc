@@ -21,7 +21,9 @@ std::filesystem::path WriteTemp(const std::string& name, const std::string& text
 
 // The message of the ConfigError that loading text raises.
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  const auto path = WriteTemp("amaius_settings_test.yaml", text);
+  // One file per test: CTest runs tests in parallel.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const auto path = WriteTemp("amaius_settings_" + test + ".yaml", text);
   try {
     LoadSettings(path, overrides);
   } catch (const ConfigError& e) {
@@ -39,7 +41,7 @@ TEST(Settings, EmptyFileGivesDefaults) { EXPECT_EQ(ErrorOf(""), "no error"); }
 
 TEST(Settings, UnknownKeyNamesFileLineAndKey) {
   const std::string error = ErrorOf("detector:\n  model: x\n  confidance_threshold: 0.3\n");
-  EXPECT_THAT(error, HasSubstr("amaius_settings_test.yaml:3"));
+  EXPECT_THAT(error, HasSubstr("amaius_settings_UnknownKeyNamesFileLineAndKey.yaml:3"));
   EXPECT_THAT(error, HasSubstr("unknown key 'detector.confidance_threshold'"));
   EXPECT_THAT(error, HasSubstr("confidence_threshold"));  // lists what is known
 }
