@@ -35,6 +35,7 @@ void Bind(ConfigReader& reader, DetectorSettings& detector) {
   reader.Read("nms_iou_threshold", detector.nms_iou_threshold, 0.0, 1.0);
   reader.Read("nms_per_class", detector.nms_per_class);
   reader.Read("workers", detector.workers, 1, 64);
+  reader.Read("threads_per_worker", detector.threads_per_worker, 1, 64);
   reader.Read("obstacle_classes", detector.obstacle_classes);
   for (const auto& name : detector.obstacle_classes) {
     if (!CocoClassId(name)) {

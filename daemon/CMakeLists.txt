@@ -1,0 +1,10 @@
+amaius_library(amaius_cli
+  SOURCES cli_common.cc command_line.cc detect_command.cc progress_line.cc sim_command.cc
+  DEPS amaius_core amaius_video amaius_detect amaius_sim opencv_imgcodecs)
+
+add_executable(amaius amaius_main.cc)
+target_link_libraries(amaius PRIVATE amaius_cli)
+target_compile_options(amaius PRIVATE ${AMAIUS_WARNINGS})
+target_compile_definitions(amaius PRIVATE AMAIUS_VERSION="${PROJECT_VERSION}")
+
+amaius_test(cli_test SOURCES command_line_test.cc DEPS amaius_cli)

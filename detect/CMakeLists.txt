@@ -1,5 +1,6 @@
 amaius_library(amaius_detect
-  SOURCES detection_metrics.cc detections_csv.cc detector_pool.cc model_files.cc yolo_detector.cc
+  SOURCES annotate.cc detection_metrics.cc detections_csv.cc detector_pool.cc model_files.cc
+          yolo_detector.cc
   DEPS amaius_core opencv_dnn opencv_imgproc)
 target_compile_definitions(amaius_detect PRIVATE AMAIUS_MODEL_DIR="${AMAIUS_MODEL_DIR}")
 

@@ -18,7 +18,7 @@ DetectorPool::~DetectorPool() {
   for (auto& thread : threads_) thread.join();
 }
 
-void DetectorPool::Submit(Frame frame) {
+void DetectorPool::Submit(Frame frame, bool run_detector) {
   uint64_t sequence = 0;
   {
     std::unique_lock lock(mutex_);
@@ -26,7 +26,7 @@ void DetectorPool::Submit(Frame frame) {
     if (closed_) return;
     sequence = submitted_++;
   }
-  jobs_.Push(Job{sequence, std::move(frame)});
+  jobs_.Push(Job{sequence, std::move(frame), run_detector});
 }
 
 void DetectorPool::Close() {
@@ -44,7 +44,7 @@ void DetectorPool::Work(YoloDetector& detector) {
     DetectedFrame result{std::move(job->frame), {}};
     bool failed = false;
     try {
-      result.detections = detector.Detect(result.frame);
+      if (job->run_detector) result.detections = detector.Detect(result.frame);
     } catch (const cv::Exception& e) {
       failed = true;
       log->error("detection failed on frame {}: {}", result.frame.index, e.what());

@@ -30,7 +30,8 @@ class DetectorPool {
   DetectorPool(const DetectorPool&) = delete;
   DetectorPool& operator=(const DetectorPool&) = delete;
 
-  void Submit(Frame frame);
+  // A frame with run_detector false passes through in order with no detections.
+  void Submit(Frame frame, bool run_detector = true);
   // No more frames; Next() returns what is pending, then nullopt.
   void Close();
   // The next frame in submission order with its detections; blocks until it is ready.
@@ -43,6 +44,7 @@ class DetectorPool {
   struct Job {
     uint64_t sequence;
     Frame frame;
+    bool run_detector;
   };
   void Work(YoloDetector& detector);
 

@@ -1,0 +1,5 @@
+amaius_library(amaius_sim
+  SOURCES still_flyover.cc
+  DEPS amaius_core opencv_imgproc)
+
+amaius_test(sim_test SOURCES still_flyover_test.cc DEPS amaius_sim)

@@ -45,10 +45,41 @@ SwsContext* PixelConverter::Context(int width, int height, AVPixelFormat source,
 void PixelConverter::ToMat(const AVFrame& frame, AVPixelFormat target, int cv_type, cv::Mat& out) {
   SwsContext* context = Context(frame.width, frame.height, static_cast<AVPixelFormat>(frame.format),
                                 frame.width, frame.height, target);
-  out.create(frame.height, frame.width, cv_type);
+  // libswscale's SIMD paths write whole blocks past the end of rows whose width is not a
+  // multiple of 16 (856 px, the Bebop's); a spare row keeps the last one inside the buffer.
+  cv::Mat storage(frame.height + 1, frame.width, cv_type);
+  out = storage.rowRange(0, frame.height);
   uint8_t* planes[1] = {out.data};
   const int strides[1] = {static_cast<int>(out.step[0])};
   sws_scale(context, frame.data, frame.linesize, 0, frame.height, planes, strides);
+}
+
+void PixelConverter::ToGray(const AVFrame& frame, cv::Mat& out) {
+  const auto format = static_cast<AVPixelFormat>(frame.format);
+  const bool planar_8bit = format == AV_PIX_FMT_YUV420P || format == AV_PIX_FMT_YUVJ420P ||
+                           format == AV_PIX_FMT_YUV422P || format == AV_PIX_FMT_YUVJ422P ||
+                           format == AV_PIX_FMT_YUV444P || format == AV_PIX_FMT_YUVJ444P;
+  if (!planar_8bit) {
+    ToMat(frame, AV_PIX_FMT_GRAY8, CV_8UC1, out);
+    return;
+  }
+  const cv::Mat luma(frame.height, frame.width, CV_8UC1, frame.data[0],
+                     static_cast<size_t>(frame.linesize[0]));
+  const bool full_range = frame.color_range == AVCOL_RANGE_JPEG || format == AV_PIX_FMT_YUVJ420P ||
+                          format == AV_PIX_FMT_YUVJ422P || format == AV_PIX_FMT_YUVJ444P;
+  if (full_range) {
+    luma.copyTo(out);
+    return;
+  }
+  // Limited ("TV") range puts black at 16 and white at 235.
+  static const cv::Mat expand = [] {
+    cv::Mat table(1, 256, CV_8UC1);
+    for (int y = 0; y < 256; ++y) {
+      table.at<uint8_t>(y) = cv::saturate_cast<uint8_t>((y - 16) * 255.0 / 219.0);
+    }
+    return table;
+  }();
+  cv::LUT(luma, expand, out);
 }
 
 void PixelConverter::FromBgr(const cv::Mat& bgr, AVFrame& frame) {

@@ -42,6 +42,9 @@ class PixelConverter {
  public:
   // Writes frame into out (allocated as rows x cols x channels of cv_type).
   void ToMat(const AVFrame& frame, AVPixelFormat target, int cv_type, cv::Mat& out);
+  // Full-range gray from an 8-bit YUV frame: its luma plane, range-expanded when the frame is
+  // limited range. Twice as fast as libswscale's general path; other formats go through it.
+  void ToGray(const AVFrame& frame, cv::Mat& out);
   // Fills frame (already allocated) from a BGR image of the same size.
   void FromBgr(const cv::Mat& bgr, AVFrame& frame);
 

@@ -127,7 +127,7 @@ void VideoDecoder::ReceiveFrames(const FrameSink& sink) {
                             ? frame_->best_effort_timestamp
                             : frame_->pts);
     frame.corrupt = corrupt;
-    if (options_.want_gray) gray_converter_.ToMat(*frame_, AV_PIX_FMT_GRAY8, CV_8UC1, frame.gray);
+    if (options_.want_gray) gray_converter_.ToGray(*frame_, frame.gray);
     if (options_.want_bgr) bgr_converter_.ToMat(*frame_, AV_PIX_FMT_BGR24, CV_8UC3, frame.bgr);
     av_frame_unref(frame_.get());
     ++stats_.frames_decoded;

@@ -154,6 +154,15 @@ TEST(VideoDecoder, GarbageYieldsNoFramesAndNoCrash) {
   EXPECT_EQ(frames_after.size(), static_cast<size_t>(kFrames));
 }
 
+TEST(VideoDecoder, DecodesTheBebopsWidthThatIsNotAMultipleOf16) {
+  const TestClip bebop = MakeTestClip(4, 856, 480, 4);
+  VideoDecoder decoder;
+  const auto frames = DecodeChunked(bebop.access_units, 1460, decoder);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames.at(3).size(), cv::Size(856, 480));
+  EXPECT_TRUE(frames.at(3).isContinuous());
+}
+
 TEST(VideoDecoder, GrayOnlySkipsColourConversion) {
   VideoDecoderOptions options;
   options.want_bgr = false;

@@ -1,0 +1,40 @@
+// amaius: the command-line front of the survey tool; each subcommand lives in its own file.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "daemon/cli_common.h"
+#include "daemon/commands.h"
+
+namespace {
+
+constexpr const char* kHelp =
+    "usage: amaius COMMAND [options]\n"
+    "\n"
+    "Indoor accessibility surveys with a small drone.\n"
+    "\n"
+    "commands:\n"
+    "  detect   YOLO obstacle detection over a video or images -> detections CSV\n"
+    "  sim      simulator tools (sim stills: a video made from photographs)\n"
+    "\n"
+    "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
+    "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "help") {
+    std::fputs(kHelp, args.empty() ? stderr : stdout);
+    return args.empty() ? amaius::kExitBadInput : amaius::kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::puts("amaius " AMAIUS_VERSION);
+    return amaius::kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "detect") return amaius::DetectCommand(rest);
+  if (args[0] == "sim") return amaius::SimCommand(rest);
+  std::fprintf(stderr, "amaius: unknown command '%s' (see amaius --help)\n", args[0].c_str());
+  return amaius::kExitBadInput;
+}

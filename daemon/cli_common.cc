@@ -1,0 +1,62 @@
+#include "daemon/cli_common.h"
+
+#include <cstdio>
+
+#include "core/config_reader.h"
+#include "core/logging.h"
+#include "detect/model_files.h"
+
+namespace amaius {
+
+void AddCommonOptions(CommandLine& cli) {
+  cli.Option("config", "FILE", "settings file (default: config/amaius.yaml)")
+      .Option("set", "KEY=VALUE", "override a setting, e.g. detector.workers=2", true)
+      .Option("log-level", "LEVEL", "trace, debug, info, warn, error, critical or off")
+      .Option("log-file", "FILE", "also write the log to FILE");
+}
+
+CommonSetup LoadCommon(const CommandLine& cli, std::vector<std::string> overrides) {
+  if (cli.Has("log-level")) overrides.push_back("log.level=" + cli.Get("log-level"));
+  if (cli.Has("log-file")) overrides.push_back("log.file=\"" + cli.Get("log-file") + "\"");
+  for (const auto& assignment : cli.GetAll("set")) overrides.push_back(assignment);
+
+  std::filesystem::path file = cli.Get("config");
+  if (file.empty() && std::filesystem::exists(DefaultConfigDir() / "amaius.yaml")) {
+    file = DefaultConfigDir() / "amaius.yaml";
+  }
+  CommonSetup setup;
+  setup.settings = LoadSettings(file, overrides);
+  setup.config_dir = file.empty() ? DefaultConfigDir() : file.parent_path();
+  ConfigureLogging(setup.settings.log);
+  return setup;
+}
+
+int RunGuarded(const std::string& command, const CommandLine& cli_spec,
+               int (*body)(const CommandLine&), const std::vector<std::string>& args) {
+  CommandLine cli = cli_spec;
+  try {
+    cli.Parse(args);
+    if (cli.Has("help")) {
+      std::fputs(cli.Help().c_str(), stdout);
+      return kExitOk;
+    }
+    return body(cli);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n(see %s --help)\n", command.c_str(), e.what(), command.c_str());
+    return kExitBadInput;
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "%s: configuration error:\n%s\n", command.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const ModelNotFound& e) {
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: %s\n", command.c_str(), e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", command.c_str(), e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace amaius

@@ -1,0 +1,13 @@
+// The amaius subcommands. Each takes its arguments (after the subcommand's name) and returns
+// the exit status.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace amaius {
+
+int DetectCommand(const std::vector<std::string>& args);
+int SimCommand(const std::vector<std::string>& args);
+
+}  // namespace amaius

@@ -1,0 +1,76 @@
+// amaius sim: the simulator's commands. For now: "stills", a video made from photographs.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+
+#include "daemon/cli_common.h"
+#include "daemon/commands.h"
+#include "drivers/video/video_file_writer.h"
+#include "sim/still_flyover.h"
+
+namespace amaius {
+namespace {
+
+CommandLine StillsSpec() {
+  CommandLine cli("amaius sim stills IMAGE... --out FILE [options]",
+                  "Makes an H.264 video from photographs: the camera drifts and zooms slowly over\n"
+                  "each one in turn. Used for the demo and for detector checks on real images.");
+  cli.Positionals("IMAGE...", "photographs (.jpg, .png), shown in the order given", 1, -1)
+      .Option("out", "FILE", "video to write (.mp4, .mkv or .h264)")
+      .Option("size", "WxH", "frame size in pixels (default 960x720, the Tello's)")
+      .Option("fps", "N", "frames per second (default 30)")
+      .Option("seconds-per-image", "S", "time on each photograph in whole seconds (default 3)");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+cv::Size ParseSize(const std::string& text) {
+  int width = 0, height = 0;
+  char separator = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d", &width, &separator, &height) != 3 || separator != 'x' ||
+      width < 16 || height < 16 || width > 8192 || height > 8192 || width % 2 || height % 2) {
+    throw UsageError(fmt::format("--size: expected WxH with even sizes 16..8192, got '{}'", text));
+  }
+  return {width, height};
+}
+
+int Stills(const CommandLine& cli) {
+  if (!cli.Has("out")) throw UsageError("--out FILE is required");
+  LoadCommon(cli);
+  const cv::Size size = ParseSize(cli.Get("size", "960x720"));
+  const int fps = cli.GetInt("fps", 30, 1, 240);
+  const int frames_per_image = fps * cli.GetInt("seconds-per-image", 3, 1, 3600);
+  std::vector<cv::Mat> stills;
+  for (const auto& path : cli.positionals()) {
+    stills.push_back(cv::imread(path));
+    if (stills.back().empty()) throw InputError("cannot read image " + path);
+  }
+  VideoFileWriter writer(cli.Get("out"), size.width, size.height, fps);
+  for (const cv::Mat& still : stills) {
+    for (int i = 0; i < frames_per_image; ++i) {
+      writer.Write(StillFlyoverFrame(still, static_cast<double>(i) / (frames_per_image - 1), size));
+    }
+  }
+  writer.Close();
+  std::printf("%zu frames (%dx%d, %d fps) -> %s\n", stills.size() * frames_per_image, size.width,
+              size.height, fps, cli.Get("out").c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int SimCommand(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--help") {
+    std::puts("usage: amaius sim COMMAND [options]\n\ncommands:\n"
+              "  stills IMAGE... --out FILE   a video made from photographs\n\n"
+              "amaius sim COMMAND --help describes each command.");
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "stills") return RunGuarded("amaius sim stills", StillsSpec(), Stills, rest);
+  std::fprintf(stderr, "amaius sim: unknown command '%s' (see amaius sim --help)\n", args[0].c_str());
+  return kExitBadInput;
+}
+
+}  // namespace amaius
