@@ -62,9 +62,8 @@ Run Prepare(const CommandLine& cli) {
   run.model = FindModel(detector.model, detector.model_dir);
   run.options = YoloOptions::From(detector);
   cv::setNumThreads(detector.threads_per_worker);
-  ModuleLogger("detect")->info("model {} ({}), input {}x{}, {} worker(s)", run.model.name,
-                               run.model.cfg.string(), DarknetInputSize(run.model.cfg).width,
-                               DarknetInputSize(run.model.cfg).height, detector.workers);
+  ModuleLogger("detect")->info("model {} ({}), {} worker(s)", run.model.name,
+                               run.model.cfg.string(), detector.workers);
   return run;
 }
 

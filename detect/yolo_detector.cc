@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
 #include "core/coco_classes.h"
+#include "detect/darknet_cfg.h"
 
 namespace amaius {
 namespace {
@@ -43,32 +43,11 @@ YoloOptions YoloOptions::From(const DetectorSettings& settings) {
   return options;
 }
 
-cv::Size DarknetInputSize(const std::filesystem::path& cfg) {
-  std::ifstream file(cfg);
-  std::string line;
-  bool in_net = false;
-  cv::Size size;
-  while (std::getline(file, line)) {
-    line.erase(std::remove_if(line.begin(), line.end(), ::isspace), line.end());
-    if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') {
-      if (in_net) break;
-      in_net = line == "[net]" || line == "[network]";
-      continue;
-    }
-    if (!in_net) continue;
-    if (line.rfind("width=", 0) == 0) size.width = std::atoi(line.c_str() + 6);
-    if (line.rfind("height=", 0) == 0) size.height = std::atoi(line.c_str() + 7);
-  }
-  if (size.width <= 0 || size.height <= 0) {
-    throw std::runtime_error(cfg.string() + ": no [net] width and height");
-  }
-  return size;
-}
-
 YoloDetector::YoloDetector(const ModelFiles& model, const YoloOptions& options)
     : options_(options) {
-  const cv::Size native = DarknetInputSize(model.cfg);
+  const DarknetCfg cfg = ReadDarknetCfg(model.cfg);
+  CheckDarknetWeights(cfg, model.weights);
+  const cv::Size native = cfg.input_size;
   input_size_ = cv::Size(options.input_width_px > 0 ? options.input_width_px : native.width,
                          options.input_height_px > 0 ? options.input_height_px : native.height);
   try {

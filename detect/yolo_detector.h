@@ -25,12 +25,10 @@ struct YoloOptions {
   static YoloOptions From(const DetectorSettings& settings);
 };
 
-// The [net] width and height of a Darknet cfg; throws std::runtime_error when absent.
-cv::Size DarknetInputSize(const std::filesystem::path& cfg);
-
 class YoloDetector {
  public:
-  // Throws std::runtime_error naming the files when OpenCV cannot load them.
+  // Throws std::runtime_error naming the files when they are unreadable, do not fit together
+  // or OpenCV cannot load them.
   YoloDetector(const ModelFiles& model, const YoloOptions& options);
 
   // Detections in frame.bgr, in pixels of that image, best first.

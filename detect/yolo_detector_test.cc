@@ -4,10 +4,15 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <fstream>
+
+#include "detect/darknet_cfg.h"
 #include "detect/detector_pool.h"
 
 namespace amaius {
 namespace {
+
+namespace fs = std::filesystem;
 
 const char* kDarknetData = "/usr/share/darknet/data/";
 
@@ -107,6 +112,37 @@ TEST(YoloDetector, LoadsTheSmallerModelAndAnotherInputSize) {
   YoloDetector detector(FindModel("yolo-fastest-1.1", ""), options);
   EXPECT_EQ(detector.input_size(), cv::Size(416, 416));
   EXPECT_TRUE(Find(detector.Detect(Image("dog.jpg")), "dog"));
+}
+
+// yolov3-tiny's weights are not on this machine: made-up weights of the right size check that
+// its cfg loads and runs through the same code.
+TEST(YoloDetector, RunsYolov3TinyFromItsDebianCfg) {
+  const fs::path folder = fs::temp_directory_path() / "amaius_yolov3_tiny";
+  fs::create_directories(folder);
+  fs::copy_file("/usr/share/darknet/cfg/yolov3-tiny.cfg", folder / "yolov3-tiny.cfg",
+                fs::copy_options::overwrite_existing);
+  const DarknetCfg cfg = ReadDarknetCfg(folder / "yolov3-tiny.cfg");
+  {
+    std::ofstream weights(folder / "yolov3-tiny.weights", std::ios::binary);
+    const int32_t version[3] = {0, 2, 0};
+    const uint64_t seen = 0;
+    weights.write(reinterpret_cast<const char*>(version), sizeof(version));
+    weights.write(reinterpret_cast<const char*>(&seen), sizeof(seen));
+    const std::vector<float> values(static_cast<size_t>(cfg.weight_count), 0.01f);
+    weights.write(reinterpret_cast<const char*>(values.data()),
+                  static_cast<std::streamsize>(values.size() * sizeof(float)));
+  }
+  YoloOptions options = AllClasses(true);
+  options.input_width_px = options.input_height_px = 320;
+  YoloDetector detector(FindModel("yolov3-tiny", folder.string()), options);
+  EXPECT_EQ(detector.input_size(), cv::Size(320, 320));
+  for (const Detection& d : detector.Detect(Image("dog.jpg"))) {
+    EXPECT_GE(d.class_id, 0);
+    EXPECT_LT(d.class_id, 80);
+  }
+  // A truncated weights file is refused with a clear error.
+  fs::resize_file(folder / "yolov3-tiny.weights", 1000);
+  EXPECT_THROW(YoloDetector(FindModel("yolov3-tiny", folder.string()), options), std::runtime_error);
 }
 
 TEST(DetectorPool, ReturnsDetectionsInFrameOrderMatchingOneDetector) {

@@ -50,7 +50,10 @@ void VideoDecoder::Feed(std::span<const uint8_t> bytes, Timestamp arrival, const
   bytes_fed_ += bytes.size();
   stats_.bytes_in += bytes.size();
 
-  const uint8_t* data = bytes.data();
+  // libavcodec reads up to AV_INPUT_BUFFER_PADDING_SIZE bytes past the end of its input.
+  padded_.assign(bytes.begin(), bytes.end());
+  padded_.resize(bytes.size() + AV_INPUT_BUFFER_PADDING_SIZE, 0);
+  const uint8_t* data = padded_.data();
   // The parser reads in int-sized steps.
   size_t left = bytes.size();
   while (left > 0) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <span>
 #include <utility>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/logging.h"
@@ -70,6 +71,7 @@ class VideoDecoder {
   AvFramePtr frame_;
   PixelConverter gray_converter_;
   PixelConverter bgr_converter_;
+  std::vector<uint8_t> padded_;  // the bytes being fed, with the padding libavcodec needs
   // (stream offset of a chunk's first byte, its arrival time), oldest first.
   std::deque<std::pair<uint64_t, Timestamp>> chunk_arrivals_;
   uint64_t bytes_fed_ = 0;

@@ -1,0 +1,52 @@
+# amaius: `make demo` and `make test` set everything up on a fresh Debian 12 machine.
+BUILD      ?= build
+JOBS       ?= 2
+FUZZ_SECONDS_SHORT ?= 10
+FUZZ_SECONDS_LONG  ?= 300
+
+CMAKE_FLAGS = -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+.PHONY: all deps models build demo test unit-test sanitize fuzz-smoke fuzz bench clean
+
+all: build
+
+deps:
+	scripts/install-deps
+
+models:
+	scripts/fetch-models
+
+$(BUILD)/build.ninja:
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+build: deps $(BUILD)/build.ninja
+	ninja -C $(BUILD) -j$(JOBS)
+
+# The main job on the built-in input: a clip made from the Darknet sample photos, then YOLO.
+demo: build models
+	mkdir -p out
+	$(BUILD)/daemon/amaius sim stills /usr/share/darknet/data/dog.jpg \
+	  /usr/share/darknet/data/person.jpg /usr/share/darknet/data/horses.jpg --out out/demo_clip.mp4
+	$(BUILD)/daemon/amaius detect --video out/demo_clip.mp4 --out out/detections.csv \
+	  --annotated out/annotated.mp4
+	@echo "demo: detections in out/detections.csv, annotated video in out/annotated.mp4"
+
+test: build models
+	cd $(BUILD) && ctest -j$(JOBS) --output-on-failure
+	scripts/run-fuzzers $(FUZZ_SECONDS_SHORT)
+
+# Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
+sanitize: deps
+	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAMAIUS_SANITIZE=ON
+	ninja -C build-asan -j$(JOBS) core_test video_test detect_test cli_test sim_test
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest -j$(JOBS) -L unit --output-on-failure
+
+fuzz: build
+	scripts/run-fuzzers $(FUZZ_SECONDS_LONG)
+
+bench: build models
+	$(BUILD)/bench/detector_bench
+	$(BUILD)/bench/decoder_bench
+
+clean:
+	rm -rf $(BUILD) build-asan build-fuzz
