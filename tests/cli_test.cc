@@ -1,0 +1,134 @@
+// The amaius binary end to end: exit statuses, messages, and a real detect run on a clip the
+// binary makes itself.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "detect/detections_csv.h"
+#include "drivers/video/video_file_reader.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result Amaius(const std::string& arguments) {
+  const std::string command = std::string(AMAIUS_BINARY) + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  size_t read = 0;
+  while ((read = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), read);
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+fs::path Scratch() {
+  const fs::path dir = fs::temp_directory_path() / "amaius_cli_test";
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, HelpListsTheCommands) {
+  const Result result = Amaius("--help");
+  EXPECT_EQ(result.status, 0);
+  EXPECT_THAT(result.output, HasSubstr("detect"));
+  EXPECT_THAT(result.output, HasSubstr("sim"));
+}
+
+TEST(Cli, DetectHelpDescribesEveryOption) {
+  const Result result = Amaius("detect --help");
+  EXPECT_EQ(result.status, 0);
+  for (const char* option : {"--video FILE", "--images DIR", "--out CSV", "--gt CSV", "--model NAME",
+                             "--annotated FILE", "--every N", "--config FILE", "--log-level LEVEL",
+                             "--log-file FILE", "--set KEY=VALUE"}) {
+    EXPECT_THAT(result.output, HasSubstr(option));
+  }
+}
+
+TEST(Cli, BadUsageExitsWithTwo) {
+  EXPECT_EQ(Amaius("").status, 2);
+  EXPECT_EQ(Amaius("fly").status, 2);
+  const Result no_input = Amaius("detect");
+  EXPECT_EQ(no_input.status, 2);
+  EXPECT_THAT(no_input.output, HasSubstr("give one of --video or --images"));
+  EXPECT_THAT(Amaius("detect --video x.mp4 --out a.csv --bogus").output, HasSubstr("unknown option --bogus"));
+}
+
+TEST(Cli, MissingVideoNamesIt) {
+  const Result result = Amaius("detect --video /nonexistent/flight.mp4 --out " +
+                            (Scratch() / "x.csv").string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.output, HasSubstr("/nonexistent/flight.mp4"));
+}
+
+TEST(Cli, BadSettingsExitWithTwoAndSayWhere) {
+  const fs::path config = Scratch() / "bad.yaml";
+  std::ofstream(config) << "detector:\n  workers: many\n";
+  const Result from_file = Amaius("detect --images . --config " + config.string());
+  EXPECT_EQ(from_file.status, 2);
+  EXPECT_THAT(from_file.output, HasSubstr("bad.yaml:2: detector.workers: expected an integer"));
+  const Result from_flag = Amaius("detect --images . --set detector.nms_iou_threshold=2");
+  EXPECT_EQ(from_flag.status, 2);
+  EXPECT_THAT(from_flag.output, HasSubstr("command line: detector.nms_iou_threshold"));
+}
+
+TEST(Cli, MissingModelListsThePathsTried) {
+  const Result result = Amaius("detect --images . --model yolov9-imaginary");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.output, HasSubstr("yolov9-imaginary.{cfg,weights}"));
+  EXPECT_THAT(result.output, HasSubstr("fetch-models"));
+}
+
+TEST(CliWithModels, DetectsTheBicycleInEveryFrameAndWritesTheAnnotatedVideo) {
+  const fs::path dir = Scratch();
+  const Result clip = Amaius("sim stills /usr/share/darknet/data/dog.jpg --size 480x360 --fps 10 "
+                          "--seconds-per-image 1 --out " + (dir / "clip.mp4").string());
+  ASSERT_EQ(clip.status, 0) << clip.output;
+  const Result detect = Amaius("detect --video " + (dir / "clip.mp4").string() + " --out " +
+                            (dir / "detections.csv").string() + " --annotated " +
+                            (dir / "annotated.mp4").string());
+  ASSERT_EQ(detect.status, 0) << detect.output;
+  EXPECT_THAT(detect.output, HasSubstr("10 frames"));
+
+  const DetectionsCsv csv = ReadDetectionsCsv(dir / "detections.csv");
+  EXPECT_TRUE(csv.errors.empty());
+  std::set<int64_t> frames_with_bicycle;
+  for (const Detection& d : csv.detections) {
+    EXPECT_NE(d.class_name, "dog");  // not an obstacle class
+    if (d.class_name == "bicycle") frames_with_bicycle.insert(d.frame_index);
+  }
+  EXPECT_EQ(frames_with_bicycle.size(), 10u);
+  EXPECT_NEAR(ToSeconds(csv.detections.back().t), 0.9, 1e-3);
+
+  VideoFileReader annotated(dir / "annotated.mp4");
+  int frames = 0;
+  while (annotated.Next()) ++frames;
+  EXPECT_EQ(frames, 10);
+}
+
+TEST(CliWithModels, EveryNthFrameOnly) {
+  const fs::path dir = Scratch();
+  ASSERT_EQ(Amaius("sim stills /usr/share/darknet/data/dog.jpg --size 480x360 --fps 10 "
+                "--seconds-per-image 1 --out " + (dir / "clip2.mp4").string()).status, 0);
+  ASSERT_EQ(Amaius("detect --every 3 --video " + (dir / "clip2.mp4").string() + " --out " +
+                (dir / "every3.csv").string()).status, 0);
+  const DetectionsCsv csv = ReadDetectionsCsv(dir / "every3.csv");
+  ASSERT_FALSE(csv.detections.empty());
+  for (const Detection& d : csv.detections) EXPECT_EQ(d.frame_index % 3, 0);
+}
+
+}  // namespace
+}  // namespace amaius
