@@ -6,7 +6,7 @@ FUZZ_SECONDS_LONG  ?= 300
 
 CMAKE_FLAGS = -G Ninja -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps models build demo test unit-test sanitize fuzz-smoke fuzz bench clean
+.PHONY: all deps models build demo test sanitize fuzz bench lint clean
 
 all: build
 
@@ -47,6 +47,10 @@ fuzz: build
 bench: build models
 	$(BUILD)/bench/detector_bench
 	$(BUILD)/bench/decoder_bench
+
+# clang-tidy with the project's .clang-tidy over every source file of ours.
+lint: build
+	git ls-files '*.cc' | xargs -P$(JOBS) -n4 clang-tidy -p $(BUILD) --quiet
 
 clean:
 	rm -rf $(BUILD) build-asan build-fuzz

@@ -8,7 +8,7 @@ namespace amaius {
 
 std::filesystem::path ResolveCameraProfilePath(const std::string& profile,
                                                const std::filesystem::path& config_dir) {
-  const std::filesystem::path as_path(profile);
+  std::filesystem::path as_path(profile);
   if (as_path.extension() == ".yaml" || std::filesystem::is_regular_file(as_path)) return as_path;
   return config_dir / "cameras" / (profile + ".yaml");
 }

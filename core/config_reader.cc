@@ -63,7 +63,7 @@ std::string ApplyOverride(YAML::Node& root, std::string_view assignment) {
   if (equals == std::string_view::npos || equals == 0) {
     throw ConfigError(fmt::format("command line: '{}': expected KEY=VALUE", assignment));
   }
-  const std::string key(assignment.substr(0, equals));
+  std::string key(assignment.substr(0, equals));
   const std::string text(assignment.substr(equals + 1));
   YAML::Node value;
   try {
@@ -88,12 +88,12 @@ std::string ApplyOverride(YAML::Node& root, std::string_view assignment) {
   return key;
 }
 
-ConfigReader::ConfigReader(YAML::Node map, std::string source, std::set<std::string> overridden)
+ConfigReader::ConfigReader(const YAML::Node& map, std::string source, std::set<std::string> overridden)
     : shared_(std::make_shared<Shared>(Shared{std::move(source), std::move(overridden), {}})),
-      map_(std::move(map)) {}
+      map_(map) {}
 
-ConfigReader::ConfigReader(std::shared_ptr<Shared> shared, YAML::Node map, std::string prefix)
-    : shared_(std::move(shared)), map_(std::move(map)), prefix_(std::move(prefix)) {}
+ConfigReader::ConfigReader(std::shared_ptr<Shared> shared, const YAML::Node& map, std::string prefix)
+    : shared_(std::move(shared)), map_(map), prefix_(std::move(prefix)) {}
 
 std::string ConfigReader::FullKey(std::string_view key) const {
   return prefix_.empty() ? std::string(key) : fmt::format("{}.{}", prefix_, key);

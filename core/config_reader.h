@@ -35,7 +35,7 @@ std::string ApplyOverride(YAML::Node& root, std::string_view assignment);
 class ConfigReader {
  public:
   // source names the file in messages; overridden holds the keys set on the command line.
-  ConfigReader(YAML::Node map, std::string source, std::set<std::string> overridden = {});
+  ConfigReader(const YAML::Node& map, std::string source, std::set<std::string> overridden = {});
 
   // Each Read leaves value unchanged when the key is absent.
   void Read(std::string_view key, bool& value);
@@ -68,7 +68,7 @@ class ConfigReader {
     std::set<std::string> overridden;
     std::vector<std::string> errors;
   };
-  ConfigReader(std::shared_ptr<Shared> shared, YAML::Node map, std::string prefix);
+  ConfigReader(std::shared_ptr<Shared> shared, const YAML::Node& map, std::string prefix);
 
   ConfigReader Child(std::string_view key);
   // The node for key, or an undefined node when absent; marks the key as known.

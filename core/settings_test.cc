@@ -14,7 +14,7 @@ namespace {
 using ::testing::HasSubstr;
 
 std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
+  auto path = std::filesystem::temp_directory_path() / name;
   std::ofstream(path) << text;
   return path;
 }

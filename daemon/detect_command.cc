@@ -56,7 +56,7 @@ Run Prepare(const CommandLine& cli) {
   std::vector<std::string> overrides;
   if (cli.Has("model")) overrides.push_back("detector.model=\"" + cli.Get("model") + "\"");
   if (cli.Has("workers")) overrides.push_back("detector.workers=" + cli.Get("workers"));
-  if (cli.Has("all-classes")) overrides.push_back("detector.obstacle_classes=[]");
+  if (cli.Has("all-classes")) overrides.emplace_back("detector.obstacle_classes=[]");
   Run run{LoadCommon(cli, overrides), {}, {}};
   const DetectorSettings& detector = run.setup.settings.detector;
   run.model = FindModel(detector.model, detector.model_dir);

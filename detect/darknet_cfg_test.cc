@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path Write(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / name;
+  fs::path path = fs::temp_directory_path() / name;
   std::ofstream(path) << text;
   return path;
 }

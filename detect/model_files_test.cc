@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path MakeModelFolder(const std::string& name, const std::string& model, bool in_subfolder) {
-  const fs::path folder = fs::temp_directory_path() / "amaius_model_files_test" / name;
+  fs::path folder = fs::temp_directory_path() / "amaius_model_files_test" / name;
   fs::remove_all(folder);
   const fs::path dir = in_subfolder ? folder / "zoo" : folder;
   fs::create_directories(dir);

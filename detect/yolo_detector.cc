@@ -77,13 +77,13 @@ std::vector<Detection> YoloDetector::Detect(const Frame& frame) {
     scale_x = scale_y = std::min(scale_x, scale_y);
     const cv::Size scaled(static_cast<int>(std::round(image.cols * scale_x)),
                           static_cast<int>(std::round(image.rows * scale_y)));
-    offset = cv::Point2d((input_size_.width - scaled.width) / 2,
-                         (input_size_.height - scaled.height) / 2);
+    // Whole-pixel padding, centred.
+    const cv::Point pad((input_size_.width - scaled.width) / 2,
+                        (input_size_.height - scaled.height) / 2);
+    offset = pad;
     canvas_.create(input_size_, CV_8UC3);
     canvas_.setTo(cv::Scalar::all(127));  // Darknet pads with mid grey
-    cv::resize(image, canvas_(cv::Rect(cv::Point(static_cast<int>(offset.x),
-                                                 static_cast<int>(offset.y)), scaled)),
-               scaled, 0, 0, cv::INTER_LINEAR);
+    cv::resize(image, canvas_(cv::Rect(pad, scaled)), scaled, 0, 0, cv::INTER_LINEAR);
     blob = cv::dnn::blobFromImage(canvas_, 1 / 255.0, cv::Size(), cv::Scalar(), true, false);
   } else {
     blob = cv::dnn::blobFromImage(image, 1 / 255.0, input_size_, cv::Scalar(), true, false);

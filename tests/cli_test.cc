@@ -36,7 +36,7 @@ Result Amaius(const std::string& arguments) {
 }
 
 fs::path Scratch() {
-  const fs::path dir = fs::temp_directory_path() / "amaius_cli_test";
+  fs::path dir = fs::temp_directory_path() / "amaius_cli_test";
   fs::create_directories(dir);
   return dir;
 }
