@@ -1,5 +1,6 @@
 amaius_library(amaius_cli
-  SOURCES cli_common.cc command_line.cc detect_command.cc progress_line.cc sim_command.cc
+  SOURCES cli_common.cc command_line.cc detect_command.cc eval_command.cc progress_line.cc
+          sim_command.cc
   DEPS amaius_core amaius_video amaius_detect amaius_sim opencv_imgcodecs)
 
 add_executable(amaius amaius_main.cc)

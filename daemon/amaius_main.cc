@@ -16,6 +16,7 @@ constexpr const char* kHelp =
     "commands:\n"
     "  detect   YOLO obstacle detection over a video or images -> detections CSV\n"
     "  sim      simulator tools (sim stills: a video made from photographs)\n"
+    "  eval     accuracy against ground truth (eval traj: ATE and RPE)\n"
     "\n"
     "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
     "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "detect") return amaius::DetectCommand(rest);
   if (args[0] == "sim") return amaius::SimCommand(rest);
+  if (args[0] == "eval") return amaius::EvalCommand(rest);
   std::fprintf(stderr, "amaius: unknown command '%s' (see amaius --help)\n", args[0].c_str());
   return amaius::kExitBadInput;
 }

@@ -9,5 +9,6 @@ namespace amaius {
 
 int DetectCommand(const std::vector<std::string>& args);
 int SimCommand(const std::vector<std::string>& args);
+int EvalCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

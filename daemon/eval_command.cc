@@ -1,0 +1,89 @@
+// amaius eval: accuracy against ground truth. "traj": ATE and RPE of a trajectory.
+#include <cstdio>
+
+#include "core/tum_trajectory.h"
+#include "daemon/cli_common.h"
+#include "daemon/commands.h"
+#include "sim/trajectory_metrics.h"
+
+namespace amaius {
+namespace {
+
+CommandLine TrajSpec() {
+  CommandLine cli("amaius eval traj --gt GT.txt --est EST.txt [options]",
+                  "Absolute trajectory error (ATE) and relative pose error (RPE) of an estimated\n"
+                  "trajectory against ground truth, both in TUM format (t tx ty tz qx qy qz qw).\n"
+                  "Poses associate by nearest time stamp; the estimate is aligned by Umeyama.");
+  cli.Option("gt", "FILE", "ground-truth trajectory")
+      .Option("est", "FILE", "estimated trajectory")
+      .Option("align", "MODE", "sim3 (default: scale, rotation, translation), se3 or none")
+      .Option("max-diff", "S", "largest time difference of an associated pair (default 0.01)")
+      .Option("offset", "S", "added to the estimate's stamps before association (default 0)")
+      .Option("delta", "D", "RPE step (default 1)")
+      .Option("delta-unit", "UNIT", "s (default) or frames: the unit of --delta")
+      .Flag("json", "print JSON instead of text");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+double Number(const CommandLine& cli, const std::string& name, double fallback) {
+  if (!cli.Has(name)) return fallback;
+  try {
+    size_t used = 0;
+    const double value = std::stod(cli.Get(name), &used);
+    if (used == cli.Get(name).size()) return value;
+  } catch (const std::logic_error&) {
+  }
+  throw UsageError("--" + name + ": expected a number, got '" + cli.Get(name) + "'");
+}
+
+int Traj(const CommandLine& cli) {
+  if (!cli.Has("gt") || !cli.Has("est")) throw UsageError("--gt and --est are required");
+  LoadCommon(cli);
+  const std::string align = cli.Get("align", "sim3");
+  if (align != "sim3" && align != "se3" && align != "none") {
+    throw UsageError("--align: expected sim3, se3 or none, got '" + align + "'");
+  }
+  const std::string unit = cli.Get("delta-unit", "s");
+  if (unit != "s" && unit != "frames") throw UsageError("--delta-unit: expected s or frames");
+  const double max_diff_s = Number(cli, "max-diff", 0.01);
+  if (!(max_diff_s >= 0)) throw UsageError("--max-diff must not be negative");
+  const double delta = Number(cli, "delta", 1.0);
+  if (!(delta > 0)) throw UsageError("--delta must be positive");
+
+  Trajectory truth, estimate;
+  try {
+    truth = ReadTumTrajectory(cli.Get("gt"));
+    estimate = ReadTumTrajectory(cli.Get("est"));
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  const Alignment alignment =
+      align == "sim3" ? Alignment::kSim3 : align == "se3" ? Alignment::kSe3 : Alignment::kNone;
+  TrajectoryEvaluation result;
+  try {
+    result = EvaluateTrajectory(truth, estimate, alignment, max_diff_s, Number(cli, "offset", 0),
+                                {.delta = delta, .delta_in_frames = unit == "frames"});
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  std::fputs(cli.Has("json") ? (FormatJson(result) + "\n").c_str() : FormatText(result).c_str(), stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+int EvalCommand(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--help") {
+    std::puts("usage: amaius eval COMMAND [options]\n\ncommands:\n"
+              "  traj --gt GT --est EST   trajectory error (ATE, RPE)\n\n"
+              "amaius eval COMMAND --help describes each command.");
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "traj") return RunGuarded("amaius eval traj", TrajSpec(), Traj, rest);
+  std::fprintf(stderr, "amaius eval: unknown command '%s' (see amaius eval --help)\n", args[0].c_str());
+  return kExitBadInput;
+}
+
+}  // namespace amaius
