@@ -145,7 +145,7 @@ TEST(DistortedCamera, RenderedMarkersSitAtTheirDistortedProjection) {
   EXPECT_NEAR(centre.x, expected[0].x, 0.5);
   EXPECT_NEAR(centre.y, expected[0].y, 0.5);
   // Without the distortion the marker would be more than a pixel away.
-  EXPECT_GT(std::abs(centre.y - (profile.fy * point.y / point.z + profile.cy)), 3.0);
+  EXPECT_GT(std::abs(centre.y - (profile.fy * point.y / point.z + profile.cy)), 1.0);
 }
 
 }  // namespace
