@@ -230,6 +230,28 @@ void ConfigReader::Read(std::string_view key, std::vector<double>& value, size_t
   value = std::move(decoded);
 }
 
+void ConfigReader::Read(std::string_view key, std::vector<Eigen::Vector2d>& points,
+                        size_t min_count) {
+  const YAML::Node node = Get(key);
+  if (!node.IsDefined()) return;
+  const std::string expected = fmt::format("a list of at least {} [x, y] pairs", min_count);
+  if (!node.IsSequence() || node.size() < min_count) {
+    Error(node, key, expected);
+    return;
+  }
+  std::vector<Eigen::Vector2d> decoded;
+  for (const YAML::Node& item : node) {
+    double x = 0, y = 0;
+    if (!item.IsSequence() || item.size() != 2 || !Decode(item[0], x) || !Decode(item[1], y) ||
+        !std::isfinite(x) || !std::isfinite(y)) {
+      Error(item, key, expected);
+      return;
+    }
+    decoded.emplace_back(x, y);
+  }
+  points = std::move(decoded);
+}
+
 void ConfigReader::CheckUnknownKeys() {
   if (!map_.IsMap()) return;
   for (const auto& entry : map_) {

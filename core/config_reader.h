@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
+
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -46,6 +48,30 @@ class ConfigReader {
                   std::initializer_list<std::string_view> choices);
   void Read(std::string_view key, std::vector<std::string>& value);
   void Read(std::string_view key, std::vector<double>& value, size_t size);
+
+  // A list of [x, y] pairs with at least min_count entries.
+  void Read(std::string_view key, std::vector<Eigen::Vector2d>& points, size_t min_count);
+
+  // Reads a list of maps, item i with bind(ConfigReader&, size_t i); keys name items "key[i]".
+  template <typename Bind>
+  void List(std::string_view key, Bind&& bind) {
+    const YAML::Node node = Get(key);
+    if (!node.IsDefined() || node.IsNull()) return;
+    if (!node.IsSequence()) {
+      Error(node, key, "a list");
+      return;
+    }
+    for (size_t i = 0; i < node.size(); ++i) {
+      const std::string item_key = std::string(key) + "[" + std::to_string(i) + "]";
+      if (!node[i].IsMap()) {
+        Error(node[i], item_key, "a map");
+        continue;
+      }
+      ConfigReader child(shared_, node[i], FullKey(item_key));
+      bind(child, i);
+      child.CheckUnknownKeys();
+    }
+  }
 
   // Reads a nested map with bind(ConfigReader&).
   template <typename Bind>

@@ -16,7 +16,7 @@
 #include "daemon/progress_line.h"
 #include "detect/annotate.h"
 #include "detect/detection_metrics.h"
-#include "detect/detections_csv.h"
+#include "core/detections_csv.h"
 #include "detect/detector_pool.h"
 #include "drivers/video/video_file_reader.h"
 #include "drivers/video/video_file_writer.h"

@@ -1,11 +1,11 @@
 amaius_library(amaius_detect
-  SOURCES annotate.cc darknet_cfg.cc detection_metrics.cc detections_csv.cc detector_pool.cc model_files.cc
+  SOURCES annotate.cc darknet_cfg.cc detection_metrics.cc detector_pool.cc model_files.cc
           yolo_detector.cc
   DEPS amaius_core opencv_dnn opencv_imgproc)
 target_compile_definitions(amaius_detect PRIVATE AMAIUS_MODEL_DIR="${AMAIUS_MODEL_DIR}")
 
 amaius_test(detect_test
-  SOURCES darknet_cfg_test.cc detection_metrics_test.cc detections_csv_test.cc model_files_test.cc
+  SOURCES darknet_cfg_test.cc detection_metrics_test.cc model_files_test.cc
   DEPS amaius_detect)
 
 # Needs the models (scripts/fetch-models) and the real photos in shared data.

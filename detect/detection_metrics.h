@@ -9,18 +9,9 @@
 #include <vector>
 
 #include "core/detection.h"
+#include "core/labelled_boxes.h"
 
 namespace amaius {
-
-struct GroundTruthBox {
-  std::string image;       // file name
-  std::string class_name;  // COCO name, empty when the label has no COCO class
-  cv::Rect2f box_px;
-};
-
-// Reads image,class,x,y,w,h[,...] with a header row. Throws std::runtime_error naming the file
-// and line of the first malformed row.
-std::vector<GroundTruthBox> ReadGroundTruthCsv(const std::filesystem::path& path);
 
 struct ClassScore {
   std::string class_name;

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <set>
 
-#include "detect/detections_csv.h"
+#include "core/detections_csv.h"
 #include "drivers/video/video_file_reader.h"
 
 namespace amaius {

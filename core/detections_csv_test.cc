@@ -1,4 +1,4 @@
-#include "detect/detections_csv.h"
+#include "core/detections_csv.h"
 
 #include <gtest/gtest.h>
 
