@@ -38,7 +38,7 @@ test: build models
 # Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DAMAIUS_SANITIZE=ON
-	ninja -C build-asan -j$(JOBS) core_test video_test detect_test cli_test sim_test
+	ninja -C build-asan -j$(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest -j$(JOBS) -L unit --output-on-failure
 
 fuzz: build

@@ -1,1 +1,2 @@
 add_subdirectory(video)
+add_subdirectory(tello)

@@ -1,0 +1,42 @@
+#include "sim/object_photos.h"
+
+#include <algorithm>
+#include <opencv2/imgcodecs.hpp>
+
+namespace amaius {
+
+ObjectPhotos::ObjectPhotos(const std::filesystem::path& detection_dir) {
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(detection_dir, error)) {
+    const auto csv = entry.path() / "gt_boxes.csv";
+    if (!std::filesystem::exists(csv)) continue;
+    for (const GroundTruthBox& box : ReadGroundTruthCsv(csv)) {
+      // Small or partly hidden objects make poor textures.
+      if (box.class_name.empty() || box.difficult || box.box_px.width < 80 || box.box_px.height < 80) {
+        continue;
+      }
+      by_class_[box.class_name].push_back({entry.path() / "images" / box.image, cv::Rect(box.box_px)});
+    }
+  }
+  for (auto& [name, sources] : by_class_) {
+    std::stable_sort(sources.begin(), sources.end(), [](const Source& a, const Source& b) {
+      return a.box_px.area() > b.box_px.area();
+    });
+  }
+}
+
+size_t ObjectPhotos::CropCount(const std::string& class_name) const {
+  const auto it = by_class_.find(class_name);
+  return it == by_class_.end() ? 0 : it->second.size();
+}
+
+cv::Mat ObjectPhotos::Crop(const std::string& class_name, size_t k) const {
+  const auto it = by_class_.find(class_name);
+  if (it == by_class_.end() || it->second.empty()) return {};
+  const Source& source = it->second[k % it->second.size()];
+  const cv::Mat image = cv::imread(source.image.string());
+  if (image.empty()) return {};
+  return image(source.box_px & cv::Rect(0, 0, image.cols, image.rows)).clone();
+}
+
+}  // namespace amaius
