@@ -47,6 +47,7 @@ fuzz: build
 bench: build models
 	$(BUILD)/bench/detector_bench
 	$(BUILD)/bench/decoder_bench
+	$(BUILD)/bench/render_bench
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

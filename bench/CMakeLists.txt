@@ -1,7 +1,8 @@
 # Benchmarks print figures; they never pass or fail on time. Run them with `make bench`.
-foreach(name detector_bench decoder_bench)
+foreach(name detector_bench decoder_bench render_bench)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE amaius_detect amaius_video amaius_sim opencv_imgcodecs
                         benchmark::benchmark)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
+  target_compile_definitions(${name} PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -7,7 +7,11 @@
 #include "daemon/cli_common.h"
 #include "daemon/commands.h"
 #include "drivers/video/video_file_writer.h"
+#include "core/camera_profile.h"
+#include "daemon/progress_line.h"
+#include "sim/scene.h"
 #include "sim/still_flyover.h"
+#include "sim/survey_render.h"
 
 namespace amaius {
 namespace {
@@ -33,6 +37,47 @@ cv::Size ParseSize(const std::string& text) {
     throw UsageError(fmt::format("--size: expected WxH with even sizes 16..8192, got '{}'", text));
   }
   return {width, height};
+}
+
+CommandLine RenderSpec() {
+  CommandLine cli("amaius sim render SCENE.yaml --drone tello|bebop --out DIR [options]",
+                  "Flies a scene's survey flight and writes it in the recording layout: video.h264\n"
+                  "(with video_index.csv), telemetry.csv as the drone reports it, meta.yaml, and the\n"
+                  "ground truth groundtruth.txt (TUM, camera to world) and objects.json.\n"
+                  "Built-in scenes are in sim/scenes/.");
+  cli.Positionals("SCENE.yaml", "the scene to fly through", 1, 1)
+      .Option("drone", "NAME", "tello (960x720, 10 Hz state) or bebop (856x480, 5 Hz navdata)")
+      .Option("out", "DIR", "output folder (created)")
+      .Option("seed", "N", "seed of the wobble, noise and telemetry (default 1)")
+      .Option("duration", "S", "render only the first S seconds (default: the whole flight)")
+      .Flag("clean", "no sensor noise, blur, vignetting or exposure drift")
+      .Flag("quiet", "no progress line");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+int Render(const CommandLine& cli) {
+  if (!cli.Has("out")) throw UsageError("--out DIR is required");
+  const std::string drone = cli.Get("drone", "tello");
+  if (drone != "tello" && drone != "bebop") throw UsageError("--drone: expected tello or bebop");
+  const CommonSetup setup = LoadCommon(cli);
+  SurveyRenderOptions options;
+  options.drone = drone == "tello" ? Drone::kTello : Drone::kBebop;
+  options.seed = static_cast<uint64_t>(cli.GetInt("seed", 1, 0, 1 << 30));
+  options.duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
+  if (cli.Has("clean")) options.effects = {0, 0, 0, 0};
+  const Scene scene = LoadScene(cli.positionals()[0]);
+  const CameraProfile camera = LoadCameraProfile(
+      ResolveCameraProfilePath(drone == "tello" ? "tello" : "bebop2", setup.config_dir));
+  ProgressLine progress("frames", 0, !cli.Has("quiet") && ProgressLine::StderrIsTerminal());
+  const SurveyRenderStats stats = RenderSurvey(scene, camera, options, cli.Get("out"),
+                                               [&](int64_t done, int64_t) { progress.Update(done); });
+  progress.Finish();
+  std::printf("%s: %lld frames (%.1f s, %.1f frames/s rendered), %lld telemetry samples -> %s\n",
+              scene.name.c_str(), static_cast<long long>(stats.frames), stats.duration_s,
+              stats.frames / std::max(stats.render_s, 1e-9),
+              static_cast<long long>(stats.telemetry_samples), cli.Get("out").c_str());
+  return kExitOk;
 }
 
 int Stills(const CommandLine& cli) {
@@ -63,12 +108,14 @@ int Stills(const CommandLine& cli) {
 int SimCommand(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help") {
     std::puts("usage: amaius sim COMMAND [options]\n\ncommands:\n"
+              "  render SCENE.yaml --drone tello|bebop --out DIR   a simulated survey with ground truth\n"
               "  stills IMAGE... --out FILE   a video made from photographs\n\n"
               "amaius sim COMMAND --help describes each command.");
     return args.empty() ? kExitBadInput : kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "stills") return RunGuarded("amaius sim stills", StillsSpec(), Stills, rest);
+  if (args[0] == "render") return RunGuarded("amaius sim render", RenderSpec(), Render, rest);
   std::fprintf(stderr, "amaius sim: unknown command '%s' (see amaius sim --help)\n", args[0].c_str());
   return kExitBadInput;
 }

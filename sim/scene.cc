@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "core/coco_classes.h"
 #include "core/config_reader.h"
 
 namespace amaius {
@@ -55,8 +54,9 @@ Scene LoadScene(const std::filesystem::path& path) {
   });
   reader.List("objects", [&](ConfigReader& r, size_t) {
     SceneObject& object = scene.objects.emplace_back();
+    // Obstacles need not be COCO classes (a waste bin is not): they block passages all the same.
     r.Read("class", object.class_name);
-    if (!CocoClassId(object.class_name)) r.Fail("class", "a COCO class name");
+    if (object.class_name.empty()) r.Fail("class", "the object's class");
     ReadPoint(r, "position_m", object.position_m);
     double yaw_deg = 0;
     r.Read("yaw_deg", yaw_deg, -360.0, 360.0);
@@ -83,7 +83,24 @@ Scene LoadScene(const std::filesystem::path& path) {
     scene.light.direction = Eigen::Vector3d(direction[0], direction[1], direction[2]);
     if (scene.light.direction.norm() < 1e-9) r.Fail("direction", "a non-zero vector");
   });
+  reader.List("flight", [&](ConfigReader& r, size_t) {
+    Waypoint& waypoint = scene.flight.emplace_back();
+    std::vector<double> position{0, 0, 1};
+    r.Read("position_m", position, 3);
+    waypoint.position_m = {position[0], position[1], position[2]};
+    double yaw_deg = 0;
+    r.Read("yaw_deg", yaw_deg, -720.0, 720.0);
+    waypoint.yaw_rad = yaw_deg * M_PI / 180.0;
+    r.Read("speed_m_s", waypoint.speed_m_s, 0.05, 5.0);
+    r.Read("hover_s", waypoint.hover_s, 0.0, 600.0);
+  });
+  reader.Section("wobble", [&](ConfigReader& r) {
+    r.Read("position_m", scene.wobble.position_m, 0.0, 1.0);
+    r.Read("yaw_rad", scene.wobble.yaw_rad, 0.0, 1.0);
+    r.Read("tilt_rad", scene.wobble.tilt_rad, 0.0, 1.0);
+  });
   if (scene.floor_m.empty()) reader.Fail("floor_m", "the floor polygon");
+  if (scene.flight.empty()) reader.Fail("flight", "a list of waypoints");
   reader.Finish();
   scene.light.direction.normalize();
   return scene;

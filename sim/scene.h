@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/flight.h"
+
 namespace amaius {
 
 struct SurfaceLook {
@@ -31,7 +33,7 @@ struct Poster {
 };
 
 struct SceneObject {
-  std::string class_name;  // COCO class
+  std::string class_name;  // COCO class where there is one
   Eigen::Vector2d position_m{0, 0};  // centre of the footprint
   double yaw_rad = 0;                // rotation of the footprint about z
   Eigen::Vector3d size_m{0.5, 0.5, 0.9};  // width (along its x), depth (along its y), height
@@ -62,6 +64,8 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<Passage> passages;
   Light light;
+  std::vector<Waypoint> flight;  // the survey flight through the scene
+  Wobble wobble;
 };
 
 // Throws ConfigError naming the file, line and key of what is wrong.

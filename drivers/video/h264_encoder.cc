@@ -25,7 +25,13 @@ H264Encoder::H264Encoder(const H264EncoderOptions& options)
   if (options.global_header) context_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   av_opt_set(context_->priv_data, "preset", options.preset.c_str(), 0);
   av_opt_set(context_->priv_data, "tune", "zerolatency", 0);
-  av_opt_set_double(context_->priv_data, "crf", options.crf, 0);
+  if (options.bitrate_kbps > 0) {
+    context_->bit_rate = options.bitrate_kbps * 1000LL;
+    context_->rc_max_rate = context_->bit_rate;
+    context_->rc_buffer_size = static_cast<int>(context_->bit_rate / options.fps * 2);
+  } else {
+    av_opt_set_double(context_->priv_data, "crf", options.crf, 0);
+  }
   // Keyframes exactly every keyframe_interval frames, as a drone's encoder does.
   av_opt_set(context_->priv_data, "x264-params", "scenecut=0", 0);
   const int error = avcodec_open2(context_.get(), codec, nullptr);

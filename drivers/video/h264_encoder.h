@@ -16,6 +16,7 @@ struct H264EncoderOptions {
   int fps = 30;
   int keyframe_interval = 30;       // frames per GOP
   int crf = 23;                      // x264 constant rate factor (lower is better quality)
+  int bitrate_kbps = 0;              // a constant bit rate instead of crf, as drones stream
   std::string preset = "veryfast";  // x264 preset
   // Parameter sets in codec extradata (containers such as MP4) instead of before each keyframe.
   bool global_header = false;

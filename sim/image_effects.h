@@ -1,0 +1,32 @@
+// What a small drone's camera does to an image: vignetting, exposure that drifts, motion blur
+// from the camera's own motion, and sensor noise.
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+namespace amaius {
+
+struct ImageEffectsOptions {
+  double noise_sigma = 2.0;         // grey levels of Gaussian sensor noise
+  double vignetting = 0.25;         // brightness lost in the corners
+  double exposure_swing = 0.08;     // +- relative gain, drifting slowly
+  double motion_blur_scale = 1.0;   // 0 disables blur
+};
+
+class ImageEffects {
+ public:
+  ImageEffects(cv::Size size, const ImageEffectsOptions& options, uint64_t seed);
+
+  // blur_px: image motion during the exposure (pixels, x and y). t_s drives the exposure drift.
+  void Apply(double t_s, const cv::Point2d& blur_px, cv::Mat& bgr);
+
+ private:
+  ImageEffectsOptions options_;
+  cv::Mat gain_;  // CV_32FC3 vignetting mask
+  cv::RNG rng_;
+  cv::Mat noise_;
+  double phase_;
+};
+
+}  // namespace amaius

@@ -1,0 +1,176 @@
+#include "sim/survey_render.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <random>
+
+#include "core/telemetry_csv.h"
+#include "core/tum_trajectory.h"
+#include "drivers/tello/tello_state.h"
+#include "drivers/video/h264_encoder.h"
+#include "sim/distorted_camera.h"
+#include "sim/flight.h"
+#include "sim/passage_geometry.h"
+#include "sim/rasterizer.h"
+#include "sim/scene_mesh.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DroneTraits {
+  const char* name;
+  double telemetry_hz;
+  int bitrate_kbps;
+  int keyframe_interval;
+};
+
+DroneTraits Traits(Drone drone) {
+  // Tello: 10 Hz state, about 2 Mbit/s; Bebop 2: 5 Hz navdata, about 1.5 Mbit/s at 856x480.
+  return drone == Drone::kTello ? DroneTraits{"tello", 10.0, 2000, 30} : DroneTraits{"bebop", 5.0, 1500, 30};
+}
+
+std::string Vec(const Eigen::Vector3d& v) { return fmt::format("[{:.4f}, {:.4f}, {:.4f}]", v.x(), v.y(), v.z()); }
+std::string Vec(const Eigen::Vector2d& v) { return fmt::format("[{:.4f}, {:.4f}]", v.x(), v.y()); }
+
+void WriteObjectsJson(const Scene& scene, const fs::path& path) {
+  std::ofstream file(path);
+  file << "{\n  \"schema\": \"amaius.objects/1\",\n  \"scene\": \"" << scene.name << "\",\n  \"objects\": [";
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
+    const Eigen::Vector3d centre(o.position_m.x(), o.position_m.y(), o.bottom_m + o.size_m.z() / 2);
+    file << fmt::format("{}\n    {{\"id\": {}, \"class\": \"{}\", \"centre_m\": {}, \"size_m\": {}, \"yaw_rad\": {:.6f}}}",
+                        i ? "," : "", i, o.class_name, Vec(centre), Vec(o.size_m), o.yaw_rad);
+  }
+  file << "\n  ],\n  \"passages\": [";
+  for (size_t i = 0; i < scene.passages.size(); ++i) {
+    const PassageTruth truth = MeasurePassage(scene, scene.passages[i]);
+    file << fmt::format(
+        "{}\n    {{\"name\": \"{}\", \"from_m\": {}, \"to_m\": {}, \"length_m\": {:.4f}, "
+        "\"clear_width_m\": {:.4f}, \"narrowest_m\": {}, \"limiting_objects\": [{}]}}",
+        i ? "," : "", truth.name, Vec(truth.from_m), Vec(truth.to_m), truth.length_m,
+        truth.clear_width_m, Vec(truth.narrowest_m), fmt::join(truth.limiting_objects, ", "));
+  }
+  file << "\n  ]\n}\n";
+  if (!file) throw std::runtime_error("writing " + path.string() + " failed");
+}
+
+// One telemetry sample as the drone reports it: noise and bias, then the wire's rounding.
+TelemetrySample Measure(const BodyState& body, Drone drone, const TelemetryNoise& noise,
+                        const Eigen::Vector3d& velocity_bias, std::mt19937_64& rng, double t_s,
+                        double duration_s) {
+  std::normal_distribution<double> normal(0, 1);
+  const Eigen::Matrix3d yaw_frame = Eigen::AngleAxisd(body.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d v = yaw_frame.transpose() * body.velocity_world_m_s + velocity_bias;
+  TelemetrySample sample;
+  sample.t = FromSeconds(t_s);
+  sample.velocity_forward_m_s = v.x() + noise.velocity_sigma_m_s * normal(rng);
+  sample.velocity_left_m_s = v.y() + noise.velocity_sigma_m_s * normal(rng);
+  sample.velocity_up_m_s = v.z() + noise.velocity_sigma_m_s * normal(rng);
+  sample.roll_rad = body.roll_rad + noise.attitude_sigma_rad * normal(rng);
+  sample.pitch_rad = body.pitch_rad + noise.attitude_sigma_rad * normal(rng);
+  sample.yaw_rad = body.yaw_rad + noise.attitude_sigma_rad * normal(rng);
+  const double height = body.world_from_body.translation().z();
+  sample.height_m = height + noise.height_sigma_m * normal(rng);
+  sample.battery_percent = std::round(92.0 - 20.0 * t_s / std::max(duration_s, 600.0));
+  sample.flying_state = FlyingState::kFlying;
+  if (drone == Drone::kBebop) return sample;
+  // The Tello's time-of-flight looks down the body's z axis at the floor.
+  const double cos_tilt = body.world_from_body.linear()(2, 2);
+  sample.range_m = height / std::max(cos_tilt, 0.5) + noise.height_sigma_m * normal(rng);
+  return ToTelemetry(ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond), sample.t,
+                     TelloVelocityUnit::kDecimetresPerSecond);
+}
+
+}  // namespace
+
+SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_profile,
+                               const SurveyRenderOptions& options, const fs::path& out,
+                               const std::function<void(int64_t, int64_t)>& progress) {
+  fs::create_directories(out);
+  const DroneTraits traits = Traits(options.drone);
+  const ObjectPhotos photos(DataDir() / "detection");
+  const Mesh mesh = BuildSceneMesh(scene, photos);
+  const Flight flight(scene.flight, scene.wobble, options.seed);
+  const double duration_s = options.duration_s > 0 ? std::min(options.duration_s, flight.duration_s())
+                                                   : flight.duration_s();
+  const DistortedCamera camera(camera_profile);
+  Rasterizer rasterizer(camera.canvas());
+  ImageEffects effects(cv::Size(camera_profile.width_px, camera_profile.height_px), options.effects,
+                       options.seed);
+  H264Encoder encoder({.width_px = camera_profile.width_px, .height_px = camera_profile.height_px,
+                       .fps = options.fps, .keyframe_interval = traits.keyframe_interval,
+                       .bitrate_kbps = traits.bitrate_kbps});
+
+  std::ofstream video(out / "video.h264", std::ios::binary);
+  std::ofstream index(out / "video_index.csv");
+  if (!video || !index) throw std::runtime_error("cannot write in " + out.string());
+  index << "frame,t_s,offset_bytes,size_bytes\n";
+  int64_t offset = 0;
+  int64_t frame = 0;
+  auto write_packets = [&](const std::vector<EncodedPacket>& packets) {
+    for (const EncodedPacket& packet : packets) {
+      const double t_s = static_cast<double>(packet.pts) / options.fps;
+      index << fmt::format("{},{:.6f},{},{}\n", packet.pts, t_s, offset, packet.bytes.size());
+      video.write(reinterpret_cast<const char*>(packet.bytes.data()), static_cast<std::streamsize>(packet.bytes.size()));
+      offset += static_cast<int64_t>(packet.bytes.size());
+    }
+  };
+
+  SurveyRenderStats stats;
+  Trajectory truth;
+  const int64_t total = static_cast<int64_t>(duration_s * options.fps) + 1;
+  cv::Mat canvas_bgr, canvas_depth, bgr;
+  constexpr double kExposureS = 0.008;
+  for (; frame < total; ++frame) {
+    const double t_s = static_cast<double>(frame) / options.fps;
+    const auto world_from_cam = [&](double t) { return flight.At(t).world_from_body * camera_profile.body_from_cam; };
+    const Eigen::Isometry3d pose = world_from_cam(t_s);
+    const auto start = std::chrono::steady_clock::now();
+    rasterizer.Render(mesh, pose.inverse(), canvas_bgr, canvas_depth, {40, 40, 40});
+    camera.Distort(canvas_bgr, bgr);
+    // Image motion of a point 3 m ahead during the exposure.
+    const Eigen::Vector3d ahead = (world_from_cam(t_s + kExposureS).inverse() * pose) * Eigen::Vector3d(0, 0, 3);
+    const cv::Point2d blur(camera_profile.fx * ahead.x() / ahead.z(), camera_profile.fy * ahead.y() / ahead.z());
+    effects.Apply(t_s, blur, bgr);
+    stats.render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_packets(encoder.Encode(bgr));
+    truth.push_back({t_s, pose});
+    if (progress) progress(frame + 1, total);
+  }
+  write_packets(encoder.Flush());
+  video.flush();
+  index.flush();
+  if (!video || !index) throw std::runtime_error("writing the video in " + out.string() + " failed");
+  WriteTumTrajectory(truth, out / "groundtruth.txt");
+
+  // Telemetry at the drone's rate, stamps jittered as a Wi-Fi link delivers them.
+  std::mt19937_64 rng(options.seed * 7919 + 17);
+  std::normal_distribution<double> normal(0, 1);
+  const Eigen::Vector3d bias = options.telemetry.velocity_bias_m_s * Eigen::Vector3d(normal(rng), normal(rng), 0);
+  TelemetryCsvWriter telemetry(out / "telemetry.csv");
+  for (double t = 0; t <= duration_s; t += 1.0 / traits.telemetry_hz) {
+    const double arrival = std::max(0.0, t + options.telemetry.stamp_jitter_s * std::abs(normal(rng)));
+    telemetry.Write(Measure(flight.At(t), options.drone, options.telemetry, bias, rng, arrival, duration_s));
+    ++stats.telemetry_samples;
+  }
+  telemetry.Close();
+
+  WriteObjectsJson(scene, out / "objects.json");
+  std::ofstream meta(out / "meta.yaml");
+  meta << fmt::format(
+      "# A simulated survey in the recording layout.\ndrone: {}\ncamera_profile: {}\nfirmware: simulated\n"
+      "start_time: 0\nscene: {}\nscene_file: {}\nseed: {}\nfps: {}\nframes: {}\nduration_s: {:.3f}\n"
+      "telemetry_hz: {}\nvelocity_unit: dm/s\n",
+      traits.name, camera_profile.name, scene.name, scene.source.string(), options.seed, options.fps,
+      frame, duration_s, traits.telemetry_hz);
+  if (!meta) throw std::runtime_error("writing meta.yaml in " + out.string() + " failed");
+  stats.frames = frame;
+  stats.duration_s = duration_s;
+  return stats;
+}
+
+}  // namespace amaius

@@ -1,0 +1,49 @@
+// Renders a scene's survey flight into the recording layout: video.h264 (with video_index.csv
+// of frame arrival times), telemetry.csv, meta.yaml, and the ground truth groundtruth.txt (TUM,
+// world_from_cam) and objects.json (objects and passages with their true clear widths).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "core/camera_profile.h"
+#include "sim/image_effects.h"
+#include "sim/scene.h"
+
+namespace amaius {
+
+enum class Drone { kTello, kBebop };
+
+struct TelemetryNoise {
+  double velocity_sigma_m_s = 0.03;
+  double velocity_bias_m_s = 0.01;
+  double attitude_sigma_rad = 0.005;
+  double height_sigma_m = 0.01;
+  double stamp_jitter_s = 0.004;
+};
+
+struct SurveyRenderOptions {
+  Drone drone = Drone::kTello;
+  double duration_s = 0;  // 0: the whole flight
+  uint64_t seed = 1;
+  int fps = 30;
+  ImageEffectsOptions effects;
+  TelemetryNoise telemetry;
+};
+
+struct SurveyRenderStats {
+  int64_t frames = 0;
+  int64_t telemetry_samples = 0;
+  double duration_s = 0;
+  double render_s = 0;  // time spent rasterising and applying effects
+};
+
+// progress(frames done, frames total) is called after each frame. Throws std::runtime_error
+// naming what could not be read or written.
+SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera,
+                               const SurveyRenderOptions& options, const std::filesystem::path& out,
+                               const std::function<void(int64_t, int64_t)>& progress = {});
+
+}  // namespace amaius
