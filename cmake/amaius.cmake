@@ -35,7 +35,7 @@ function(amaius_test name)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
   target_compile_definitions(${name} PRIVATE
       AMAIUS_CONFIG_DIR="${AMAIUS_CONFIG_DIR}" AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}"
-      AMAIUS_MODEL_DIR="${AMAIUS_MODEL_DIR}")
+      AMAIUS_MODEL_DIR="${AMAIUS_MODEL_DIR}" AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

@@ -4,11 +4,9 @@
 
 #include <chrono>
 #include <fstream>
-#include <random>
 
 #include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
-#include "drivers/tello/tello_state.h"
 #include "drivers/video/h264_encoder.h"
 #include "sim/distorted_camera.h"
 #include "sim/flight.h"
@@ -23,14 +21,13 @@ namespace fs = std::filesystem;
 
 struct DroneTraits {
   const char* name;
-  double telemetry_hz;
   int bitrate_kbps;
   int keyframe_interval;
 };
 
 DroneTraits Traits(Drone drone) {
-  // Tello: 10 Hz state, about 2 Mbit/s; Bebop 2: 5 Hz navdata, about 1.5 Mbit/s at 856x480.
-  return drone == Drone::kTello ? DroneTraits{"tello", 10.0, 2000, 30} : DroneTraits{"bebop", 5.0, 1500, 30};
+  // Tello: about 2 Mbit/s at 960x720; Bebop 2: about 1.5 Mbit/s at 856x480.
+  return drone == Drone::kTello ? DroneTraits{"tello", 2000, 30} : DroneTraits{"bebop", 1500, 30};
 }
 
 std::string Vec(const Eigen::Vector3d& v) { return fmt::format("[{:.4f}, {:.4f}, {:.4f}]", v.x(), v.y(), v.z()); }
@@ -56,33 +53,6 @@ void WriteObjectsJson(const Scene& scene, const fs::path& path) {
   }
   file << "\n  ]\n}\n";
   if (!file) throw std::runtime_error("writing " + path.string() + " failed");
-}
-
-// One telemetry sample as the drone reports it: noise and bias, then the wire's rounding.
-TelemetrySample Measure(const BodyState& body, Drone drone, const TelemetryNoise& noise,
-                        const Eigen::Vector3d& velocity_bias, std::mt19937_64& rng, double t_s,
-                        double duration_s) {
-  std::normal_distribution<double> normal(0, 1);
-  const Eigen::Matrix3d yaw_frame = Eigen::AngleAxisd(body.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d v = yaw_frame.transpose() * body.velocity_world_m_s + velocity_bias;
-  TelemetrySample sample;
-  sample.t = FromSeconds(t_s);
-  sample.velocity_forward_m_s = v.x() + noise.velocity_sigma_m_s * normal(rng);
-  sample.velocity_left_m_s = v.y() + noise.velocity_sigma_m_s * normal(rng);
-  sample.velocity_up_m_s = v.z() + noise.velocity_sigma_m_s * normal(rng);
-  sample.roll_rad = body.roll_rad + noise.attitude_sigma_rad * normal(rng);
-  sample.pitch_rad = body.pitch_rad + noise.attitude_sigma_rad * normal(rng);
-  sample.yaw_rad = body.yaw_rad + noise.attitude_sigma_rad * normal(rng);
-  const double height = body.world_from_body.translation().z();
-  sample.height_m = height + noise.height_sigma_m * normal(rng);
-  sample.battery_percent = std::round(92.0 - 20.0 * t_s / std::max(duration_s, 600.0));
-  sample.flying_state = FlyingState::kFlying;
-  if (drone == Drone::kBebop) return sample;
-  // The Tello's time-of-flight looks down the body's z axis at the floor.
-  const double cos_tilt = body.world_from_body.linear()(2, 2);
-  sample.range_m = height / std::max(cos_tilt, 0.5) + noise.height_sigma_m * normal(rng);
-  return ToTelemetry(ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond), sample.t,
-                     TelloVelocityUnit::kDecimetresPerSecond);
 }
 
 }  // namespace
@@ -147,14 +117,10 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
   if (!video || !index) throw std::runtime_error("writing the video in " + out.string() + " failed");
   WriteTumTrajectory(truth, out / "groundtruth.txt");
 
-  // Telemetry at the drone's rate, stamps jittered as a Wi-Fi link delivers them.
-  std::mt19937_64 rng(options.seed * 7919 + 17);
-  std::normal_distribution<double> normal(0, 1);
-  const Eigen::Vector3d bias = options.telemetry.velocity_bias_m_s * Eigen::Vector3d(normal(rng), normal(rng), 0);
   TelemetryCsvWriter telemetry(out / "telemetry.csv");
-  for (double t = 0; t <= duration_s; t += 1.0 / traits.telemetry_hz) {
-    const double arrival = std::max(0.0, t + options.telemetry.stamp_jitter_s * std::abs(normal(rng)));
-    telemetry.Write(Measure(flight.At(t), options.drone, options.telemetry, bias, rng, arrival, duration_s));
+  for (const TelemetrySample& sample :
+       SimulateTelemetry(flight, options.drone, options.telemetry, duration_s, options.seed)) {
+    telemetry.Write(sample);
     ++stats.telemetry_samples;
   }
   telemetry.Close();
@@ -166,7 +132,7 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
       "start_time: 0\nscene: {}\nscene_file: {}\nseed: {}\nfps: {}\nframes: {}\nduration_s: {:.3f}\n"
       "telemetry_hz: {}\nvelocity_unit: dm/s\n",
       traits.name, camera_profile.name, scene.name, scene.source.string(), options.seed, options.fps,
-      frame, duration_s, traits.telemetry_hz);
+      frame, duration_s, TelemetryRateHz(options.drone));
   if (!meta) throw std::runtime_error("writing meta.yaml in " + out.string() + " failed");
   stats.frames = frame;
   stats.duration_s = duration_s;

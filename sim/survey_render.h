@@ -9,20 +9,11 @@
 #include <string>
 
 #include "core/camera_profile.h"
+#include "sim/drone_telemetry.h"
 #include "sim/image_effects.h"
 #include "sim/scene.h"
 
 namespace amaius {
-
-enum class Drone { kTello, kBebop };
-
-struct TelemetryNoise {
-  double velocity_sigma_m_s = 0.03;
-  double velocity_bias_m_s = 0.01;
-  double attitude_sigma_rad = 0.005;
-  double height_sigma_m = 0.01;
-  double stamp_jitter_s = 0.004;
-};
 
 struct SurveyRenderOptions {
   Drone drone = Drone::kTello;

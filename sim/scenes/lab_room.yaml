@@ -1,11 +1,11 @@
 # A 7 m by 5 m lab with clutter: benches, chairs, a couch, a fridge, bags and plants.
 name: lab_room
 floor_m: [[0, 0], [7, 0], [7, 5], [0, 5]]
-floor: {texture: gimp_patterns/slate.png, tile_m: 0.8}
+floor: {texture: gimp_patterns/stone33.png, tile_m: 1.2}
 ceiling_height_m: 2.8
 ceiling: {texture: gimp_patterns/paper.png, tile_m: 1.2, shade: 1.1}
 walls:
-  - {polyline_m: [[0, 0], [7, 0], [7, 5], [0, 5], [0, 0]], texture: gimp_patterns/brick.png, tile_m: 0.7}
+  - {polyline_m: [[0, 0], [7, 0], [7, 5], [0, 5], [0, 0]], texture: gimp_patterns/crinklepaper.png, tile_m: 1.6}
 posters:
   - {image: wallpaper_photos/ColorfulCups.jpg, from_m: [1.0, 0.01], to_m: [3.0, 0.01], bottom_m: 1.2, height_m: 1.2}
   - {image: wallpaper_photos/Path.jpg, from_m: [4.0, 0.01], to_m: [6.0, 0.01], bottom_m: 1.2, height_m: 1.2}

@@ -15,7 +15,7 @@ posters:
   - {image: wallpaper_photos/Path.jpg, from_m: [8.99, 0.2], to_m: [8.99, 1.0], bottom_m: 0.9, height_m: 0.8}
 objects:
   - {class: bench, position_m: [4.5, 0.225], size_m: [1.5, 0.45, 0.5]}
-  - {class: potted plant, position_m: [8.2, 0.95], size_m: [0.4, 0.4, 1.0]}
+  - {class: potted plant, position_m: [8.75, 0.95], size_m: [0.4, 0.4, 1.0]}  # beyond the passage
 passages:
   - {name: passage, from_m: [0.5, 0.6], to_m: [8.5, 0.6]}
 flight:

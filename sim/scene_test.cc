@@ -1,0 +1,68 @@
+#include "sim/scene.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/config_reader.h"
+#include "sim/scene_mesh.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+TEST(Scene, BuiltInScenesLoadAndBuild) {
+  const ObjectPhotos photos(DataDir() / "detection");
+  for (const char* name : {"office_corridor", "lab_room", "narrow_passage"}) {
+    const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/" + name + ".yaml");
+    EXPECT_EQ(scene.name, name);
+    EXPECT_FALSE(scene.objects.empty());
+    EXPECT_FALSE(scene.flight.empty());
+    const Mesh mesh = BuildSceneMesh(scene, photos);
+    EXPECT_GT(mesh.triangles.size(), 20u);
+    for (const Triangle& t : mesh.triangles) ASSERT_LT(static_cast<size_t>(t.material), mesh.materials.size());
+  }
+}
+
+TEST(Scene, FurnitureWearsPhotosOfItsClass) {
+  const ObjectPhotos photos(DataDir() / "detection");
+  for (const char* name : {"chair", "dining table", "potted plant", "couch", "tv", "refrigerator",
+                           "bench", "backpack", "suitcase"}) {
+    EXPECT_GT(photos.CropCount(name), 0u) << name;
+    EXPECT_FALSE(photos.Crop(name, 0).empty()) << name;
+  }
+}
+
+TEST(Scene, ErrorsNameTheFileLineAndKey) {
+  const fs::path path = fs::temp_directory_path() / "amaius_bad_scene.yaml";
+  std::ofstream(path) << "name: x\nfloor_m: [[0, 0], [1, 0], [1, 1]]\n"
+                         "objects:\n  - {class: chair, size_m: [1, 2]}\n"
+                         "flight:\n  - {position_m: [0, 0, 1], sped_m_s: 2}\n";
+  try {
+    LoadScene(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("amaius_bad_scene.yaml:4: objects[0].size_m: expected a list of 3"));
+    EXPECT_THAT(e.what(), HasSubstr(":6: unknown key 'flight[0].sped_m_s'"));
+  }
+}
+
+TEST(Scene, TriangulatesAnLShapedFloor) {
+  const std::vector<Eigen::Vector2d> l_shape = {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {0, 3}};
+  const std::vector<int> indices = TriangulatePolygon(l_shape);
+  ASSERT_EQ(indices.size(), 3u * 4);
+  double area = 0;
+  for (size_t i = 0; i < indices.size(); i += 3) {
+    const Eigen::Vector2d a = l_shape[static_cast<size_t>(indices[i])];
+    const Eigen::Vector2d b = l_shape[static_cast<size_t>(indices[i + 1])];
+    const Eigen::Vector2d c = l_shape[static_cast<size_t>(indices[i + 2])];
+    area += 0.5 * std::abs((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x());
+  }
+  EXPECT_NEAR(area, 4 + 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace amaius
