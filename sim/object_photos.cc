@@ -11,8 +11,8 @@ ObjectPhotos::ObjectPhotos(const std::filesystem::path& detection_dir) {
     const auto csv = entry.path() / "gt_boxes.csv";
     if (!std::filesystem::exists(csv)) continue;
     for (const GroundTruthBox& box : ReadGroundTruthCsv(csv)) {
-      // Small or partly hidden objects make poor textures.
-      if (box.class_name.empty() || box.difficult || box.box_px.width < 80 || box.box_px.height < 80) {
+      // Tiny or partly hidden objects make poor textures; the largest come first below.
+      if (box.class_name.empty() || box.difficult || box.box_px.width < 24 || box.box_px.height < 24) {
         continue;
       }
       by_class_[box.class_name].push_back({entry.path() / "images" / box.image, cv::Rect(box.box_px)});
