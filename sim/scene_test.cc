@@ -30,7 +30,7 @@ TEST(Scene, BuiltInScenesLoadAndBuild) {
 TEST(Scene, FurnitureWearsPhotosOfItsClass) {
   const ObjectPhotos photos(DataDir() / "detection");
   for (const char* name : {"chair", "dining table", "potted plant", "couch", "tv", "refrigerator",
-                           "bench", "backpack", "suitcase"}) {
+                           "bench", "backpack", "sink"}) {
     EXPECT_GT(photos.CropCount(name), 0u) << name;
     EXPECT_FALSE(photos.Crop(name, 0).empty()) << name;
   }

@@ -1,4 +1,4 @@
-# A 7 m by 5 m lab with clutter: benches, chairs, a couch, a fridge, bags and plants.
+# A 7 m by 5 m lab with clutter: a bench, chairs, a couch, a fridge, a sink, a bag, a plant, a TV.
 name: lab_room
 floor_m: [[0, 0], [7, 0], [7, 5], [0, 5]]
 floor: {texture: gimp_patterns/stone33.png, tile_m: 1.2}
@@ -20,7 +20,7 @@ objects:
   - {class: refrigerator, position_m: [6.55, 4.5], size_m: [0.7, 0.7, 1.8]}
   - {class: couch, position_m: [3.5, 4.45], size_m: [2.0, 0.9, 0.85]}
   - {class: backpack, position_m: [5.2, 0.3], size_m: [0.35, 0.25, 0.5]}
-  - {class: suitcase, position_m: [5.8, 0.3], size_m: [0.45, 0.3, 0.7]}
+  - {class: sink, position_m: [6.0, 0.3], size_m: [0.6, 0.5, 0.9]}
   - {class: potted plant, position_m: [0.35, 4.6], size_m: [0.5, 0.5, 1.2]}
   - {class: tv, position_m: [6.85, 2.25], yaw_deg: 90, bottom_m: 1.0, size_m: [1.0, 0.1, 0.6]}
   - {class: bench, position_m: [0.35, 2.5], yaw_deg: 90, size_m: [1.4, 0.45, 0.5]}
