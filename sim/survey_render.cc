@@ -5,6 +5,7 @@
 #include <chrono>
 #include <fstream>
 
+#include "core/detections_csv.h"
 #include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
 #include "drivers/video/h264_encoder.h"
@@ -90,10 +91,16 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
     }
   };
 
+  std::ofstream visibility(out / "visibility.csv");
+  visibility << "frame,object,visible_fraction,distance_m,x,y,w,h\n";
+  DetectionsCsvWriter oracle_csv(out / "oracle_detections.csv");
+  OracleDetector oracle(options.oracle, options.seed);
+  const cv::Size image_size(camera_profile.width_px, camera_profile.height_px);
+
   SurveyRenderStats stats;
   Trajectory truth;
   const int64_t total = static_cast<int64_t>(duration_s * options.fps) + 1;
-  cv::Mat canvas_bgr, canvas_depth, bgr;
+  cv::Mat canvas_bgr, canvas_depth, bgr, depth;
   constexpr double kExposureS = 0.008;
   for (; frame < total; ++frame) {
     const double t_s = static_cast<double>(frame) / options.fps;
@@ -109,12 +116,26 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
     stats.render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_packets(encoder.Encode(bgr));
     truth.push_back({t_s, pose});
+    camera.DistortDepth(canvas_depth, depth);
+    const std::vector<ObjectView> views = ViewObjects(scene, camera_profile, pose, depth);
+    for (const ObjectView& view : views) {
+      if (view.visible_fraction <= 0) continue;
+      visibility << fmt::format("{},{},{:.3f},{:.3f},{:.1f},{:.1f},{:.1f},{:.1f}\n", frame, view.object,
+                                view.visible_fraction, view.distance_m, view.box_px.x, view.box_px.y,
+                                view.box_px.width, view.box_px.height);
+    }
+    for (const Detection& d : oracle.Detect(scene, views, frame, FromSeconds(t_s), image_size)) {
+      oracle_csv.Write(d);
+    }
     if (progress) progress(frame + 1, total);
   }
   write_packets(encoder.Flush());
   video.flush();
   index.flush();
   if (!video || !index) throw std::runtime_error("writing the video in " + out.string() + " failed");
+  visibility.flush();
+  if (!visibility) throw std::runtime_error("writing visibility.csv in " + out.string() + " failed");
+  oracle_csv.Close();
   WriteTumTrajectory(truth, out / "groundtruth.txt");
 
   TelemetryCsvWriter telemetry(out / "telemetry.csv");

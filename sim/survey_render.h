@@ -1,6 +1,8 @@
 // Renders a scene's survey flight into the recording layout: video.h264 (with video_index.csv
 // of frame arrival times), telemetry.csv, meta.yaml, and the ground truth groundtruth.txt (TUM,
-// world_from_cam) and objects.json (objects and passages with their true clear widths).
+// world_from_cam), objects.json (objects and passages with their true clear widths),
+// visibility.csv (each object's view in each frame) and oracle_detections.csv (an oracle
+// detector's boxes in the format of amaius detect).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +13,7 @@
 #include "core/camera_profile.h"
 #include "sim/drone_telemetry.h"
 #include "sim/image_effects.h"
+#include "sim/oracle_detector.h"
 #include "sim/scene.h"
 
 namespace amaius {
@@ -22,6 +25,7 @@ struct SurveyRenderOptions {
   int fps = 30;
   ImageEffectsOptions effects;
   TelemetryNoise telemetry;
+  OracleOptions oracle;
 };
 
 struct SurveyRenderStats {
