@@ -15,8 +15,8 @@ constexpr const char* kHelp =
     "\n"
     "commands:\n"
     "  detect   YOLO obstacle detection over a video or images -> detections CSV\n"
-    "  sim      simulator tools (sim stills: a video made from photographs)\n"
-    "  eval     accuracy against ground truth (eval traj: ATE and RPE)\n"
+    "  sim      the survey simulator (sim render) and videos from photographs (sim stills)\n"
+    "  eval     accuracy against ground truth: eval traj, eval objects, eval passages\n"
     "\n"
     "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
     "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";

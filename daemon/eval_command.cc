@@ -1,9 +1,11 @@
-// amaius eval: accuracy against ground truth. "traj": ATE and RPE of a trajectory.
+// amaius eval: accuracy against ground truth: trajectories (ATE, RPE), object maps, passages.
 #include <cstdio>
 
 #include "core/tum_trajectory.h"
 #include "daemon/cli_common.h"
 #include "daemon/commands.h"
+#include "sim/map_file.h"
+#include "sim/map_metrics.h"
 #include "sim/trajectory_metrics.h"
 
 namespace amaius {
@@ -71,17 +73,67 @@ int Traj(const CommandLine& cli) {
   return kExitOk;
 }
 
+CommandLine MapSpec(const std::string& what, const std::string& summary) {
+  CommandLine cli("amaius eval " + what + " --gt objects.json --est report.json [--json]", summary);
+  cli.Option("gt", "FILE", "ground truth: a simulator folder's objects.json")
+      .Option("est", "FILE", "the estimated map: report.json of amaius map (or any file with its fields)")
+      .Flag("json", "print JSON instead of text");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+std::pair<MapFile, MapFile> ReadMaps(const CommandLine& cli) {
+  if (!cli.Has("gt") || !cli.Has("est")) throw UsageError("--gt and --est are required");
+  LoadCommon(cli);
+  try {
+    return {ReadMapFile(cli.Get("gt")), ReadMapFile(cli.Get("est"))};
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+}
+
+template <typename Metrics>
+int Print(const CommandLine& cli, const Metrics& metrics) {
+  std::fputs(cli.Has("json") ? (FormatJson(metrics) + "\n").c_str() : FormatText(metrics).c_str(), stdout);
+  return kExitOk;
+}
+
+int Objects(const CommandLine& cli) {
+  const auto [truth, estimate] = ReadMaps(cli);
+  return Print(cli, EvaluateObjects(truth, estimate));
+}
+
+int Passages(const CommandLine& cli) {
+  const auto [truth, estimate] = ReadMaps(cli);
+  return Print(cli, EvaluatePassages(truth, estimate));
+}
+
 }  // namespace
 
 int EvalCommand(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help") {
     std::puts("usage: amaius eval COMMAND [options]\n\ncommands:\n"
-              "  traj --gt GT --est EST   trajectory error (ATE, RPE)\n\n"
+              "  traj --gt GT --est EST       trajectory error (ATE, RPE)\n"
+              "  objects --gt GT --est EST    object map precision, recall, IoU, duplicates\n"
+              "  passages --gt GT --est EST   clear-width errors and verdict confusion\n\n"
               "amaius eval COMMAND --help describes each command.");
     return args.empty() ? kExitBadInput : kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "traj") return RunGuarded("amaius eval traj", TrajSpec(), Traj, rest);
+  if (args[0] == "objects") {
+    return RunGuarded("amaius eval objects",
+                      MapSpec("objects", "Per-class Hungarian matching of estimated to true objects on centroid\n"
+                                         "distance: precision, recall and F1 at 0.25, 0.5 and 1 m, IoU, centroid and\n"
+                                         "size errors, duplicates and phantoms."),
+                      Objects, rest);
+  }
+  if (args[0] == "passages") {
+    return RunGuarded("amaius eval passages",
+                      MapSpec("passages", "Clear-width error of each true passage and the pass / pinch / fail\n"
+                                          "confusion (pass >= 915 mm, pinch >= 815 mm, fail below)."),
+                      Passages, rest);
+  }
   std::fprintf(stderr, "amaius eval: unknown command '%s' (see amaius eval --help)\n", args[0].c_str());
   return kExitBadInput;
 }

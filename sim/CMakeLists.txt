@@ -1,12 +1,13 @@
 amaius_library(amaius_sim
-  SOURCES distorted_camera.cc drone_telemetry.cc flight.cc image_effects.cc mesh.cc object_photos.cc
+  SOURCES distorted_camera.cc drone_telemetry.cc flight.cc image_effects.cc map_file.cc
+          map_metrics.cc mesh.cc object_photos.cc
           object_visibility.cc oracle_detector.cc passage_geometry.cc rasterizer.cc scene.cc scene_mesh.cc still_flyover.cc
           survey_render.cc trajectory_metrics.cc
   DEPS amaius_core amaius_tello amaius_video opencv_imgproc opencv_imgcodecs opencv_calib3d)
 target_compile_definitions(amaius_sim PRIVATE AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}")
 
 amaius_test(sim_test
-  SOURCES drone_telemetry_test.cc object_visibility_test.cc passage_geometry_test.cc
+  SOURCES drone_telemetry_test.cc map_metrics_test.cc object_visibility_test.cc passage_geometry_test.cc
           rasterizer_test.cc scene_test.cc
           still_flyover_test.cc trajectory_metrics_test.cc
   DEPS amaius_sim)

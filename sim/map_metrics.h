@@ -1,0 +1,74 @@
+// How good an estimated obstacle map is against ground truth.
+//
+// Objects: per class, Hungarian matching on centroid distance; precision, recall and F1 at
+// 0.25, 0.5 and 1.0 m; for pairs matched within 1 m, 3D and top-down footprint IoU, centroid
+// and size errors; duplicates (unmatched estimates within 1 m of a true object of their class)
+// and phantoms (estimates farther than 1 m from every true object of their class).
+// Passages: each true passage takes the estimated passage nearest its narrowest point (within
+// 1 m); clear-width error and the pass / pinch / fail confusion (ADA 403.5.1 widths).
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/map_file.h"
+
+namespace amaius {
+
+struct ThresholdScore {
+  double threshold_m = 0;
+  int true_positives = 0;
+  double precision = 0, recall = 0, f1 = 0;
+};
+
+struct ObjectClassMetrics {
+  std::string class_name;
+  int ground_truth = 0, estimated = 0;
+  std::vector<ThresholdScore> scores;  // at 0.25, 0.5, 1.0 m
+  int matched = 0;                     // within 1 m
+  double mean_iou_3d = 0, mean_iou_footprint = 0;
+  double mean_centroid_error_m = 0;
+  double mean_size_error_m = 0;  // mean absolute error over the three dimensions
+  int duplicates = 0, phantoms = 0;
+};
+
+struct ObjectMetrics {
+  std::vector<ObjectClassMetrics> per_class;
+  ObjectClassMetrics all;  // over every class
+  double duplicate_rate = 0;  // duplicates / estimated
+};
+
+ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate);
+
+// Top-down intersection over union of two yawed footprints, and in 3D with the z extents.
+double FootprintIoU(const MapObject& a, const MapObject& b);
+double BoxIoU3d(const MapObject& a, const MapObject& b);
+
+enum class Verdict { kPass, kPinch, kFail };
+Verdict WidthVerdict(double clear_width_m);  // >= 0.915 pass, >= 0.815 pinch, else fail
+const char* VerdictName(Verdict verdict);
+
+struct PassageMatch {
+  std::string name;
+  double true_width_m = 0;
+  bool found = false;
+  double estimated_width_m = 0;
+  double error_m = 0;  // estimated minus true
+};
+
+struct PassageMetrics {
+  std::vector<PassageMatch> passages;
+  std::array<std::array<int, 4>, 3> confusion{};  // [true verdict][estimated verdict or 3: missed]
+  double mean_absolute_error_m = 0;
+};
+
+PassageMetrics EvaluatePassages(const MapFile& truth, const MapFile& estimate);
+
+std::string FormatText(const ObjectMetrics& metrics);
+std::string FormatJson(const ObjectMetrics& metrics);
+std::string FormatText(const PassageMetrics& metrics);
+std::string FormatJson(const PassageMetrics& metrics);
+
+}  // namespace amaius
