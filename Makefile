@@ -48,6 +48,7 @@ bench: build models
 	$(BUILD)/bench/detector_bench
 	$(BUILD)/bench/decoder_bench
 	$(BUILD)/bench/render_bench
+	$(BUILD)/bench/sim_detection_rates
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

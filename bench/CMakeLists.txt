@@ -6,3 +6,8 @@ foreach(name detector_bench decoder_bench render_bench)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
   target_compile_definitions(${name} PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+add_executable(sim_detection_rates sim_detection_rates.cc)
+target_link_libraries(sim_detection_rates PRIVATE amaius_detect amaius_sim)
+target_compile_options(sim_detection_rates PRIVATE ${AMAIUS_WARNINGS})
+target_compile_definitions(sim_detection_rates PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
