@@ -27,3 +27,20 @@ detector:
   # COCO classes kept as obstacles; [] keeps all 80.
   obstacle_classes: [bench, chair, couch, potted plant, bed, dining table, toilet, tv,
                      refrigerator, oven, sink, suitcase, backpack, bicycle, umbrella, vase]
+
+sim:  # amaius sim render: how the simulated drone measures, films and detects
+  velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)
+  velocity_bias_m_s: 0.01       # standard deviation of a constant horizontal velocity bias
+  attitude_noise_rad: 0.005     # roll, pitch and yaw noise
+  height_noise_m: 0.01          # height and time-of-flight noise
+  stamp_jitter_s: 0.004         # mean extra delay of a telemetry datagram
+  image_noise_sigma: 2.0        # sensor noise in grey levels
+  vignetting: 0.25              # brightness lost in the image corners (0..1)
+  exposure_swing: 0.08          # slow exposure drift, +- relative gain
+  motion_blur: 1.0              # scale of the blur from camera motion; 0 disables it
+  oracle_miss_probability: 0.3  # oracle detector (oracle_detections.csv): chance to miss a visible object
+  oracle_false_positives_per_frame: 0.05  # mean random boxes per frame
+  oracle_confusion_probability: 0.05      # chance to report another obstacle class
+  oracle_box_jitter: 0.05                 # box noise relative to its size
+  oracle_min_visible_fraction: 0.3        # less visible objects are not reported
+  oracle_max_distance_m: 8.0              # farther objects are not reported

@@ -45,6 +45,24 @@ void Bind(ConfigReader& reader, DetectorSettings& detector) {
   }
 }
 
+void Bind(ConfigReader& reader, SimSettings& sim) {
+  reader.Read("velocity_noise_m_s", sim.velocity_noise_m_s, 0.0, 5.0);
+  reader.Read("velocity_bias_m_s", sim.velocity_bias_m_s, 0.0, 5.0);
+  reader.Read("attitude_noise_rad", sim.attitude_noise_rad, 0.0, 1.0);
+  reader.Read("height_noise_m", sim.height_noise_m, 0.0, 5.0);
+  reader.Read("stamp_jitter_s", sim.stamp_jitter_s, 0.0, 1.0);
+  reader.Read("image_noise_sigma", sim.image_noise_sigma, 0.0, 100.0);
+  reader.Read("vignetting", sim.vignetting, 0.0, 1.0);
+  reader.Read("exposure_swing", sim.exposure_swing, 0.0, 1.0);
+  reader.Read("motion_blur", sim.motion_blur, 0.0, 10.0);
+  reader.Read("oracle_miss_probability", sim.oracle_miss_probability, 0.0, 1.0);
+  reader.Read("oracle_false_positives_per_frame", sim.oracle_false_positives_per_frame, 0.0, 100.0);
+  reader.Read("oracle_confusion_probability", sim.oracle_confusion_probability, 0.0, 1.0);
+  reader.Read("oracle_box_jitter", sim.oracle_box_jitter, 0.0, 1.0);
+  reader.Read("oracle_min_visible_fraction", sim.oracle_min_visible_fraction, 0.0, 1.0);
+  reader.Read("oracle_max_distance_m", sim.oracle_max_distance_m, 0.0, 1000.0);
+}
+
 }  // namespace
 
 std::filesystem::path DefaultConfigDir() { return AMAIUS_CONFIG_DIR; }
@@ -62,6 +80,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("camera", [&](ConfigReader& r) { Bind(r, settings.camera); });
   reader.Section("video", [&](ConfigReader& r) { Bind(r, settings.video); });
   reader.Section("detector", [&](ConfigReader& r) { Bind(r, settings.detector); });
+  reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Finish();
   return settings;
 }

@@ -42,11 +42,35 @@ struct DetectorSettings {
   bool operator==(const DetectorSettings&) const = default;
 };
 
+// The simulator's sensor and detector models (amaius sim render).
+struct SimSettings {
+  // Telemetry as the drone measures it, before the wire's rounding.
+  double velocity_noise_m_s = 0.03;
+  double velocity_bias_m_s = 0.01;  // standard deviation of a constant horizontal bias
+  double attitude_noise_rad = 0.005;
+  double height_noise_m = 0.01;
+  double stamp_jitter_s = 0.004;    // mean delay of a datagram
+  // The camera.
+  double image_noise_sigma = 2.0;   // grey levels
+  double vignetting = 0.25;         // brightness lost in the corners
+  double exposure_swing = 0.08;     // +- relative gain
+  double motion_blur = 1.0;         // scale of the blur from camera motion; 0 disables it
+  // The oracle detector.
+  double oracle_miss_probability = 0.3;
+  double oracle_false_positives_per_frame = 0.05;
+  double oracle_confusion_probability = 0.05;
+  double oracle_box_jitter = 0.05;  // relative to the box size
+  double oracle_min_visible_fraction = 0.3;
+  double oracle_max_distance_m = 8.0;
+  bool operator==(const SimSettings&) const = default;
+};
+
 struct Settings {
   LogSettings log;
   CameraSettings camera;
   VideoSettings video;
   DetectorSettings detector;
+  SimSettings sim;
   bool operator==(const Settings&) const = default;
 };
 

@@ -1,7 +1,7 @@
 # Integration tests: the built binaries end to end.
 amaius_test(cli_integration_test
   SOURCES cli_test.cc
-  DEPS amaius_detect amaius_video
+  DEPS amaius_detect amaius_video amaius_core
   LABELS integration)
 target_compile_definitions(cli_integration_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(cli_integration_test amaius)

@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 
 #include "core/detections_csv.h"
+#include "core/telemetry_csv.h"
+#include "core/tum_trajectory.h"
 #include "drivers/video/video_file_reader.h"
 
 namespace amaius {
@@ -128,6 +131,59 @@ TEST(CliWithModels, EveryNthFrameOnly) {
   const DetectionsCsv csv = ReadDetectionsCsv(dir / "every3.csv");
   ASSERT_FALSE(csv.detections.empty());
   for (const Detection& d : csv.detections) EXPECT_EQ(d.frame_index % 3, 0);
+}
+
+TEST(CliSim, RendersASurveyInTheRecordingLayout) {
+  const fs::path out = Scratch() / "narrow";
+  fs::remove_all(out);
+  const Result result = Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
+                               "/sim/scenes/narrow_passage.yaml --drone tello --duration 1 --seed 4 --out " +
+                               out.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  for (const char* file : {"video.h264", "video_index.csv", "telemetry.csv", "meta.yaml", "groundtruth.txt",
+                           "objects.json", "visibility.csv", "oracle_detections.csv"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  VideoFileReader video(out / "video.h264");
+  int frames = 0;
+  while (auto frame = video.Next()) {
+    EXPECT_EQ(frame->bgr.size(), cv::Size(960, 720));
+    ++frames;
+  }
+  EXPECT_EQ(frames, 31);
+  EXPECT_EQ(ReadTumTrajectory(out / "groundtruth.txt").size(), 31u);
+  const TelemetryCsv telemetry = ReadTelemetryCsv(out / "telemetry.csv");
+  EXPECT_TRUE(telemetry.errors.empty());
+  EXPECT_EQ(telemetry.samples.size(), 11u);  // 10 Hz
+  EXPECT_TRUE(ReadDetectionsCsv(out / "oracle_detections.csv").errors.empty());
+  std::ifstream objects(out / "objects.json");
+  const std::string json((std::istreambuf_iterator<char>(objects)), {});
+  EXPECT_THAT(json, HasSubstr("\"clear_width_m\": 0.7500"));
+
+  const Result bebop = Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
+                              "/sim/scenes/narrow_passage.yaml --drone bebop --duration 1 --out " +
+                              (Scratch() / "bebop").string());
+  ASSERT_EQ(bebop.status, 0) << bebop.output;
+  VideoFileReader bebop_video(Scratch() / "bebop" / "video.h264");
+  const auto first = bebop_video.Next();
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->bgr.size(), cv::Size(856, 480));
+  EXPECT_EQ(ReadTelemetryCsv(Scratch() / "bebop" / "telemetry.csv").samples.size(), 6u);  // 5 Hz
+}
+
+TEST(CliSim, EvaluatesAGroundTruthAgainstItself) {
+  const fs::path out = Scratch() / "narrow_eval";
+  ASSERT_EQ(Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
+                   "/sim/scenes/narrow_passage.yaml --duration 1 --out " + out.string()).status, 0);
+  const Result objects = Amaius("eval objects --gt " + (out / "objects.json").string() + " --est " +
+                                (out / "objects.json").string() + " --json");
+  ASSERT_EQ(objects.status, 0) << objects.output;
+  EXPECT_THAT(objects.output, HasSubstr("\"duplicate_rate\": 0.0000"));
+  const Result traj = Amaius("eval traj --gt " + (out / "groundtruth.txt").string() + " --est " +
+                             (out / "groundtruth.txt").string());
+  ASSERT_EQ(traj.status, 0) << traj.output;
+  EXPECT_THAT(traj.output, HasSubstr("pairs                31"));
+  EXPECT_EQ(Amaius("eval passages --gt /nonexistent.json --est /nonexistent.json").status, 2);
 }
 
 }  // namespace
