@@ -66,6 +66,21 @@ TEST(DroneTelemetry, HeightFollowsTheFlightAndStampsJitterLate) {
   }
 }
 
+TEST(DroneTelemetry, TheSameSeedGivesTheSameFlightAndTelemetry) {
+  const Flight flight = OfficeFlight();
+  const auto a = SimulateTelemetry(flight, Drone::kTello, {}, 10, 9);
+  const auto b = SimulateTelemetry(OfficeFlight(), Drone::kTello, {}, 10, 9);
+  const auto c = SimulateTelemetry(flight, Drone::kTello, {}, 10, 10);
+  ASSERT_EQ(a.size(), b.size());
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].t, b[i].t);
+    EXPECT_EQ(a[i].velocity_forward_m_s, b[i].velocity_forward_m_s);
+    differs = differs || a[i].t != c[i].t;
+  }
+  EXPECT_TRUE(differs);
+}
+
 TEST(Flight, VisitsTheWaypointsAndTiltsToAccelerate) {
   const Flight flight({{.position_m = {0, 0, 1}, .hover_s = 1},
                        {.position_m = {4, 0, 1}, .speed_m_s = 0.5, .hover_s = 1}},

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sim/distorted_camera.h"
+#include "sim/image_effects.h"
 
 namespace amaius {
 namespace {
@@ -146,6 +147,19 @@ TEST(DistortedCamera, RenderedMarkersSitAtTheirDistortedProjection) {
   EXPECT_NEAR(centre.y, expected[0].y, 0.5);
   // Without the distortion the marker would be more than a pixel away.
   EXPECT_GT(std::abs(centre.y - (profile.fy * point.y / point.z + profile.cy)), 1.0);
+}
+
+TEST(ImageEffects, AreTheSameForTheSameSeed) {
+  const cv::Mat scene(120, 160, CV_8UC3, cv::Scalar(100, 150, 200));
+  cv::Mat a = scene.clone(), b = scene.clone(), c = scene.clone();
+  ImageEffects first(scene.size(), {}, 3), second(scene.size(), {}, 3), other(scene.size(), {}, 4);
+  first.Apply(1.0, {4, 0}, a);
+  second.Apply(1.0, {4, 0}, b);
+  other.Apply(1.0, {4, 0}, c);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
+  // Vignetting darkens the corners.
+  EXPECT_LT(cv::mean(a(cv::Rect(0, 0, 10, 10)))[2], cv::mean(a(cv::Rect(75, 55, 10, 10)))[2]);
 }
 
 }  // namespace
