@@ -28,22 +28,12 @@ bool ParseNumber(const std::string& text, T& out) {
 
 }  // namespace
 
-DetectionsCsvWriter::DetectionsCsvWriter(const std::filesystem::path& path)
-    : path_(path), file_(path) {
-  if (!file_) throw std::runtime_error("cannot create " + path.string());
-  file_ << kHeader << '\n';
-}
+DetectionsCsvWriter::DetectionsCsvWriter(const std::filesystem::path& path) : file_(path, kHeader) {}
 
 void DetectionsCsvWriter::Write(const Detection& d) {
-  file_ << fmt::format("{},{:.6f},{},{:.4f},{:.1f},{:.1f},{:.1f},{:.1f}\n", d.frame_index,
+  file_.stream() << fmt::format("{},{:.6f},{},{:.4f},{:.1f},{:.1f},{:.1f},{:.1f}\n", d.frame_index,
                        ToSeconds(d.t), d.class_name, d.confidence, d.box_px.x, d.box_px.y,
                        d.box_px.width, d.box_px.height);
-}
-
-void DetectionsCsvWriter::Close() {
-  file_.flush();
-  if (!file_) throw std::runtime_error("writing " + path_.string() + " failed (disk full?)");
-  file_.close();
 }
 
 DetectionsCsv ReadDetectionsCsv(const std::filesystem::path& path) {

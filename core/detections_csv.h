@@ -3,10 +3,10 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "core/csv_file.h"
 #include "core/detection.h"
 
 namespace amaius {
@@ -17,11 +17,10 @@ class DetectionsCsvWriter {
   explicit DetectionsCsvWriter(const std::filesystem::path& path);
   void Write(const Detection& detection);
   // Flushes; throws std::runtime_error when the data did not reach the file (disk full).
-  void Close();
+  void Close() { file_.Close(); }
 
  private:
-  std::filesystem::path path_;
-  std::ofstream file_;
+  CsvFile file_;
 };
 
 struct DetectionsCsv {

@@ -7,23 +7,15 @@
 
 namespace amaius {
 
-TelemetryCsvWriter::TelemetryCsvWriter(const std::filesystem::path& path) : path_(path), file_(path) {
-  if (!file_) throw std::runtime_error("cannot create " + path.string());
-  file_ << kTelemetryCsvHeader << '\n';
-}
+TelemetryCsvWriter::TelemetryCsvWriter(const std::filesystem::path& path)
+    : file_(path, kTelemetryCsvHeader) {}
 
 void TelemetryCsvWriter::Write(const TelemetrySample& s) {
-  file_ << fmt::format("{:.6f},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.6f},{:.3f},{},{:.0f},{}\n",
+  file_.stream() << fmt::format("{:.6f},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.6f},{:.3f},{},{:.0f},{}\n",
                        ToSeconds(s.t), s.velocity_forward_m_s, s.velocity_left_m_s,
                        s.velocity_up_m_s, s.roll_rad, s.pitch_rad, s.yaw_rad, s.height_m,
                        s.range_m ? fmt::format("{:.3f}", *s.range_m) : "", s.battery_percent,
                        static_cast<int>(s.flying_state));
-}
-
-void TelemetryCsvWriter::Close() {
-  file_.flush();
-  if (!file_) throw std::runtime_error("writing " + path_.string() + " failed (disk full?)");
-  file_.close();
 }
 
 TelemetryCsv ReadTelemetryCsv(const std::filesystem::path& path) {

@@ -3,10 +3,10 @@
 #pragma once
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "core/csv_file.h"
 #include "core/telemetry.h"
 
 namespace amaius {
@@ -21,11 +21,10 @@ class TelemetryCsvWriter {
   explicit TelemetryCsvWriter(const std::filesystem::path& path);
   void Write(const TelemetrySample& sample);
   // Throws std::runtime_error when the data did not reach the file.
-  void Close();
+  void Close() { file_.Close(); }
 
  private:
-  std::filesystem::path path_;
-  std::ofstream file_;
+  CsvFile file_;
 };
 
 struct TelemetryCsv {

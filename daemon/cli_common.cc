@@ -1,5 +1,7 @@
 #include "daemon/cli_common.h"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 
 #include "core/config_reader.h"
@@ -29,6 +31,23 @@ CommonSetup LoadCommon(const CommandLine& cli, std::vector<std::string> override
   setup.config_dir = file.empty() ? DefaultConfigDir() : file.parent_path();
   ConfigureLogging(setup.settings.log);
   return setup;
+}
+
+int RunSubcommand(const std::string& group, const std::vector<Subcommand>& subcommands,
+                  const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--help") {
+    std::string help = "usage: " + group + " COMMAND [options]\n\ncommands:\n";
+    for (const Subcommand& sub : subcommands) help += fmt::format("  {:<10} {}\n", sub.name, sub.summary);
+    help += "\n" + group + " COMMAND --help describes each command.\n";
+    std::fputs(help.c_str(), args.empty() ? stderr : stdout);
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (const Subcommand& sub : subcommands) {
+    if (args[0] == sub.name) return RunGuarded(group + " " + sub.name, sub.spec(), sub.body, rest);
+  }
+  std::fprintf(stderr, "%s: unknown command '%s' (see %s --help)\n", group.c_str(), args[0].c_str(), group.c_str());
+  return kExitBadInput;
 }
 
 int RunGuarded(const std::string& command, const CommandLine& cli_spec,

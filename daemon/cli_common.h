@@ -33,6 +33,18 @@ struct CommonSetup {
 // --set, and configures logging. Throws ConfigError.
 CommonSetup LoadCommon(const CommandLine& cli, std::vector<std::string> overrides = {});
 
+// One subcommand of a command group ("amaius eval traj"): its help line, options and body.
+struct Subcommand {
+  const char* name;
+  const char* summary;  // one line for the group's help
+  CommandLine (*spec)();
+  int (*body)(const CommandLine&);
+};
+
+// "amaius GROUP NAME ...": prints the group's help or runs the named subcommand guarded.
+int RunSubcommand(const std::string& group, const std::vector<Subcommand>& subcommands,
+                  const std::vector<std::string>& args);
+
 // Runs a subcommand body, turning exceptions into a message on stderr and an exit status.
 int RunGuarded(const std::string& command, const CommandLine& cli, int (*body)(const CommandLine&),
                const std::vector<std::string>& args);

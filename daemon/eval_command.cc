@@ -82,6 +82,19 @@ CommandLine MapSpec(const std::string& what, const std::string& summary) {
   return cli;
 }
 
+CommandLine ObjectsSpec() {
+  return MapSpec("objects",
+                 "Per-class Hungarian matching of estimated to true objects on centroid distance:\n"
+                 "precision, recall and F1 at 0.25, 0.5 and 1 m, IoU, centroid and size errors,\n"
+                 "duplicates and phantoms.");
+}
+
+CommandLine PassagesSpec() {
+  return MapSpec("passages",
+                 "Clear-width error of each true passage and the pass / pinch / fail confusion\n"
+                 "(pass >= 915 mm, pinch >= 815 mm, fail below).");
+}
+
 std::pair<MapFile, MapFile> ReadMaps(const CommandLine& cli) {
   if (!cli.Has("gt") || !cli.Has("est")) throw UsageError("--gt and --est are required");
   LoadCommon(cli);
@@ -111,31 +124,11 @@ int Passages(const CommandLine& cli) {
 }  // namespace
 
 int EvalCommand(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] == "--help") {
-    std::puts("usage: amaius eval COMMAND [options]\n\ncommands:\n"
-              "  traj --gt GT --est EST       trajectory error (ATE, RPE)\n"
-              "  objects --gt GT --est EST    object map precision, recall, IoU, duplicates\n"
-              "  passages --gt GT --est EST   clear-width errors and verdict confusion\n\n"
-              "amaius eval COMMAND --help describes each command.");
-    return args.empty() ? kExitBadInput : kExitOk;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "traj") return RunGuarded("amaius eval traj", TrajSpec(), Traj, rest);
-  if (args[0] == "objects") {
-    return RunGuarded("amaius eval objects",
-                      MapSpec("objects", "Per-class Hungarian matching of estimated to true objects on centroid\n"
-                                         "distance: precision, recall and F1 at 0.25, 0.5 and 1 m, IoU, centroid and\n"
-                                         "size errors, duplicates and phantoms."),
-                      Objects, rest);
-  }
-  if (args[0] == "passages") {
-    return RunGuarded("amaius eval passages",
-                      MapSpec("passages", "Clear-width error of each true passage and the pass / pinch / fail\n"
-                                          "confusion (pass >= 915 mm, pinch >= 815 mm, fail below)."),
-                      Passages, rest);
-  }
-  std::fprintf(stderr, "amaius eval: unknown command '%s' (see amaius eval --help)\n", args[0].c_str());
-  return kExitBadInput;
+  return RunSubcommand("amaius eval",
+                       {{"traj", "trajectory error (ATE, RPE) against ground truth", TrajSpec, Traj},
+                        {"objects", "object map precision, recall, IoU, duplicates", ObjectsSpec, Objects},
+                        {"passages", "clear-width errors and verdict confusion", PassagesSpec, Passages}},
+                       args);
 }
 
 }  // namespace amaius

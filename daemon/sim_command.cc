@@ -112,18 +112,10 @@ int Stills(const CommandLine& cli) {
 }  // namespace
 
 int SimCommand(const std::vector<std::string>& args) {
-  if (args.empty() || args[0] == "--help") {
-    std::puts("usage: amaius sim COMMAND [options]\n\ncommands:\n"
-              "  render SCENE.yaml --drone tello|bebop --out DIR   a simulated survey with ground truth\n"
-              "  stills IMAGE... --out FILE   a video made from photographs\n\n"
-              "amaius sim COMMAND --help describes each command.");
-    return args.empty() ? kExitBadInput : kExitOk;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (args[0] == "stills") return RunGuarded("amaius sim stills", StillsSpec(), Stills, rest);
-  if (args[0] == "render") return RunGuarded("amaius sim render", RenderSpec(), Render, rest);
-  std::fprintf(stderr, "amaius sim: unknown command '%s' (see amaius sim --help)\n", args[0].c_str());
-  return kExitBadInput;
+  return RunSubcommand("amaius sim",
+                       {{"render", "a simulated survey with ground truth, in the recording layout", RenderSpec, Render},
+                        {"stills", "a video made from photographs", StillsSpec, Stills}},
+                       args);
 }
 
 }  // namespace amaius
