@@ -28,6 +28,21 @@ detector:
   obstacle_classes: [bench, chair, couch, potted plant, bed, dining table, toilet, tv,
                      refrigerator, oven, sink, suitcase, backpack, bicycle, umbrella, vase]
 
+link:
+  flight_control: false  # false: amaius only observes; it never sends takeoff, rc or land
+
+tello:  # DJI / Ryze Tello, UDP SDK 1.3 / 2.0
+  address: 192.168.10.1     # the drone; datagrams from elsewhere are dropped and counted
+  command_port: 8889        # the drone's command port
+  local_command_port: 0     # our command port; 0 lets the system choose
+  state_port: 8890          # ours: the drone sends state here
+  video_port: 11111         # ours: the drone sends video here
+  velocity_unit: dm/s       # unit of vgx, vgy, vgz (undocumented; dm/s measured): dm/s or cm/s
+  reply_timeout_s: 7.0      # a command not answered by then is sent again
+  retries: 3                # sends after the first before a command times out
+  keepalive_s: 5.0          # a command at least this often (the drone lands after 15 s without)
+  lost_after_s: 2.0         # silence that marks the link lost; it reconnects when the drone returns
+
 sim:  # amaius sim render: how the simulated drone measures, films and detects
   velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)
   velocity_bias_m_s: 0.01       # standard deviation of a constant horizontal velocity bias

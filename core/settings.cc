@@ -45,6 +45,21 @@ void Bind(ConfigReader& reader, DetectorSettings& detector) {
   }
 }
 
+void Bind(ConfigReader& reader, LinkSettings& link) { reader.Read("flight_control", link.flight_control); }
+
+void Bind(ConfigReader& reader, TelloSettings& tello) {
+  reader.Read("address", tello.address);
+  reader.Read("command_port", tello.command_port, 1, 65535);
+  reader.Read("local_command_port", tello.local_command_port, 0, 65535);
+  reader.Read("state_port", tello.state_port, 1, 65535);
+  reader.Read("video_port", tello.video_port, 1, 65535);
+  reader.ReadChoice("velocity_unit", tello.velocity_unit, {"dm/s", "cm/s"});
+  reader.Read("reply_timeout_s", tello.reply_timeout_s, 0.01, 60.0);
+  reader.Read("retries", tello.retries, 0, 20);
+  reader.Read("keepalive_s", tello.keepalive_s, 0.1, 14.0);
+  reader.Read("lost_after_s", tello.lost_after_s, 0.1, 60.0);
+}
+
 void Bind(ConfigReader& reader, SimSettings& sim) {
   reader.Read("velocity_noise_m_s", sim.velocity_noise_m_s, 0.0, 5.0);
   reader.Read("velocity_bias_m_s", sim.velocity_bias_m_s, 0.0, 5.0);
@@ -80,6 +95,8 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("camera", [&](ConfigReader& r) { Bind(r, settings.camera); });
   reader.Section("video", [&](ConfigReader& r) { Bind(r, settings.video); });
   reader.Section("detector", [&](ConfigReader& r) { Bind(r, settings.detector); });
+  reader.Section("link", [&](ConfigReader& r) { Bind(r, settings.link); });
+  reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Finish();
   return settings;

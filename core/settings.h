@@ -42,6 +42,26 @@ struct DetectorSettings {
   bool operator==(const DetectorSettings&) const = default;
 };
 
+// The drone links.
+struct LinkSettings {
+  bool flight_control = false;  // off: amaius only observes, never sends takeoff, rc or land
+  bool operator==(const LinkSettings&) const = default;
+};
+
+struct TelloSettings {
+  std::string address = "192.168.10.1";
+  int command_port = 8889;      // the drone's
+  int local_command_port = 0;   // ours; 0 lets the system choose
+  int state_port = 8890;        // ours, where the drone sends state
+  int video_port = 11111;       // ours, where the drone sends video
+  std::string velocity_unit = "dm/s";  // of vgx, vgy, vgz: dm/s or cm/s
+  double reply_timeout_s = 7.0;
+  int retries = 3;
+  double keepalive_s = 5.0;     // the drone lands after 15 s without a command
+  double lost_after_s = 2.0;    // silence that marks the link lost
+  bool operator==(const TelloSettings&) const = default;
+};
+
 // The simulator's sensor and detector models (amaius sim render).
 struct SimSettings {
   // Telemetry as the drone measures it, before the wire's rounding.
@@ -70,6 +90,8 @@ struct Settings {
   CameraSettings camera;
   VideoSettings video;
   DetectorSettings detector;
+  LinkSettings link;
+  TelloSettings tello;
   SimSettings sim;
   bool operator==(const Settings&) const = default;
 };

@@ -5,3 +5,8 @@ amaius_test(cli_integration_test
   LABELS integration)
 target_compile_definitions(cli_integration_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(cli_integration_test amaius)
+
+amaius_test(tello_link_test
+  SOURCES tello_link_test.cc
+  DEPS amaius_tello amaius_sim amaius_video
+  LABELS integration)

@@ -1,4 +1,4 @@
-amaius_library(amaius_tello SOURCES tello_state.cc DEPS amaius_core)
+amaius_library(amaius_tello SOURCES tello_link.cc tello_state.cc DEPS amaius_core amaius_link)
 
 amaius_test(tello_test SOURCES tello_state_test.cc DEPS amaius_tello)
 

@@ -1,0 +1,211 @@
+#include "sim/tello_emulator.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "core/telemetry_csv.h"
+#include "drivers/tello/tello_state.h"
+
+namespace amaius {
+
+namespace asio = boost::asio;
+
+namespace {
+
+constexpr size_t kDatagramBytes = 1460;
+
+// The access units of a recording, from video.h264 cut at the offsets of video_index.csv.
+std::vector<std::string> ReadFrames(const std::filesystem::path& folder, double& fps) {
+  std::ifstream video(folder / "video.h264", std::ios::binary);
+  std::ifstream index(folder / "video_index.csv");
+  if (!video || !index) throw std::runtime_error("cannot read video.h264 and video_index.csv in " + folder.string());
+  const std::string bytes((std::istreambuf_iterator<char>(video)), {});
+  std::vector<std::string> frames;
+  std::string line;
+  std::getline(index, line);
+  double first_t = -1, last_t = 0;
+  while (std::getline(index, line)) {
+    long long frame = 0, offset = 0, size = 0;
+    double t = 0;
+    if (std::sscanf(line.c_str(), "%lld,%lf,%lld,%lld", &frame, &t, &offset, &size) != 4 || offset < 0 ||
+        size < 0 || static_cast<size_t>(offset + size) > bytes.size()) {
+      throw std::runtime_error("malformed video_index.csv row in " + folder.string() + ": " + line);
+    }
+    frames.push_back(bytes.substr(static_cast<size_t>(offset), static_cast<size_t>(size)));
+    if (first_t < 0) first_t = t;
+    last_t = t;
+  }
+  if (frames.size() > 1 && last_t > first_t) fps = static_cast<double>(frames.size() - 1) / (last_t - first_t);
+  return frames;
+}
+
+}  // namespace
+
+TelloEmulator::TelloEmulator(asio::io_context& io, const TelloEmulatorOptions& options)
+    : io_(io),
+      options_(options),
+      command_socket_(io, udp::endpoint(asio::ip::make_address(options.address), static_cast<uint16_t>(options.command_port))),
+      video_socket_(io, udp::endpoint(asio::ip::make_address(options.address), 0)),
+      state_timer_(io),
+      video_timer_(io),
+      rng_(options.seed) {
+  if (!options.recording.empty()) {
+    frames_ = ReadFrames(options.recording, fps_);
+    const TelemetryCsv csv = ReadTelemetryCsv(options.recording / "telemetry.csv");
+    telemetry_ = csv.samples;
+  }
+}
+
+void TelloEmulator::Start() {
+  asio::post(io_, [this] {
+    running_ = true;
+    Receive();
+  });
+}
+
+void TelloEmulator::Stop() {
+  asio::post(io_, [this] {
+    running_ = false;
+    state_timer_.cancel();
+    video_timer_.cancel();
+    boost::system::error_code ignored;
+    command_socket_.close(ignored);
+    video_socket_.close(ignored);
+  });
+}
+
+TelloEmulatorStats TelloEmulator::stats() const {
+  std::lock_guard lock(stats_mutex_);
+  return stats_;
+}
+
+void TelloEmulator::Receive() {
+  command_socket_.async_receive_from(asio::buffer(buffer_), sender_, [this](const boost::system::error_code& error, size_t size) {
+    if (error || !running_) return;
+    Answer(std::string(buffer_.data(), size));
+    Receive();
+  });
+}
+
+void TelloEmulator::Answer(const std::string& command) {
+  {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.commands;
+    if (command == "takeoff" || command == "land" || command == "emergency" || command.rfind("rc ", 0) == 0) {
+      stats_.flight_commands.push_back(command);
+    }
+  }
+  auto reply = [&](const std::string& text) {
+    boost::system::error_code ignored;
+    if (!Silent()) command_socket_.send_to(asio::buffer(text), sender_, 0, ignored);
+  };
+  if (command.rfind("rc ", 0) == 0) return;  // never answered
+  if (command == "command") {
+    controller_ = sender_;
+    if (!sdk_mode_) {
+      sdk_mode_ = true;
+      sdk_start_ = std::chrono::steady_clock::now();
+      SendState();
+    }
+    reply("ok");
+  } else if (command == "streamon") {
+    reply("ok");
+    if (!streaming_) {
+      streaming_ = true;
+      stream_start_ = std::chrono::steady_clock::now();
+      SendVideo();
+    }
+  } else if (command == "streamoff") {
+    streaming_ = false;
+    video_timer_.cancel();
+    reply("ok");
+  } else if (command == "battery?") {
+    reply("87");
+  } else if (command == "sdk?") {
+    reply("20");
+  } else if (command == "takeoff" || command == "land" || command == "emergency") {
+    reply("ok");
+  } else {
+    reply("unknown command: " + command);
+  }
+}
+
+bool TelloEmulator::Silent() const {
+  if (options_.faults.silent_from_s < 0 || !sdk_mode_) return false;
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - sdk_start_).count();
+  return t >= options_.faults.silent_from_s && t < options_.faults.silent_from_s + options_.faults.silent_for_s;
+}
+
+void TelloEmulator::Emit(udp::socket& socket, const udp::endpoint& to, const std::string& bytes) {
+  if (Silent()) return;
+  std::uniform_real_distribution<double> percent(0, 100);
+  if (percent(rng_) < options_.faults.loss_percent) return;
+  const int copies = percent(rng_) < options_.faults.duplicate_percent ? 2 : 1;
+  for (int i = 0; i < copies; ++i) {
+    boost::system::error_code ignored;
+    socket.send_to(asio::buffer(bytes), to, 0, ignored);
+  }
+}
+
+void TelloEmulator::SendState() {
+  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - sdk_start_).count();
+  TelemetrySample sample;
+  sample.height_m = 0;
+  sample.battery_percent = 87;
+  if (!telemetry_.empty()) {
+    // The recorded sample at this time into the recording, looped.
+    const double span = std::max(ToSeconds(telemetry_.back().t), 0.1);
+    const double at = std::fmod(t, span);
+    auto it = std::lower_bound(telemetry_.begin(), telemetry_.end(), at,
+                               [](const TelemetrySample& s, double value) { return ToSeconds(s.t) < value; });
+    sample = it == telemetry_.end() ? telemetry_.back() : *it;
+  }
+  const udp::endpoint state_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_state_port));
+  TelloState state = ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond);
+  state.mission_pad = -1;
+  state.motor_time_s = static_cast<int>(t);
+  Emit(command_socket_, state_endpoint, FormatTelloState(state));
+  std::uniform_real_distribution<double> unit(0, 1);
+  if (unit(rng_) < options_.faults.malformed_per_s / 10.0) Emit(command_socket_, state_endpoint, "pitch:;;\x01\xff garbage");
+  {
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.state_datagrams;
+  }
+  state_timer_.expires_after(std::chrono::milliseconds(100));
+  state_timer_.async_wait([this](const boost::system::error_code& error) {
+    if (!error && running_) SendState();
+  });
+}
+
+void TelloEmulator::SendVideo() {
+  if (!streaming_ || !running_) return;
+  if (!frames_.empty()) {
+    const std::string& frame = frames_[next_frame_ % frames_.size()];
+    ++next_frame_;
+    const udp::endpoint video_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_video_port));
+    size_t sent = 0;
+    for (size_t offset = 0; offset < frame.size(); offset += kDatagramBytes) {
+      Emit(video_socket_, video_endpoint, frame.substr(offset, kDatagramBytes));
+      ++sent;
+    }
+    // A frame of a whole number of datagrams ends with an empty-ish short one, as the drone does.
+    if (frame.size() % kDatagramBytes == 0) {
+      Emit(video_socket_, video_endpoint, std::string());
+      ++sent;
+    }
+    std::lock_guard lock(stats_mutex_);
+    ++stats_.video_frames;
+    stats_.video_datagrams += sent;
+  }
+  const auto due = stream_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                       std::chrono::duration<double>(static_cast<double>(next_frame_) / fps_));
+  video_timer_.expires_at(due);
+  video_timer_.async_wait([this](const boost::system::error_code& error) {
+    if (!error) SendVideo();
+  });
+}
+
+}  // namespace amaius
