@@ -6,7 +6,7 @@ target_compile_definitions(amaius_core PRIVATE AMAIUS_CONFIG_DIR="${AMAIUS_CONFI
 
 amaius_test(core_test
   SOURCES bounded_queue_test.cc coco_classes_test.cc detections_csv_test.cc logging_test.cc
-          hungarian_test.cc settings_test.cc umeyama_test.cc
+          hungarian_test.cc settings_test.cc telemetry_csv_test.cc umeyama_test.cc
   DEPS amaius_core)
 
 amaius_fuzzer(config_fuzz SOURCES config_fuzz.cc DEPS amaius_core)

@@ -11,11 +11,10 @@ TelemetryCsvWriter::TelemetryCsvWriter(const std::filesystem::path& path)
     : file_(path, kTelemetryCsvHeader) {}
 
 void TelemetryCsvWriter::Write(const TelemetrySample& s) {
-  file_.stream() << fmt::format("{:.6f},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.6f},{:.3f},{},{:.0f},{}\n",
-                       ToSeconds(s.t), s.velocity_forward_m_s, s.velocity_left_m_s,
-                       s.velocity_up_m_s, s.roll_rad, s.pitch_rad, s.yaw_rad, s.height_m,
-                       s.range_m ? fmt::format("{:.3f}", *s.range_m) : "", s.battery_percent,
-                       static_cast<int>(s.flying_state));
+  file_.stream() << fmt::format("{:.6f},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.6f},{:.3f},{},{:.0f}\n",
+                                ToSeconds(s.t), s.velocity_forward_m_s, s.velocity_left_m_s,
+                                s.velocity_up_m_s, s.roll_rad, s.pitch_rad, s.yaw_rad, s.height_m,
+                                s.range_m ? fmt::format("{:.3f}", *s.range_m) : "", s.battery_percent);
 }
 
 TelemetryCsv ReadTelemetryCsv(const std::filesystem::path& path) {
@@ -32,14 +31,14 @@ TelemetryCsv ReadTelemetryCsv(const std::filesystem::path& path) {
     std::stringstream stream(line);
     for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
     if (line.back() == ',') fields.emplace_back();
-    double values[11] = {};
-    bool ok = fields.size() == 11;
-    for (size_t i = 0; ok && i < 11; ++i) {
+    double values[10] = {};
+    bool ok = fields.size() == 10;
+    for (size_t i = 0; ok && i < 10; ++i) {
       if (i == 8 && fields[i].empty()) continue;
       const auto result = std::from_chars(fields[i].data(), fields[i].data() + fields[i].size(), values[i]);
       ok = result.ec == std::errc() && result.ptr == fields[i].data() + fields[i].size();
     }
-    if (!ok || values[10] < 0 || values[10] > static_cast<double>(FlyingState::kEmergency)) {
+    if (!ok) {
       csv.errors.push_back(fmt::format("{}:{}: malformed row '{}'", path.string(), number, line));
       continue;
     }
@@ -54,7 +53,6 @@ TelemetryCsv ReadTelemetryCsv(const std::filesystem::path& path) {
     s.height_m = values[7];
     if (!fields[8].empty()) s.range_m = values[8];
     s.battery_percent = values[9];
-    s.flying_state = static_cast<FlyingState>(static_cast<int>(values[10]));
     csv.samples.push_back(s);
   }
   return csv;

@@ -1,5 +1,7 @@
-// Telemetry in a recording folder: telemetry.csv, one TelemetrySample per row in SI units
-// (header below); an empty range_m means the drone measured none.
+// Telemetry in a recording folder: telemetry.csv, one TelemetrySample per row, header
+// "t,vx,vy,vz,roll,pitch,yaw,height,range,battery": t in seconds on the monotonic arrival clock,
+// velocities in m/s (x forward, y left, z up in the gravity-aligned body-yaw frame), attitude in
+// rad, height and range in m (range empty when the drone measured none), battery in percent.
 #pragma once
 
 #include <filesystem>
@@ -11,15 +13,14 @@
 
 namespace amaius {
 
-constexpr const char* kTelemetryCsvHeader =
-    "t_s,velocity_forward_m_s,velocity_left_m_s,velocity_up_m_s,roll_rad,pitch_rad,yaw_rad,"
-    "height_m,range_m,battery_percent,flying_state";
+constexpr const char* kTelemetryCsvHeader = "t,vx,vy,vz,roll,pitch,yaw,height,range,battery";
 
 class TelemetryCsvWriter {
  public:
   // Throws std::runtime_error naming the file when it cannot be created.
   explicit TelemetryCsvWriter(const std::filesystem::path& path);
   void Write(const TelemetrySample& sample);
+  void Flush() { file_.stream().flush(); }
   // Throws std::runtime_error when the data did not reach the file.
   void Close() { file_.Close(); }
 

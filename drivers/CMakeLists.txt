@@ -2,3 +2,4 @@ amaius_library(amaius_link SOURCES drone_link.cc DEPS amaius_core Boost::headers
 
 add_subdirectory(video)
 add_subdirectory(tello)
+add_subdirectory(recording)

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "core/detections_csv.h"
-#include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
+#include "drivers/recording/recording.h"
 #include "drivers/video/h264_encoder.h"
 #include "sim/distorted_camera.h"
 #include "sim/flight.h"
@@ -76,18 +76,11 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
                        .fps = options.fps, .keyframe_interval = traits.keyframe_interval,
                        .bitrate_kbps = traits.bitrate_kbps});
 
-  std::ofstream video(out / "video.h264", std::ios::binary);
-  std::ofstream index(out / "video_index.csv");
-  if (!video || !index) throw std::runtime_error("cannot write in " + out.string());
-  index << "frame,t_s,offset_bytes,size_bytes\n";
-  int64_t offset = 0;
+  RecordingWriter recording(out);
   int64_t frame = 0;
   auto write_packets = [&](const std::vector<EncodedPacket>& packets) {
     for (const EncodedPacket& packet : packets) {
-      const double t_s = static_cast<double>(packet.pts) / options.fps;
-      index << fmt::format("{},{:.6f},{},{}\n", packet.pts, t_s, offset, packet.bytes.size());
-      video.write(reinterpret_cast<const char*>(packet.bytes.data()), static_cast<std::streamsize>(packet.bytes.size()));
-      offset += static_cast<int64_t>(packet.bytes.size());
+      recording.AddVideo(packet.bytes, FromSeconds(static_cast<double>(packet.pts) / options.fps));
     }
   };
 
@@ -130,31 +123,28 @@ SurveyRenderStats RenderSurvey(const Scene& scene, const CameraProfile& camera_p
     if (progress) progress(frame + 1, total);
   }
   write_packets(encoder.Flush());
-  video.flush();
-  index.flush();
-  if (!video || !index) throw std::runtime_error("writing the video in " + out.string() + " failed");
   visibility.flush();
   if (!visibility) throw std::runtime_error("writing visibility.csv in " + out.string() + " failed");
   oracle_csv.Close();
   WriteTumTrajectory(truth, out / "groundtruth.txt");
 
-  TelemetryCsvWriter telemetry(out / "telemetry.csv");
   for (const TelemetrySample& sample :
        SimulateTelemetry(flight, options.drone, options.telemetry, duration_s, options.seed)) {
-    telemetry.Write(sample);
+    recording.AddTelemetry(sample);
     ++stats.telemetry_samples;
   }
-  telemetry.Close();
-
   WriteObjectsJson(scene, out / "objects.json");
-  std::ofstream meta(out / "meta.yaml");
-  meta << fmt::format(
-      "# A simulated survey in the recording layout.\ndrone: {}\ncamera_profile: {}\nfirmware: simulated\n"
-      "start_time: 0\nscene: {}\nscene_file: {}\nseed: {}\nfps: {}\nframes: {}\nduration_s: {:.3f}\n"
-      "telemetry_hz: {}\nvelocity_unit: dm/s\n",
-      traits.name, camera_profile.name, scene.name, scene.source.string(), options.seed, options.fps,
-      frame, duration_s, TelemetryRateHz(options.drone));
-  if (!meta) throw std::runtime_error("writing meta.yaml in " + out.string() + " failed");
+  recording.Close({{"drone", traits.name},
+                   {"camera_profile", camera_profile.name},
+                   {"firmware", "simulated"},
+                   {"start_time", "0"},
+                   {"scene", scene.name},
+                   {"scene_file", scene.source.string()},
+                   {"seed", std::to_string(options.seed)},
+                   {"fps", std::to_string(options.fps)},
+                   {"duration_s", fmt::format("{:.3f}", duration_s)},
+                   {"telemetry_hz", fmt::format("{}", TelemetryRateHz(options.drone))},
+                   {"velocity_unit", "dm/s"}});
   stats.frames = frame;
   stats.duration_s = duration_s;
   return stats;

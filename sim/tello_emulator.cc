@@ -2,11 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
-#include <sstream>
 
-#include "core/telemetry_csv.h"
+#include "drivers/recording/recording.h"
 #include "drivers/tello/tello_state.h"
 
 namespace amaius {
@@ -16,31 +13,6 @@ namespace asio = boost::asio;
 namespace {
 
 constexpr size_t kDatagramBytes = 1460;
-
-// The access units of a recording, from video.h264 cut at the offsets of video_index.csv.
-std::vector<std::string> ReadFrames(const std::filesystem::path& folder, double& fps) {
-  std::ifstream video(folder / "video.h264", std::ios::binary);
-  std::ifstream index(folder / "video_index.csv");
-  if (!video || !index) throw std::runtime_error("cannot read video.h264 and video_index.csv in " + folder.string());
-  const std::string bytes((std::istreambuf_iterator<char>(video)), {});
-  std::vector<std::string> frames;
-  std::string line;
-  std::getline(index, line);
-  double first_t = -1, last_t = 0;
-  while (std::getline(index, line)) {
-    long long frame = 0, offset = 0, size = 0;
-    double t = 0;
-    if (std::sscanf(line.c_str(), "%lld,%lf,%lld,%lld", &frame, &t, &offset, &size) != 4 || offset < 0 ||
-        size < 0 || static_cast<size_t>(offset + size) > bytes.size()) {
-      throw std::runtime_error("malformed video_index.csv row in " + folder.string() + ": " + line);
-    }
-    frames.push_back(bytes.substr(static_cast<size_t>(offset), static_cast<size_t>(size)));
-    if (first_t < 0) first_t = t;
-    last_t = t;
-  }
-  if (frames.size() > 1 && last_t > first_t) fps = static_cast<double>(frames.size() - 1) / (last_t - first_t);
-  return frames;
-}
 
 }  // namespace
 
@@ -53,9 +25,16 @@ TelloEmulator::TelloEmulator(asio::io_context& io, const TelloEmulatorOptions& o
       video_timer_(io),
       rng_(options.seed) {
   if (!options.recording.empty()) {
-    frames_ = ReadFrames(options.recording, fps_);
-    const TelemetryCsv csv = ReadTelemetryCsv(options.recording / "telemetry.csv");
-    telemetry_ = csv.samples;
+    Recording recording = ReadRecording(options.recording);
+    for (RecordedUnit& unit : recording.video) frames_.emplace_back(unit.bytes.begin(), unit.bytes.end());
+    if (recording.video.size() > 1 && recording.video.back().t > recording.video.front().t) {
+      fps_ = static_cast<double>(recording.video.size() - 1) /
+             ToSeconds(recording.video.back().t - recording.video.front().t);
+    }
+    // Telemetry stamps from the start of the recording.
+    const Timestamp start = recording.telemetry.empty() ? Timestamp{0} : recording.telemetry.front().t;
+    for (TelemetrySample& sample : recording.telemetry) sample.t -= start;
+    telemetry_ = std::move(recording.telemetry);
   }
 }
 
