@@ -17,6 +17,8 @@ constexpr const char* kHelp =
     "  detect   YOLO obstacle detection over a video or images -> detections CSV\n"
     "  sim      the survey simulator (sim render) and videos from photographs (sim stills)\n"
     "  eval     accuracy against ground truth: eval traj, eval objects, eval passages\n"
+    "  record   a live drone link into a recording folder (Tello)\n"
+    "  replay   a recording re-emitted with its timing\n"
     "\n"
     "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
     "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
@@ -37,6 +39,8 @@ int main(int argc, char** argv) {
   if (args[0] == "detect") return amaius::DetectCommand(rest);
   if (args[0] == "sim") return amaius::SimCommand(rest);
   if (args[0] == "eval") return amaius::EvalCommand(rest);
+  if (args[0] == "record") return amaius::RecordCommand(rest);
+  if (args[0] == "replay") return amaius::ReplayCommand(rest);
   std::fprintf(stderr, "amaius: unknown command '%s' (see amaius --help)\n", args[0].c_str());
   return amaius::kExitBadInput;
 }

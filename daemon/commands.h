@@ -10,5 +10,7 @@ namespace amaius {
 int DetectCommand(const std::vector<std::string>& args);
 int SimCommand(const std::vector<std::string>& args);
 int EvalCommand(const std::vector<std::string>& args);
+int RecordCommand(const std::vector<std::string>& args);
+int ReplayCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 
 #include "daemon/cli_common.h"
@@ -12,6 +13,7 @@
 #include "sim/scene.h"
 #include "sim/still_flyover.h"
 #include "sim/survey_render.h"
+#include "sim/tello_emulator.h"
 
 namespace amaius {
 namespace {
@@ -86,6 +88,65 @@ int Render(const CommandLine& cli) {
   return kExitOk;
 }
 
+CommandLine TelloSpec() {
+  CommandLine cli("amaius sim tello [--recording DIR] [--address IP] [options]",
+                  "A Tello emulator on the wire: answers the SDK commands, sends state at 10 Hz and,\n"
+                  "after streamon, the recording's video in 1460-byte datagrams at its frame rate.\n"
+                  "Runs until Ctrl-C or --duration.");
+  cli.Option("recording", "DIR", "a recording folder to stream (amaius sim render); default: hover, no video")
+      .Option("address", "IP", "address to listen on (default 127.0.0.1; 192.168.10.1 as a real Tello)")
+      .Option("port", "N", "command port (default 8889)")
+      .Option("state-port", "N", "the controller's state port (default 8890)")
+      .Option("video-port", "N", "the controller's video port (default 11111)")
+      .Option("duration", "S", "stop after S seconds")
+      .Option("loss", "PCT", "drop this percentage of state and video datagrams")
+      .Option("duplicate", "PCT", "send this percentage twice")
+      .Option("malformed", "N", "garbage state datagrams per second")
+      .Option("silent-from", "S", "go silent S seconds after the handshake ...")
+      .Option("silent-for", "S", "... for S seconds");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+int Tello(const CommandLine& cli) {
+  LoadCommon(cli);
+  TelloEmulatorOptions options;
+  options.address = cli.Get("address", "127.0.0.1");
+  options.command_port = cli.GetInt("port", 8889, 1, 65535);
+  options.controller_state_port = cli.GetInt("state-port", 8890, 1, 65535);
+  options.controller_video_port = cli.GetInt("video-port", 11111, 1, 65535);
+  options.recording = cli.Get("recording");
+  options.faults.loss_percent = cli.GetInt("loss", 0, 0, 100);
+  options.faults.duplicate_percent = cli.GetInt("duplicate", 0, 0, 100);
+  options.faults.malformed_per_s = cli.GetInt("malformed", 0, 0, 1000);
+  options.faults.silent_from_s = cli.Has("silent-from") ? cli.GetInt("silent-from", 0, 0, 86400) : -1;
+  options.faults.silent_for_s = cli.GetInt("silent-for", 0, 0, 86400);
+  boost::asio::io_context io;
+  std::optional<TelloEmulator> emulator;
+  try {
+    emulator.emplace(io, options);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("tello emulator: ") + e.what());
+  }
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+  boost::asio::steady_timer deadline(io);
+  if (const int duration_s = cli.GetInt("duration", 0, 0, 86400); duration_s > 0) {
+    deadline.expires_after(std::chrono::seconds(duration_s));
+    deadline.async_wait([&](const boost::system::error_code& error) {
+      if (!error) io.stop();
+    });
+  }
+  emulator->Start();
+  std::fprintf(stderr, "tello emulator on %s:%d\n", options.address.c_str(), options.command_port);
+  io.run();
+  const TelloEmulatorStats stats = emulator->stats();
+  std::printf("%llu commands, %llu state datagrams, %llu video frames\n",
+              static_cast<unsigned long long>(stats.commands), static_cast<unsigned long long>(stats.state_datagrams),
+              static_cast<unsigned long long>(stats.video_frames));
+  return kExitOk;
+}
+
 int Stills(const CommandLine& cli) {
   if (!cli.Has("out")) throw UsageError("--out FILE is required");
   LoadCommon(cli);
@@ -114,7 +175,8 @@ int Stills(const CommandLine& cli) {
 int SimCommand(const std::vector<std::string>& args) {
   return RunSubcommand("amaius sim",
                        {{"render", "a simulated survey with ground truth, in the recording layout", RenderSpec, Render},
-                        {"stills", "a video made from photographs", StillsSpec, Stills}},
+                        {"stills", "a video made from photographs", StillsSpec, Stills},
+                        {"tello", "a Tello emulator on the wire, streaming a recording", TelloSpec, Tello}},
                        args);
 }
 

@@ -1,0 +1,94 @@
+// A 20 s flight of the Tello emulator recorded with amaius record, then replayed: the same
+// telemetry rows come back, and every decoded frame has the checksum of the frame the emulator
+// streamed.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/settings.h"
+#include "drivers/recording/recording.h"
+#include "drivers/video/video_decoder.h"
+#include "sim/scene.h"
+#include "sim/survey_render.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Lines(const fs::path& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+uint64_t Fnv1a(const cv::Mat& gray) {
+  uint64_t hash = 1469598103934665603ull;
+  for (int y = 0; y < gray.rows; ++y) {
+    for (int x = 0; x < gray.cols; ++x) hash = (hash ^ gray.at<uint8_t>(y, x)) * 1099511628211ull;
+  }
+  return hash;
+}
+
+TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
+  const fs::path dir = fs::temp_directory_path() / "amaius_record_replay";
+  fs::remove_all(dir);
+  const fs::path source = dir / "source", recorded = dir / "recorded";
+  const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
+  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())), {.duration_s = 4}, source);
+
+  // The checksum of each streamed frame, by its place in the source recording.
+  std::vector<uint64_t> source_checksums;
+  {
+    VideoDecoder decoder(VideoDecoderOptions{.want_bgr = false});
+    for (const RecordedUnit& unit : ReadRecording(source).video) {
+      decoder.Feed(unit.bytes, unit.t, [&](Frame&& f) { source_checksums.push_back(Fnv1a(f.gray)); });
+    }
+    decoder.Flush([&](Frame&& f) { source_checksums.push_back(Fnv1a(f.gray)); });
+  }
+  ASSERT_EQ(source_checksums.size(), 121u);
+
+  const std::string amaius = AMAIUS_BINARY;
+  const std::string ports = "--set tello.address=127.0.0.1 --set tello.command_port=30889 "
+                            "--set tello.state_port=30890 --set tello.video_port=30891";
+  FILE* emulator = popen((amaius + " sim tello --recording " + source.string() +
+                          " --port 30889 --state-port 30890 --video-port 30891 --duration 24 --log-level warn 2>&1").c_str(), "r");
+  ASSERT_NE(emulator, nullptr);
+  const int recorded_status = std::system((amaius + " record --drone tello --duration 20 --out " + recorded.string() +
+                                           " " + ports + " --log-level warn > /dev/null 2>&1").c_str());
+  pclose(emulator);
+  ASSERT_EQ(recorded_status, 0);
+
+  const Recording recording = ReadRecording(recorded);
+  EXPECT_TRUE(recording.errors.empty());
+  EXPECT_GT(recording.telemetry.size(), 150u);  // 10 Hz for 20 s
+  EXPECT_GT(recording.video.size(), 500u);      // 30 fps for 20 s
+
+  ASSERT_EQ(std::system((amaius + " replay " + recorded.string() + " --fast --telemetry-out " +
+                         (dir / "replayed.csv").string() + " --frames-out " + (dir / "frames.csv").string() +
+                         " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_EQ(Lines(dir / "replayed.csv"), Lines(recorded / "telemetry.csv"));
+
+  // The emulator loops the source, which starts with a keyframe: replayed frame k is source
+  // frame k mod 121 (the first frame after a loop decodes from its own keyframe).
+  std::ifstream frames(dir / "frames.csv");
+  std::string line;
+  std::getline(frames, line);
+  int checked = 0;
+  while (std::getline(frames, line)) {
+    long long frame = 0;
+    double t = 0;
+    unsigned long long checksum = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lld,%lf,%llx", &frame, &t, &checksum), 3) << line;
+    EXPECT_EQ(checksum, source_checksums[static_cast<size_t>(frame) % source_checksums.size()]) << "frame " << frame;
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(recording.video.size()));
+}
+
+}  // namespace
+}  // namespace amaius
