@@ -53,8 +53,10 @@ TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
   ASSERT_EQ(source_checksums.size(), 121u);
 
   const std::string amaius = AMAIUS_BINARY;
+  // A short reply timeout: the emulator may still be starting when the first command goes out.
   const std::string ports = "--set tello.address=127.0.0.1 --set tello.command_port=30889 "
-                            "--set tello.state_port=30890 --set tello.video_port=30891";
+                            "--set tello.state_port=30890 --set tello.video_port=30891 "
+                            "--set tello.reply_timeout_s=0.3";
   FILE* emulator = popen((amaius + " sim tello --recording " + source.string() +
                           " --port 30889 --state-port 30890 --video-port 30891 --duration 24 --log-level warn 2>&1").c_str(), "r");
   ASSERT_NE(emulator, nullptr);

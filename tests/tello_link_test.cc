@@ -1,6 +1,7 @@
 // The Tello link against the Tello emulator over real UDP sockets (loopback addresses; the
 // emulator listens on 127.0.0.1 as the drone would on 192.168.10.1).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <future>
@@ -21,10 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A 2-second simulated survey, rendered once for all tests.
+// A 2-second simulated survey, rendered once per test process (CTest runs them in parallel).
 const fs::path& Recording() {
   static const fs::path folder = [] {
-    const fs::path out = fs::temp_directory_path() / "amaius_tello_link_recording";
+    const fs::path out = fs::temp_directory_path() / ("amaius_tello_link_recording_" + std::to_string(getpid()));
     const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
     const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
     RenderSurvey(scene, camera, {.duration_s = 2}, out);
