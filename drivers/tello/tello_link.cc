@@ -100,63 +100,44 @@ void TelloLink::Heard() {
 }
 
 void TelloLink::ReceiveCommandReply() {
-  command_socket_.async_receive_from(asio::buffer(command_buffer_), command_sender_,
-                                     [this](const boost::system::error_code& error, size_t size) {
-    if (error || !running_) return;
-    if (FromDrone(command_sender_)) {
-      Heard();
-      std::string reply(command_buffer_.data(), size);
-      while (!reply.empty() && (reply.back() == '\r' || reply.back() == '\n')) reply.pop_back();
-      if (in_flight_) {
-        const bool refused = reply.rfind("error", 0) == 0 || reply.rfind("unknown command", 0) == 0;
-        Finish(refused ? CommandStatus::kRefused : CommandStatus::kOk, reply);
-      }
-    }
-    ReceiveCommandReply();
+  Listen(command_socket_, command_buffer_, command_sender_, [this](size_t size) {
+    std::string reply(command_buffer_.data(), size);
+    while (!reply.empty() && (reply.back() == '\r' || reply.back() == '\n')) reply.pop_back();
+    if (!in_flight_) return;
+    const bool refused = reply.rfind("error", 0) == 0 || reply.rfind("unknown command", 0) == 0;
+    Finish(refused ? CommandStatus::kRefused : CommandStatus::kOk, reply);
   });
 }
 
 void TelloLink::ReceiveState() {
-  state_socket_.async_receive_from(asio::buffer(state_buffer_), state_sender_,
-                                   [this](const boost::system::error_code& error, size_t size) {
-    if (error || !running_) return;
-    if (FromDrone(state_sender_)) {
-      Heard();
-      const Timestamp arrival = Clock::Now();
-      const TelloParseResult parsed = ParseTelloState({state_buffer_.data(), size});
-      if (!parsed.state) {
-        std::lock_guard lock(health_mutex_);
-        ++health_.datagrams_malformed;
-      } else if (telemetry_handler_) {
-        telemetry_handler_(ToTelemetry(*parsed.state, arrival, velocity_unit_));
-      }
+  Listen(state_socket_, state_buffer_, state_sender_, [this](size_t size) {
+    const Timestamp arrival = Clock::Now();
+    const TelloParseResult parsed = ParseTelloState({state_buffer_.data(), size});
+    if (!parsed.state) {
+      std::lock_guard lock(health_mutex_);
+      ++health_.datagrams_malformed;
+    } else if (telemetry_handler_) {
+      telemetry_handler_(ToTelemetry(*parsed.state, arrival, velocity_unit_));
     }
-    ReceiveState();
   });
 }
 
 void TelloLink::ReceiveVideo() {
-  video_socket_.async_receive_from(asio::buffer(video_buffer_), video_sender_,
-                                   [this](const boost::system::error_code& error, size_t size) {
-    if (error || !running_) return;
-    if (FromDrone(video_sender_)) {
-      Heard();
-      if (frame_.empty()) frame_arrival_ = Clock::Now();
-      if (frame_.size() + size > kMaxFrameBytes) {
-        frame_.clear();  // no end in sight: not a Tello frame
-        std::lock_guard lock(health_mutex_);
-        ++health_.video_units_dropped;
-      } else {
-        frame_.insert(frame_.end(), video_buffer_.begin(), video_buffer_.begin() + static_cast<long>(size));
-        if (size < kDatagramBytes) {
-          if (video_handler_) video_handler_(frame_, frame_arrival_);
-          frame_.clear();
-          std::lock_guard lock(health_mutex_);
-          ++health_.video_units;
-        }
-      }
+  Listen(video_socket_, video_buffer_, video_sender_, [this](size_t size) {
+    if (frame_.empty()) frame_arrival_ = Clock::Now();
+    if (frame_.size() + size > kMaxFrameBytes) {
+      frame_.clear();  // no end in sight: not a Tello frame
+      std::lock_guard lock(health_mutex_);
+      ++health_.video_units_dropped;
+      return;
     }
-    ReceiveVideo();
+    frame_.insert(frame_.end(), video_buffer_.begin(), video_buffer_.begin() + static_cast<long>(size));
+    if (size < kDatagramBytes) {
+      if (video_handler_) video_handler_(frame_, frame_arrival_);
+      frame_.clear();
+      std::lock_guard lock(health_mutex_);
+      ++health_.video_units;
+    }
   });
 }
 

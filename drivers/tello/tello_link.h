@@ -46,6 +46,21 @@ class TelloLink : public DroneLink {
     int attempts = 0;
   };
   void OpenSockets();
+  // Receives datagrams on socket for as long as the link runs; those from the drone go to
+  // on_datagram(size), the rest are counted and dropped.
+  template <typename Buffer, typename OnDatagram>
+  void Listen(udp::socket& socket, Buffer& buffer, udp::endpoint& sender, OnDatagram on_datagram) {
+    socket.async_receive_from(boost::asio::buffer(buffer), sender,
+                              [this, &socket, &buffer, &sender, on_datagram](const boost::system::error_code& error,
+                                                                             size_t size) {
+                                if (error || !running_) return;
+                                if (FromDrone(sender)) {
+                                  Heard();
+                                  on_datagram(size);
+                                }
+                                Listen(socket, buffer, sender, on_datagram);
+                              });
+  }
   void ReceiveCommandReply();
   void ReceiveState();
   void ReceiveVideo();
