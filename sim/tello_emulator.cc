@@ -102,7 +102,7 @@ void TelloEmulator::Answer(const std::string& command) {
     video_timer_.cancel();
     reply("ok");
   } else if (command == "battery?") {
-    reply("87");
+    reply(std::to_string(battery_percent_));
   } else if (command == "sdk?") {
     reply("20");
   } else if (command == "takeoff" || command == "land" || command == "emergency") {
@@ -144,6 +144,7 @@ void TelloEmulator::SendState() {
   }
   const udp::endpoint state_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_state_port));
   TelloState state = ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond);
+  battery_percent_ = state.battery_percent;
   state.mission_pad = -1;
   state.motor_time_s = static_cast<int>(t);
   Emit(command_socket_, state_endpoint, FormatTelloState(state));

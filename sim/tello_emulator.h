@@ -71,6 +71,7 @@ class TelloEmulator {
   double fps_ = 30;
   bool sdk_mode_ = false, streaming_ = false, running_ = false;
   size_t next_frame_ = 0;
+  int battery_percent_ = 87;  // what state last said; battery? answers the same
   std::chrono::steady_clock::time_point stream_start_, sdk_start_;
   std::mt19937_64 rng_;
   mutable std::mutex stats_mutex_;

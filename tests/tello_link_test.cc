@@ -1,5 +1,6 @@
 // The Tello link against the Tello emulator over real UDP sockets (loopback addresses; the
 // emulator listens on 127.0.0.1 as the drone would on 192.168.10.1).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -148,7 +149,12 @@ TEST_F(TelloLinkTest, HandshakesAndDeliversTelemetryAndEveryFrameExactly) {
 
 TEST_F(TelloLinkTest, AnswersCommandsWithTypedResults) {
   Start({}, false, 28989);
-  EXPECT_EQ(Command([&](auto done) { link_->Send("battery?", done); }).reply, "87");
+  ASSERT_TRUE(WaitFor([&] { return Count(telemetry_) >= 1; }, 5.0));
+  const double battery = [&] {
+    std::lock_guard lock(mutex_);
+    return telemetry_.back().battery_percent;
+  }();
+  EXPECT_EQ(Command([&](auto done) { link_->Send("battery?", done); }).reply, fmt::format("{:.0f}", battery));
   EXPECT_EQ(Command([&](auto done) { link_->Send("flip x", done); }).status, CommandStatus::kRefused);
   // Flight control is off: nothing is sent.
   EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
