@@ -21,6 +21,7 @@ TelloLink::TelloLink(asio::io_context& io, const TelloSettings& settings, bool f
       video_socket_(io),
       reply_timer_(io),
       tick_timer_(io),
+      pace_timer_(io),
       video_buffer_(65536) {}
 
 TelloLink::~TelloLink() {
@@ -72,6 +73,7 @@ void TelloLink::Disconnect() {
     boost::system::error_code ignored;
     reply_timer_.cancel();
     tick_timer_.cancel();
+    pace_timer_.cancel();
     command_socket_.close(ignored);
     state_socket_.close(ignored);
     video_socket_.close(ignored);
@@ -148,12 +150,23 @@ void TelloLink::Send(const std::string& command, ResultHandler done) {
       return;
     }
     queue_.push_back({command, std::move(done), 0});
-    if (!in_flight_) SendFront();
+    if (!in_flight_ && !pacing_) SendFront();
   });
 }
 
 void TelloLink::SendFront() {
   if (queue_.empty() || !running_) return;
+  // The SDK wants at least 100 ms between commands.
+  const Timestamp due = last_command_ + std::chrono::milliseconds(100);
+  if (Clock::Now() < due) {
+    pacing_ = true;  // held back: nothing may jump ahead, and no reply can be its answer yet
+    pace_timer_.expires_after(due - Clock::Now());
+    pace_timer_.async_wait([this](const boost::system::error_code& error) {
+      pacing_ = false;
+      if (!error) SendFront();
+    });
+    return;
+  }
   Pending& pending = queue_.front();
   ++pending.attempts;
   in_flight_ = true;

@@ -78,7 +78,7 @@ class TelloLink : public DroneLink {
   std::shared_ptr<spdlog::logger> log_;
   udp::endpoint drone_;
   udp::socket command_socket_, state_socket_, video_socket_;
-  boost::asio::steady_timer reply_timer_, tick_timer_;
+  boost::asio::steady_timer reply_timer_, tick_timer_, pace_timer_;
   udp::endpoint command_sender_, state_sender_, video_sender_;
   std::array<char, 2048> command_buffer_{};
   std::array<char, 2048> state_buffer_{};
@@ -86,7 +86,8 @@ class TelloLink : public DroneLink {
   std::vector<uint8_t> frame_;
   Timestamp frame_arrival_{0};
   std::deque<Pending> queue_;
-  bool in_flight_ = false;
+  bool in_flight_ = false;  // sent and waiting for its reply
+  bool pacing_ = false;     // waiting to be sent (100 ms after the previous command)
   bool running_ = false;
   Timestamp last_packet_{0};
   Timestamp last_command_{0};
