@@ -49,6 +49,7 @@ bench: build models
 	$(BUILD)/bench/decoder_bench
 	$(BUILD)/bench/render_bench
 	$(BUILD)/bench/sim_detection_rates
+	$(BUILD)/bench/tello_link_bench
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

@@ -11,3 +11,8 @@ add_executable(sim_detection_rates sim_detection_rates.cc)
 target_link_libraries(sim_detection_rates PRIVATE amaius_detect amaius_sim)
 target_compile_options(sim_detection_rates PRIVATE ${AMAIUS_WARNINGS})
 target_compile_definitions(sim_detection_rates PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(tello_link_bench tello_link_bench.cc)
+target_link_libraries(tello_link_bench PRIVATE amaius_tello amaius_sim amaius_video)
+target_compile_options(tello_link_bench PRIVATE ${AMAIUS_WARNINGS})
+target_compile_definitions(tello_link_bench PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

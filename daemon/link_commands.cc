@@ -146,7 +146,10 @@ int Replay(const CommandLine& cli) {
       {[&](const TelemetrySample& sample) {
          if (telemetry_out) telemetry_out->Write(sample);
        },
-       [&](std::span<const uint8_t> unit, Timestamp t) { decoder.Feed(unit, t, on_frame); }},
+       [&](std::span<const uint8_t> unit, Timestamp t) {
+         decoder.Feed(unit, t, on_frame);
+         decoder.EndOfAccessUnit(on_frame);  // a recording holds whole access units
+       }},
       &stop);
   decoder.Flush(on_frame);
   if (telemetry_out) telemetry_out->Close();

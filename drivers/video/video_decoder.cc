@@ -76,7 +76,8 @@ void VideoDecoder::Feed(std::span<const uint8_t> bytes, Timestamp arrival, const
   }
 }
 
-void VideoDecoder::Flush(const FrameSink& sink) {
+void VideoDecoder::EndOfAccessUnit(const FrameSink& sink) {
+  // An empty input makes the parser hand over what it holds.
   uint8_t* out = nullptr;
   int out_size = 0;
   av_parser_parse2(parser_, context_.get(), &out, &out_size, nullptr, 0, AV_NOPTS_VALUE,
@@ -86,6 +87,10 @@ void VideoDecoder::Flush(const FrameSink& sink) {
     bytes_parsed_out_ += static_cast<uint64_t>(out_size);
     DecodePacket(out, out_size, t, sink);
   }
+}
+
+void VideoDecoder::Flush(const FrameSink& sink) {
+  EndOfAccessUnit(sink);
   if (avcodec_send_packet(context_.get(), nullptr) == 0) ReceiveFrames(sink);
   avcodec_flush_buffers(context_.get());
 }

@@ -51,6 +51,10 @@ class VideoDecoder {
   // stamped with the arrival time of its first byte.
   void Feed(std::span<const uint8_t> bytes, Timestamp arrival, const FrameSink& sink);
 
+  // The bytes fed so far end an access unit (a Tello's short datagram, an RTP marker bit): the
+  // parser need not wait for the next unit's start code, saving a frame of latency.
+  void EndOfAccessUnit(const FrameSink& sink);
+
   // End of stream: emits what the parser and decoder still hold.
   void Flush(const FrameSink& sink);
 

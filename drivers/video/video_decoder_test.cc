@@ -163,6 +163,27 @@ TEST(VideoDecoder, DecodesTheBebopsWidthThatIsNotAMultipleOf16) {
   EXPECT_TRUE(frames.at(3).isContinuous());
 }
 
+TEST(VideoDecoder, EndOfAccessUnitEmitsEachFrameWithoutWaitingForTheNext) {
+  VideoDecoder decoder;
+  int64_t emitted_for = -1;
+  int count = 0;
+  for (size_t i = 0; i < Clip().access_units.size(); ++i) {
+    const auto& unit = Clip().access_units[i];
+    auto sink = [&](Frame&& frame) {
+      EXPECT_EQ(frame.t, milliseconds(i)) << "frame of unit " << i << " came late";
+      emitted_for = static_cast<int64_t>(i);
+      ++count;
+    };
+    for (size_t offset = 0; offset < unit.size(); offset += 1460) {
+      decoder.Feed({unit.data() + offset, std::min<size_t>(1460, unit.size() - offset)}, milliseconds(i), sink);
+    }
+    decoder.EndOfAccessUnit(sink);
+    EXPECT_EQ(emitted_for, static_cast<int64_t>(i));
+  }
+  EXPECT_EQ(count, kFrames);
+  EXPECT_EQ(decoder.stats().decode_errors, 0u);
+}
+
 TEST(VideoDecoder, GrayOnlySkipsColourConversion) {
   VideoDecoderOptions options;
   options.want_bgr = false;
