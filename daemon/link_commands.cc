@@ -14,6 +14,7 @@
 #include "drivers/recording/recording.h"
 #include "drivers/recording/replayer.h"
 #include "drivers/tello/tello_link.h"
+#include "drivers/video/frame_checksum.h"
 #include "drivers/video/video_decoder.h"
 
 namespace amaius {
@@ -108,15 +109,6 @@ CommandLine ReplaySpec() {
   return cli;
 }
 
-uint64_t Fnv1a(const cv::Mat& gray) {
-  uint64_t hash = 1469598103934665603ull;
-  for (int y = 0; y < gray.rows; ++y) {
-    const uint8_t* row = gray.ptr<uint8_t>(y);
-    for (int x = 0; x < gray.cols; ++x) hash = (hash ^ row[x]) * 1099511628211ull;
-  }
-  return hash;
-}
-
 int Replay(const CommandLine& cli) {
   const CommonSetup setup = LoadCommon(cli);
   Recording recording;
@@ -137,7 +129,7 @@ int Replay(const CommandLine& cli) {
   auto on_frame = [&](Frame&& frame) {
     ++frames;
     if (frames_out) {
-      frames_out->stream() << fmt::format("{},{:.6f},{:016x}\n", frame.index, ToSeconds(frame.t), Fnv1a(frame.gray));
+      frames_out->stream() << fmt::format("{},{:.6f},{:016x}\n", frame.index, ToSeconds(frame.t), GrayChecksum(frame.gray));
     }
   };
   std::atomic<bool> stop{false};

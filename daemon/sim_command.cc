@@ -68,12 +68,10 @@ int Render(const CommandLine& cli) {
   options.seed = static_cast<uint64_t>(cli.GetInt("seed", 1, 0, 1 << 30));
   options.duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
   const SimSettings& sim = setup.settings.sim;
-  options.telemetry = {sim.velocity_noise_m_s, sim.velocity_bias_m_s, sim.attitude_noise_rad,
-                       sim.height_noise_m, sim.stamp_jitter_s};
-  options.effects = {sim.image_noise_sigma, sim.vignetting, sim.exposure_swing, sim.motion_blur};
+  options.telemetry = TelemetryNoise::From(sim);
+  options.effects = ImageEffectsOptions::From(sim);
   if (cli.Has("clean")) options.effects = {0, 0, 0, 0};
-  options.oracle = {sim.oracle_min_visible_fraction, sim.oracle_max_distance_m, sim.oracle_miss_probability,
-                    sim.oracle_false_positives_per_frame, sim.oracle_confusion_probability, sim.oracle_box_jitter};
+  options.oracle = OracleOptions::From(sim);
   const Scene scene = LoadScene(cli.positionals()[0]);
   const CameraProfile camera = LoadCameraProfile(
       ResolveCameraProfilePath(drone == "tello" ? "tello" : "bebop2", setup.config_dir));

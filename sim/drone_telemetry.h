@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/settings.h"
 #include "core/telemetry.h"
 #include "sim/flight.h"
 
@@ -12,12 +13,18 @@ namespace amaius {
 
 enum class Drone { kTello, kBebop };
 
+// Defaults and meanings: SimSettings (config/amaius.yaml, sim section).
 struct TelemetryNoise {
-  double velocity_sigma_m_s = 0.03;
-  double velocity_bias_m_s = 0.01;  // standard deviation of a constant horizontal bias
-  double attitude_sigma_rad = 0.005;
-  double height_sigma_m = 0.01;
-  double stamp_jitter_s = 0.004;  // mean extra delay of a datagram
+  double velocity_sigma_m_s = SimSettings{}.velocity_noise_m_s;
+  double velocity_bias_m_s = SimSettings{}.velocity_bias_m_s;  // std. dev. of a constant horizontal bias
+  double attitude_sigma_rad = SimSettings{}.attitude_noise_rad;
+  double height_sigma_m = SimSettings{}.height_noise_m;
+  double stamp_jitter_s = SimSettings{}.stamp_jitter_s;  // mean extra delay of a datagram
+
+  static TelemetryNoise From(const SimSettings& sim) {
+    return {sim.velocity_noise_m_s, sim.velocity_bias_m_s, sim.attitude_noise_rad, sim.height_noise_m,
+            sim.stamp_jitter_s};
+  }
 };
 
 double TelemetryRateHz(Drone drone);

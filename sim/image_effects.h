@@ -5,13 +5,20 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
+#include "core/settings.h"
+
 namespace amaius {
 
+// Defaults and meanings: SimSettings (config/amaius.yaml, sim section).
 struct ImageEffectsOptions {
-  double noise_sigma = 2.0;         // grey levels of Gaussian sensor noise
-  double vignetting = 0.25;         // brightness lost in the corners
-  double exposure_swing = 0.08;     // +- relative gain, drifting slowly
-  double motion_blur_scale = 1.0;   // 0 disables blur
+  double noise_sigma = SimSettings{}.image_noise_sigma;  // grey levels of Gaussian sensor noise
+  double vignetting = SimSettings{}.vignetting;          // brightness lost in the corners
+  double exposure_swing = SimSettings{}.exposure_swing;  // +- relative gain, drifting slowly
+  double motion_blur_scale = SimSettings{}.motion_blur;  // 0 disables blur
+
+  static ImageEffectsOptions From(const SimSettings& sim) {
+    return {sim.image_noise_sigma, sim.vignetting, sim.exposure_swing, sim.motion_blur};
+  }
 };
 
 class ImageEffects {

@@ -8,18 +8,25 @@
 #include <vector>
 
 #include "core/detection.h"
+#include "core/settings.h"
 #include "sim/object_visibility.h"
 #include "sim/scene.h"
 
 namespace amaius {
 
+// Defaults and meanings: SimSettings (config/amaius.yaml, sim.oracle_*).
 struct OracleOptions {
-  double min_visible_fraction = 0.3;  // less visible objects are not reported
-  double max_distance_m = 8.0;
-  double miss_probability = 0.3;
-  double false_positives_per_frame = 0.05;
-  double confusion_probability = 0.05;  // reported as another obstacle class
-  double box_jitter = 0.05;             // standard deviation, relative to the box size
+  double min_visible_fraction = SimSettings{}.oracle_min_visible_fraction;
+  double max_distance_m = SimSettings{}.oracle_max_distance_m;
+  double miss_probability = SimSettings{}.oracle_miss_probability;
+  double false_positives_per_frame = SimSettings{}.oracle_false_positives_per_frame;
+  double confusion_probability = SimSettings{}.oracle_confusion_probability;  // another obstacle class
+  double box_jitter = SimSettings{}.oracle_box_jitter;  // standard deviation, relative to the box size
+
+  static OracleOptions From(const SimSettings& sim) {
+    return {sim.oracle_min_visible_fraction, sim.oracle_max_distance_m, sim.oracle_miss_probability,
+            sim.oracle_false_positives_per_frame, sim.oracle_confusion_probability, sim.oracle_box_jitter};
+  }
 };
 
 class OracleDetector {

@@ -8,7 +8,7 @@ add_dependencies(cli_integration_test amaius)
 
 amaius_test(tello_link_test
   SOURCES tello_link_test.cc
-  DEPS amaius_tello amaius_sim amaius_video
+  DEPS amaius_tello amaius_sim amaius_video amaius_recording
   LABELS integration)
 
 amaius_test(record_replay_test

@@ -10,6 +10,7 @@
 
 #include "core/settings.h"
 #include "drivers/recording/recording.h"
+#include "drivers/video/frame_checksum.h"
 #include "drivers/video/video_decoder.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
@@ -26,14 +27,6 @@ std::string Lines(const fs::path& path) {
   return text.str();
 }
 
-uint64_t Fnv1a(const cv::Mat& gray) {
-  uint64_t hash = 1469598103934665603ull;
-  for (int y = 0; y < gray.rows; ++y) {
-    for (int x = 0; x < gray.cols; ++x) hash = (hash ^ gray.at<uint8_t>(y, x)) * 1099511628211ull;
-  }
-  return hash;
-}
-
 TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
   const fs::path dir = fs::temp_directory_path() / "amaius_record_replay";
   fs::remove_all(dir);
@@ -46,9 +39,9 @@ TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
   {
     VideoDecoder decoder(VideoDecoderOptions{.want_bgr = false});
     for (const RecordedUnit& unit : ReadRecording(source).video) {
-      decoder.Feed(unit.bytes, unit.t, [&](Frame&& f) { source_checksums.push_back(Fnv1a(f.gray)); });
+      decoder.Feed(unit.bytes, unit.t, [&](Frame&& f) { source_checksums.push_back(GrayChecksum(f.gray)); });
     }
-    decoder.Flush([&](Frame&& f) { source_checksums.push_back(Fnv1a(f.gray)); });
+    decoder.Flush([&](Frame&& f) { source_checksums.push_back(GrayChecksum(f.gray)); });
   }
   ASSERT_EQ(source_checksums.size(), 121u);
 

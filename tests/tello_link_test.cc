@@ -12,6 +12,7 @@
 
 #include "core/settings.h"
 #include "core/telemetry_csv.h"
+#include "drivers/recording/recording.h"
 #include "drivers/tello/tello_link.h"
 #include "drivers/video/video_decoder.h"
 #include "sim/scene.h"
@@ -36,17 +37,8 @@ const fs::path& Recording() {
 }
 
 std::vector<std::string> RecordedFrames() {
-  std::ifstream video(Recording() / "video.h264", std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(video)), {});
-  std::ifstream index(Recording() / "video_index.csv");
-  std::string line;
-  std::getline(index, line);
   std::vector<std::string> frames;
-  long long frame = 0, offset = 0, size = 0;
-  double t = 0;
-  while (std::getline(index, line) && std::sscanf(line.c_str(), "%lld,%lf,%lld,%lld", &frame, &t, &offset, &size) == 4) {
-    frames.push_back(bytes.substr(static_cast<size_t>(offset), static_cast<size_t>(size)));
-  }
+  for (const RecordedUnit& unit : ReadRecording(Recording()).video) frames.emplace_back(unit.bytes.begin(), unit.bytes.end());
   return frames;
 }
 

@@ -7,8 +7,18 @@
 
 namespace amaius {
 
+namespace {
+
+// The folder, created first: the member files open in it.
+std::filesystem::path Created(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
 RecordingWriter::RecordingWriter(const std::filesystem::path& dir)
-    : dir_((std::filesystem::create_directories(dir), dir)),
+    : dir_(Created(dir)),
       video_(dir / "video.h264", std::ios::binary),
       index_(dir / "video_index.csv", "frame,t_s,offset_bytes,size_bytes"),
       telemetry_(dir / "telemetry.csv") {
