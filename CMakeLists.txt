@@ -38,6 +38,7 @@ add_subdirectory(core)
 add_subdirectory(drivers)
 # The fuzz build (clang) needs only the parsers of outside bytes.
 if(NOT AMAIUS_FUZZ)
+  add_subdirectory(slam)
   add_subdirectory(detect)
   add_subdirectory(sim)
   add_subdirectory(daemon)

@@ -59,3 +59,23 @@ sim:  # amaius sim render: how the simulated drone measures, films and detects
   oracle_box_jitter: 0.05                 # box noise relative to its size
   oracle_min_visible_fraction: 0.3        # less visible objects are not reported
   oracle_max_distance_m: 8.0              # farther objects are not reported
+
+slam:  # monocular SLAM, made metric and gravity-aligned with the drone's telemetry
+  features: 1500              # ORB features per frame
+  pyramid_levels: 8           # image pyramid for ORB
+  pyramid_scale: 1.2
+  fast_threshold: 20          # FAST corner threshold per 30 px cell ...
+  fast_min_threshold: 7       # ... retried at this where a cell has none
+  init_min_matches: 100       # two-view initialisation: matches to try ...
+  init_min_points: 50         # ... points it must triangulate ...
+  init_min_parallax_deg: 1.0  # ... with at least this parallax
+  min_tracked_points: 30      # fewer inliers and tracking is lost
+  keyframe_max_interval_s: 1.0   # a keyframe at least this often while tracking
+  keyframe_tracked_ratio: 0.9    # or when the frame tracks less than this share of the reference keyframe's points
+  local_ba_iterations: 10     # local bundle adjustment per keyframe
+  local_ba_max_s: 0.3         # its solver time limit
+  new_map_after_lost_s: 3.0   # relocalisation failing this long starts a new map (the old one is kept)
+  wait_for_mapping: false     # true: tracking waits for each keyframe's local mapping (offline, repeatable)
+  scale: window               # window (sliding-window alignment with telemetry), initialisation (once, the paper's way) or none
+  scale_window_keyframes: 60  # keyframes in the sliding window
+  scale_min_path_m: 0.3       # travel by telemetry before the first scale estimate

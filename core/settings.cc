@@ -78,6 +78,27 @@ void Bind(ConfigReader& reader, SimSettings& sim) {
   reader.Read("oracle_max_distance_m", sim.oracle_max_distance_m, 0.0, 1000.0);
 }
 
+void Bind(ConfigReader& reader, SlamSettings& slam) {
+  reader.Read("features", slam.features, 100, 20000);
+  reader.Read("pyramid_levels", slam.pyramid_levels, 1, 16);
+  reader.Read("pyramid_scale", slam.pyramid_scale, 1.05, 2.0);
+  reader.Read("fast_threshold", slam.fast_threshold, 1, 255);
+  reader.Read("fast_min_threshold", slam.fast_min_threshold, 1, 255);
+  reader.Read("init_min_matches", slam.init_min_matches, 8, 10000);
+  reader.Read("init_min_points", slam.init_min_points, 8, 10000);
+  reader.Read("init_min_parallax_deg", slam.init_min_parallax_deg, 0.0, 45.0);
+  reader.Read("min_tracked_points", slam.min_tracked_points, 6, 10000);
+  reader.Read("keyframe_max_interval_s", slam.keyframe_max_interval_s, 0.01, 60.0);
+  reader.Read("keyframe_tracked_ratio", slam.keyframe_tracked_ratio, 0.1, 1.0);
+  reader.Read("local_ba_iterations", slam.local_ba_iterations, 0, 100);
+  reader.Read("local_ba_max_s", slam.local_ba_max_s, 0.001, 10.0);
+  reader.Read("new_map_after_lost_s", slam.new_map_after_lost_s, 0.1, 3600.0);
+  reader.Read("wait_for_mapping", slam.wait_for_mapping);
+  reader.ReadChoice("scale", slam.scale, {"window", "initialisation", "none"});
+  reader.Read("scale_window_keyframes", slam.scale_window_keyframes, 3, 10000);
+  reader.Read("scale_min_path_m", slam.scale_min_path_m, 0.0, 100.0);
+}
+
 }  // namespace
 
 std::filesystem::path DefaultConfigDir() { return AMAIUS_CONFIG_DIR; }
@@ -98,6 +119,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("link", [&](ConfigReader& r) { Bind(r, settings.link); });
   reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
+  reader.Section("slam", [&](ConfigReader& r) { Bind(r, settings.slam); });
   reader.Finish();
   return settings;
 }

@@ -85,6 +85,29 @@ struct SimSettings {
   bool operator==(const SimSettings&) const = default;
 };
 
+// Monocular SLAM (slam/).
+struct SlamSettings {
+  int features = 1500;             // ORB features per frame
+  int pyramid_levels = 8;
+  double pyramid_scale = 1.2;
+  int fast_threshold = 20;         // FAST threshold, retried at fast_min_threshold per cell
+  int fast_min_threshold = 7;
+  int init_min_matches = 100;      // two-view initialisation
+  int init_min_points = 50;
+  double init_min_parallax_deg = 1.0;
+  int min_tracked_points = 30;     // fewer inliers: tracking is lost
+  double keyframe_max_interval_s = 1.0;  // a keyframe at least this often while tracking
+  double keyframe_tracked_ratio = 0.9;   // new keyframe below this share of the reference's points
+  int local_ba_iterations = 10;
+  double local_ba_max_s = 0.3;     // solver time per local bundle adjustment
+  double new_map_after_lost_s = 3.0;  // relocalisation failing this long starts a new map
+  bool wait_for_mapping = false;   // true: tracking waits for each keyframe's local mapping (offline, repeatable)
+  std::string scale = "window";    // metric scale and gravity: window, initialisation or none
+  int scale_window_keyframes = 60; // keyframes of the sliding window
+  double scale_min_path_m = 0.3;   // travel (by telemetry) before the first estimate
+  bool operator==(const SlamSettings&) const = default;
+};
+
 struct Settings {
   LogSettings log;
   CameraSettings camera;
@@ -93,6 +116,7 @@ struct Settings {
   LinkSettings link;
   TelloSettings tello;
   SimSettings sim;
+  SlamSettings slam;
   bool operator==(const Settings&) const = default;
 };
 

@@ -1,0 +1,292 @@
+#include "slam/bundle_adjustment.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <unordered_map>
+
+namespace amaius::slam {
+namespace {
+
+// Reprojection residual of a world point through cam_from_world (q, t), over sigma.
+struct ReprojectionError {
+  ReprojectionError(const Pinhole& camera, const Eigen::Vector2d& observed_px, double sigma)
+      : fx(camera.fx), fy(camera.fy), cx(camera.cx), cy(camera.cy), u(observed_px.x()),
+        v(observed_px.y()), inverse_sigma(1.0 / sigma) {}
+
+  template <typename T>
+  bool operator()(const T* q_xyzw, const T* t, const T* point_world, T* residual) const {
+    const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+    const Eigen::Matrix<T, 3, 1> p = q * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(point_world) +
+                                     Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
+    if (p.z() <= T(1e-6)) {  // behind the camera: a large, smooth penalty
+      residual[0] = T(1e3);
+      residual[1] = T(1e3);
+      return true;
+    }
+    residual[0] = (T(fx) * p.x() / p.z() + T(cx) - T(u)) * T(inverse_sigma);
+    residual[1] = (T(fy) * p.y() / p.z() + T(cy) - T(v)) * T(inverse_sigma);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Pinhole& camera, const Eigen::Vector2d& px, double sigma) {
+    return new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3, 3>(new ReprojectionError(camera, px, sigma));
+  }
+
+  double fx, fy, cx, cy, u, v, inverse_sigma;
+};
+
+double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world, const Eigen::Vector3d& p_world,
+            const Eigen::Vector2d& px, double sigma2, bool* behind = nullptr) {
+  const Eigen::Vector3d p = cam_from_world * p_world;
+  if (behind != nullptr) *behind = p.z() <= 0;
+  if (p.z() <= 0) return 1e9;
+  return (camera.Project(p) - px).squaredNorm() / sigma2;
+}
+
+struct PoseBlock {
+  std::array<double, 4> q{};  // x y z w
+  std::array<double, 3> t{};
+  explicit PoseBlock(const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity()) {
+    const Eigen::Quaterniond quaternion(cam_from_world.linear());
+    q = {quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()};
+    t = {cam_from_world.translation().x(), cam_from_world.translation().y(), cam_from_world.translation().z()};
+  }
+  Eigen::Isometry3d Pose() const {
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    out.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+    out.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    return out;
+  }
+};
+
+ceres::Solver::Options SolverOptions(int iterations, bool schur) {
+  ceres::Solver::Options options;
+  options.max_num_iterations = iterations;
+  options.linear_solver_type = schur ? ceres::SPARSE_SCHUR : ceres::DENSE_QR;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  return options;
+}
+
+struct Observation {
+  size_t pose, point;
+  Eigen::Vector2d px;
+  double sigma2;
+  KeyFrame* keyframe;
+  MapPoint* map_point;
+};
+
+struct Problem {
+  std::vector<PoseBlock> poses;
+  std::vector<char> pose_fixed;
+  std::vector<KeyFrame*> keyframes;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<MapPoint*> map_points;
+  std::vector<Observation> observations;
+};
+
+// Collects poses, points and observations of the given keyframes; `fixed` ones hold still.
+Problem Collect(const std::vector<KeyFrame*>& free_keyframes, const std::vector<KeyFrame*>& fixed_keyframes,
+                const std::vector<MapPoint*>& points, const OrbExtractor& orb) {
+  Problem problem;
+  std::unordered_map<const KeyFrame*, size_t> pose_index;
+  auto add_pose = [&](KeyFrame* kf, bool fixed) {
+    pose_index[kf] = problem.poses.size();
+    problem.poses.emplace_back(kf->cam_from_world);
+    problem.pose_fixed.push_back(fixed ? 1 : 0);
+    problem.keyframes.push_back(kf);
+  };
+  for (KeyFrame* kf : free_keyframes) add_pose(kf, false);
+  for (KeyFrame* kf : fixed_keyframes) add_pose(kf, true);
+  for (MapPoint* point : points) {
+    const size_t index = problem.points.size();
+    problem.points.push_back(point->position_world);
+    problem.map_points.push_back(point);
+    for (auto& [kf, keypoint] : point->observations) {
+      auto it = pose_index.find(kf);
+      if (it == pose_index.end()) continue;
+      const auto k = static_cast<size_t>(keypoint);
+      problem.observations.push_back({it->second, index, kf->features.points_px[k],
+                                      orb.sigma2(kf->features.levels[k]), kf, point});
+    }
+  }
+  return problem;
+}
+
+void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::atomic<bool>* abort,
+           double max_seconds) {
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres::EigenQuaternionManifold quaternion_manifold;
+  const double huber = std::sqrt(kChi2Mono);
+  for (const Observation& o : problem.observations) {
+    ceres_problem.AddResidualBlock(ReprojectionError::Create(camera, o.px, std::sqrt(o.sigma2)),
+                                   new ceres::HuberLoss(huber), problem.poses[o.pose].q.data(),
+                                   problem.poses[o.pose].t.data(), problem.points[o.point].data());
+  }
+  for (size_t i = 0; i < problem.poses.size(); ++i) {
+    double* q = problem.poses[i].q.data();
+    double* t = problem.poses[i].t.data();
+    if (!ceres_problem.HasParameterBlock(q)) continue;
+    ceres_problem.SetManifold(q, &quaternion_manifold);
+    if (problem.pose_fixed[i]) {
+      ceres_problem.SetParameterBlockConstant(q);
+      ceres_problem.SetParameterBlockConstant(t);
+    }
+  }
+  ceres::Solver::Options options = SolverOptions(iterations, true);
+  options.max_solver_time_in_seconds = max_seconds;
+  struct AbortCallback : ceres::IterationCallback {
+    const std::atomic<bool>* abort;
+    explicit AbortCallback(const std::atomic<bool>* a) : abort(a) {}
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+      return abort != nullptr && abort->load() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+    }
+  } callback(abort);
+  options.callbacks.push_back(&callback);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &ceres_problem, &summary);
+}
+
+// Writes the solution back and drops observations that stay outliers.
+int Apply(Problem& problem, Map& map, const Pinhole& camera, const OrbExtractor& orb) {
+  for (size_t i = 0; i < problem.poses.size(); ++i)
+    if (!problem.pose_fixed[i]) problem.keyframes[i]->cam_from_world = problem.poses[i].Pose();
+  for (size_t i = 0; i < problem.points.size(); ++i)
+    if (!problem.map_points[i]->bad) problem.map_points[i]->position_world = problem.points[i];
+  int removed = 0;
+  for (const Observation& o : problem.observations) {
+    if (o.map_point->bad || o.keyframe->bad) continue;
+    bool behind = false;
+    const double chi2 = Chi2(camera, o.keyframe->cam_from_world, o.map_point->position_world, o.px, o.sigma2, &behind);
+    if (chi2 > kChi2Mono || behind) {
+      map.EraseObservation(o.map_point, o.keyframe);
+      ++removed;
+    }
+  }
+  for (MapPoint* point : problem.map_points) map.UpdatePointAppearance(point, orb);
+  return removed;
+}
+
+}  // namespace
+
+int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame) {
+  PoseBlock pose(frame.cam_from_world);
+  std::vector<size_t> matched;
+  for (size_t i = 0; i < frame.points.size(); ++i)
+    if (frame.points[i] != nullptr && !frame.points[i]->bad) matched.push_back(i);
+  if (matched.size() < 3) return 0;
+  std::vector<Eigen::Vector3d> positions(matched.size());
+  for (size_t k = 0; k < matched.size(); ++k) positions[k] = frame.points[matched[k]]->position_world;
+  for (size_t i : matched) frame.outlier[i] = 0;
+  ceres::EigenQuaternionManifold quaternion_manifold;
+  int inliers = 0;
+  constexpr int kRounds = 4;
+  for (int round = 0; round < kRounds; ++round) {
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    for (size_t k = 0; k < matched.size(); ++k) {
+      const size_t i = matched[k];
+      if (frame.outlier[i]) continue;
+      const double sigma = std::sqrt(orb.sigma2(frame.features.levels[i]));
+      ceres::LossFunction* loss = round + 1 < kRounds ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr;
+      problem.AddResidualBlock(ReprojectionError::Create(camera, frame.features.points_px[i], sigma), loss,
+                               pose.q.data(), pose.t.data(), positions[k].data());
+      problem.SetParameterBlockConstant(positions[k].data());
+    }
+    if (problem.NumResidualBlocks() < 3) return 0;
+    problem.SetManifold(pose.q.data(), &quaternion_manifold);
+    ceres::Solver::Options options = SolverOptions(10, false);
+    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    // Reclassify every match, so an early outlier can come back.
+    const Eigen::Isometry3d cam_from_world = pose.Pose();
+    inliers = 0;
+    for (size_t k = 0; k < matched.size(); ++k) {
+      const size_t i = matched[k];
+      const double chi2 = Chi2(camera, cam_from_world, positions[k], frame.features.points_px[i],
+                               orb.sigma2(frame.features.levels[i]));
+      frame.outlier[i] = chi2 > kChi2Mono ? 1 : 0;
+      inliers += frame.outlier[i] ? 0 : 1;
+    }
+    if (inliers < 10) break;
+  }
+  frame.cam_from_world = pose.Pose();
+  return inliers;
+}
+
+BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
+                               const OrbExtractor& orb, const LocalBaSettings& settings,
+                               const std::atomic<bool>* abort) {
+  BaReport report;
+  Problem problem;
+  uint64_t generation = 0;
+  {
+    std::lock_guard lock(map.mutex);
+    if (keyframe->bad) return report;
+    std::vector<KeyFrame*> local{keyframe};
+    for (KeyFrame* kf : keyframe->covisible_by_weight)
+      if (!kf->bad) local.push_back(kf);
+    std::set<KeyFrame*> local_set(local.begin(), local.end());
+    std::set<MapPoint*> point_set;
+    std::vector<MapPoint*> points;
+    for (KeyFrame* kf : local)
+      for (MapPoint* p : kf->points)
+        if (p != nullptr && !p->bad && point_set.insert(p).second) points.push_back(p);
+    std::set<KeyFrame*> fixed_set;
+    for (MapPoint* p : points)
+      for (auto& [kf, index] : p->observations)
+        if (!kf->bad && !local_set.count(kf)) fixed_set.insert(kf);
+    // The map's first keyframe anchors the gauge whenever it takes part.
+    std::vector<KeyFrame*> free_keyframes, fixed(fixed_set.begin(), fixed_set.end());
+    for (KeyFrame* kf : local) {
+      if (kf == map.keyframe_origin()) fixed.push_back(kf);
+      else free_keyframes.push_back(kf);
+    }
+    // With nothing fixed (a young map), hold the oldest two so scale and pose stay put.
+    if (fixed.empty() && free_keyframes.size() > 2) {
+      std::sort(free_keyframes.begin(), free_keyframes.end(), [](KeyFrame* a, KeyFrame* b) { return a->id < b->id; });
+      fixed.assign(free_keyframes.begin(), free_keyframes.begin() + 1);
+      free_keyframes.erase(free_keyframes.begin());
+    }
+    problem = Collect(free_keyframes, fixed, points, orb);
+    generation = map.generation();
+    report.keyframes = static_cast<int>(free_keyframes.size());
+    report.fixed_keyframes = static_cast<int>(fixed.size());
+    report.points = static_cast<int>(points.size());
+    report.observations = static_cast<int>(problem.observations.size());
+  }
+  if (problem.observations.empty()) return report;
+  Solve(problem, camera, settings.max_iterations, abort, settings.max_seconds);
+  std::lock_guard lock(map.mutex);
+  if (map.generation() != generation) return report;
+  report.outliers_removed = Apply(problem, map, camera, orb);
+  report.applied = true;
+  return report;
+}
+
+BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb, int iterations) {
+  BaReport report;
+  std::vector<KeyFrame*> keyframes = map.KeyFrames();
+  if (keyframes.empty()) return report;
+  std::vector<KeyFrame*> fixed{keyframes.front()};
+  keyframes.erase(keyframes.begin());
+  Problem problem = Collect(keyframes, fixed, map.Points(), orb);
+  Solve(problem, camera, iterations, nullptr, 10.0);
+  report.outliers_removed = Apply(problem, map, camera, orb);
+  report.keyframes = static_cast<int>(keyframes.size());
+  report.points = static_cast<int>(problem.points.size());
+  report.observations = static_cast<int>(problem.observations.size());
+  report.applied = true;
+  return report;
+}
+
+}  // namespace amaius::slam

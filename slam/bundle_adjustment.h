@@ -1,0 +1,44 @@
+// Bundle adjustment with Ceres: motion-only pose optimisation for tracking, local BA for the
+// local mapper and full BA after initialisation. Poses are cam_from_world as a unit
+// quaternion (EigenQuaternionManifold) and a translation; residuals are reprojection errors
+// over the keypoint's level sigma under a Huber loss (delta sqrt(5.991), chi-square 95 % for
+// 2 degrees of freedom).
+#pragma once
+
+#include <atomic>
+
+#include "slam/map.h"
+#include "slam/pinhole.h"
+#include "slam/tracking_frame.h"
+
+namespace amaius::slam {
+
+inline constexpr double kChi2Mono = 5.991;
+
+// Optimises frame.cam_from_world against its matched points in 4 rounds, marking outliers
+// in frame.outlier after each. Returns the inliers.
+int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame);
+
+struct LocalBaSettings {
+  int max_iterations = 10;
+  double max_seconds = 0.3;  // keeps one adjustment from holding up the next keyframe
+  bool operator==(const LocalBaSettings&) const = default;
+};
+
+struct BaReport {
+  int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0, outliers_removed = 0;
+  bool applied = false;  // false when the map moved underneath (a scale correction)
+};
+
+// Adjusts the keyframe, its covisible neighbours and the points they see; keyframes that see
+// those points but are not neighbours hold still. Reads and writes the map under its mutex
+// and solves without it. abort stops the solver early (a new keyframe waits).
+BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
+                               const OrbExtractor& orb, const LocalBaSettings& settings,
+                               const std::atomic<bool>* abort);
+
+// Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex.
+BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,
+                                int iterations);
+
+}  // namespace amaius::slam

@@ -1,0 +1,105 @@
+// The SLAM map: keyframes, map points, their observations and the covisibility graph. One
+// mutex guards it all; tracking holds it while it reads a frame's worth of the map, the local
+// mapper while it writes.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "core/umeyama.h"
+#include "slam/orb_extractor.h"
+
+namespace amaius::slam {
+
+struct KeyFrame;
+
+struct MapPoint {
+  uint64_t id = 0;
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
+  cv::Mat descriptor;                          // 1 x 32, the most central of its observations
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
+  double min_distance_m = 0, max_distance_m = 0;      // where the ORB scale can see it
+  std::map<KeyFrame*, int> observations;       // keyframe → keypoint index
+  KeyFrame* reference = nullptr;               // the keyframe that made it
+  uint64_t first_keyframe_id = 0;
+  int visible = 1;  // frames whose frustum held it
+  int found = 1;    // frames that matched it
+  bool bad = false;
+  MapPoint* replaced_by = nullptr;
+
+  double FoundRatio() const { return static_cast<double>(found) / visible; }
+  // The pyramid level at which a camera at distance_m would see it.
+  int PredictLevel(double distance_m, const OrbExtractor& orb) const;
+};
+
+struct KeyFrame {
+  uint64_t id = 0;
+  int64_t frame_index = 0;
+  double t_s = 0;
+  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
+  Features features;
+  std::vector<MapPoint*> points;               // per keypoint; nullptr where none
+  std::map<KeyFrame*, int> covisibility;       // shared points, edges of weight >= 15
+  std::vector<KeyFrame*> covisible_by_weight;  // the same, strongest first
+  KeyFrame* parent = nullptr;                  // spanning tree (for culled keyframes' frames)
+  bool bad = false;
+  Eigen::Isometry3d cam_from_parent = Eigen::Isometry3d::Identity();  // set when culled
+
+  Eigen::Vector3d CentreWorld() const { return cam_from_world.inverse().translation(); }
+  // The pose, through the parent chain once this keyframe is culled.
+  Eigen::Isometry3d CamFromWorld() const;
+  std::vector<KeyFrame*> BestCovisible(size_t n) const;
+  int TrackedPoints(int min_observations) const;
+  double MedianDepth() const;
+};
+
+struct MapCounters {
+  size_t keyframes = 0, points = 0;
+};
+
+class Map {
+ public:
+  mutable std::mutex mutex;  // guards everything below and every KeyFrame and MapPoint in it
+
+  KeyFrame* AddKeyFrame(std::unique_ptr<KeyFrame> keyframe);
+  MapPoint* AddPoint(const Eigen::Vector3d& position_world, KeyFrame* reference);
+  void AddObservation(MapPoint* point, KeyFrame* keyframe, int keypoint);
+  void EraseObservation(MapPoint* point, KeyFrame* keyframe);
+  void ErasePoint(MapPoint* point);
+  // Replaces `old_point` by `new_point` in every keyframe that saw it.
+  void Replace(MapPoint* old_point, MapPoint* new_point);
+  void EraseKeyFrame(KeyFrame* keyframe);
+  // Recomputes a keyframe's covisibility edges and those of its neighbours.
+  void UpdateConnections(KeyFrame* keyframe);
+  // Descriptor (median of the observations), normal and distance range of a point.
+  void UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb);
+
+  // Moves the map by world_new_from_old (points, keyframe poses); bumps the generation.
+  void Transform(const Similarity3& world_new_from_old);
+  uint64_t generation() const { return generation_; }
+  const std::vector<Similarity3>& transforms() const { return transforms_; }
+
+  std::vector<KeyFrame*> KeyFrames() const;   // good ones, by id
+  std::vector<MapPoint*> Points() const;      // good ones, by id
+  MapCounters Counters() const;
+  KeyFrame* keyframe_origin() const { return origin_; }
+
+ private:
+  std::unordered_map<uint64_t, std::unique_ptr<KeyFrame>> keyframes_;
+  std::unordered_map<uint64_t, std::unique_ptr<MapPoint>> points_;
+  uint64_t next_keyframe_id_ = 0, next_point_id_ = 0;
+  KeyFrame* origin_ = nullptr;
+  uint64_t generation_ = 0;
+  std::vector<Similarity3> transforms_;
+};
+
+// Applies a similarity to a camera pose: the same camera seen from the new world frame.
+Eigen::Isometry3d TransformCamFromWorld(const Eigen::Isometry3d& cam_from_world_old,
+                                        const Similarity3& world_new_from_old);
+
+}  // namespace amaius::slam

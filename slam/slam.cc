@@ -1,0 +1,204 @@
+#include "slam/slam.h"
+
+#include <chrono>
+
+namespace amaius::slam {
+namespace {
+
+OrbSettings ToOrb(const SlamSettings& s) {
+  return {s.features, s.pyramid_levels, s.pyramid_scale, s.fast_threshold, s.fast_min_threshold, 30};
+}
+
+// Corrections smaller than these are not worth moving the map for.
+constexpr double kMinScaleChange = 0.002;
+constexpr double kMinRotationChangeDeg = 0.1;
+constexpr double kMaxRelativeScaleSigma = 0.05;
+
+}  // namespace
+
+Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
+    : settings_(settings),
+      camera_profile_(camera),
+      orb_(ToOrb(settings), camera),
+      camera_(Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
+      mapper_(settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); }),
+      tracker_(settings, camera_, orb_, mapper_) {
+  maps_.push_back(std::make_unique<Map>());
+  mapper_.SetMap(maps_.back().get());
+  mapping_thread_ = std::thread([this] { mapper_.Run(); });
+}
+
+Slam::~Slam() {
+  mapper_.Stop();
+  mapping_thread_.join();
+}
+
+void Slam::AddTelemetry(const TelemetrySample& sample) {
+  std::lock_guard lock(telemetry_mutex_);
+  telemetry_.Add(sample);
+}
+
+void Slam::Finish() { mapper_.WaitIdle(); }
+
+void Slam::StartNewMap() {
+  mapper_.WaitIdle();
+  maps_.push_back(std::make_unique<Map>());
+  mapper_.SetMap(maps_.back().get());
+  tracker_.Reset();
+  frames_.clear();
+  scale_total_ = 1;
+  metric_ = false;
+  std::lock_guard lock(summary_mutex_);
+  ++summary_.maps;
+}
+
+TrackResult Slam::Track(const Frame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  TrackResult result;
+  result.frame_index = frame.index;
+  result.t_s = ToSeconds(frame.t);
+  TrackingFrame tracking;
+  tracking.index = frame.index;
+  tracking.t_s = result.t_s;
+  tracking.features = orb_.Extract(frame.gray);
+
+  if (tracker_.state() == TrackingState::kLost &&
+      result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s) {
+    StartNewMap();
+    result.new_map = true;
+  }
+  const TrackingState before = tracker_.state();
+  const TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
+  if (outcome.discard_map) {
+    mapper_.WaitIdle();
+    maps_.back() = std::make_unique<Map>();
+    mapper_.SetMap(maps_.back().get());
+  }
+  if (settings_.wait_for_mapping && outcome.keyframe) mapper_.WaitIdle();
+
+  Map& map = *maps_.back();
+  result.state = outcome.state;
+  result.keyframe = outcome.keyframe;
+  result.relocalised = outcome.relocalised;
+  result.initialised = outcome.initialised_now;
+  result.map_index = static_cast<int>(maps_.size()) - 1;
+  if (outcome.state == TrackingState::kOk) {
+    std::lock_guard lock(map.mutex);
+    // The frame's pose as tracked now; its trajectory entry follows its reference keyframe.
+    result.has_pose = true;
+    result.world_from_cam = tracking.cam_from_world.inverse();
+    result.metric = metric_;
+    for (size_t i = 0; i < tracking.points.size(); ++i) {
+      const MapPoint* p = tracking.points[i];
+      if (p == nullptr || p->bad) continue;
+      const cv::Point2f& px = tracking.features.keypoints[i].pt;
+      result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
+    }
+    KeyFrame* reference = tracker_.reference();
+    if (reference != nullptr)
+      frames_.push_back({result.t_s, reference, tracking.cam_from_world * reference->CamFromWorld().inverse()});
+  }
+  result.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  std::lock_guard lock(summary_mutex_);
+  ++summary_.frames;
+  summary_.tracking_ms.push_back(result.tracking_ms);
+  if (outcome.relocalised) ++summary_.relocalisations;
+  if (outcome.initialised_now && summary_.initialised_frame < 0) {
+    summary_.initialised_frame = frame.index;
+    summary_.initialised_t_s = result.t_s;
+  }
+  if (outcome.state == TrackingState::kOk) ++summary_.tracked;
+  else if (outcome.state == TrackingState::kLost || before != TrackingState::kNotInitialised) ++summary_.lost;
+  else ++summary_.before_initialisation;
+  return result;
+}
+
+void Slam::AlignWithTelemetry(Map& map) {
+  if (settings_.scale == "none") return;
+  if (settings_.scale == "initialisation" && metric_) return;
+  std::vector<KeyframePose> poses;
+  {
+    std::lock_guard lock(map.mutex);
+    std::vector<KeyFrame*> keyframes = map.KeyFrames();
+    const size_t window = static_cast<size_t>(settings_.scale_window_keyframes);
+    if (settings_.scale == "initialisation") {
+      if (keyframes.size() < 2) return;
+      keyframes.resize(2);
+    } else if (keyframes.size() > window) {
+      keyframes.erase(keyframes.begin(), keyframes.end() - static_cast<long>(window));
+    }
+    for (KeyFrame* kf : keyframes) poses.push_back({kf->t_s, kf->cam_from_world.inverse()});
+  }
+  const Eigen::Matrix3d body_from_cam = camera_profile_.body_from_cam.linear();
+  std::optional<AlignmentEstimate> estimate;
+  {
+    std::lock_guard lock(telemetry_mutex_);
+    if (settings_.scale == "initialisation") {
+      estimate = EstimateFromTwoKeyframes(poses[0], poses[1], telemetry_, body_from_cam);
+    } else {
+      AlignmentSettings alignment;
+      alignment.min_path_m = settings_.scale_min_path_m;
+      estimate = EstimateWindowAlignment(poses, telemetry_, body_from_cam, alignment);
+    }
+  }
+  if (!estimate) return;
+  const Similarity3& s = estimate->world_T_from_slam;
+  const double relative_sigma = estimate->scale_sigma / s.scale;
+  const bool confident = settings_.scale == "initialisation" || relative_sigma <= kMaxRelativeScaleSigma;
+  const double rotation_change_deg = Eigen::AngleAxisd(s.rotation).angle() * 180 / M_PI;
+  const bool worth_it = !metric_ || std::abs(s.scale - 1) > kMinScaleChange ||
+                        rotation_change_deg > kMinRotationChangeDeg || s.translation.norm() > 0.01;
+  const bool apply = confident && worth_it;
+  if (apply) {
+    std::lock_guard lock(map.mutex);
+    map.Transform(s);
+    scale_total_ = scale_total_ * s.scale;
+    metric_ = true;
+  }
+  std::lock_guard lock(summary_mutex_);
+  summary_.scale.push_back({poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale, relative_sigma,
+                            estimate->rotation_spread_deg, estimate->keyframes, apply});
+}
+
+MapSnapshot Slam::map_snapshot() const {
+  const Map& map = *maps_.back();
+  MapSnapshot snapshot;
+  snapshot.map_index = static_cast<int>(maps_.size()) - 1;
+  std::lock_guard lock(map.mutex);
+  snapshot.metric = metric_;
+  for (const KeyFrame* kf : map.KeyFrames()) snapshot.keyframes.push_back({kf->t_s, kf->cam_from_world.inverse()});
+  for (const MapPoint* p : map.Points())
+    snapshot.points.push_back({p->id, p->position_world, static_cast<int>(p->observations.size())});
+  return snapshot;
+}
+
+Trajectory Slam::KeyFrameTrajectory() const { return map_snapshot().keyframes; }
+
+Trajectory Slam::FrameTrajectory() const {
+  const Map& map = *maps_.back();
+  std::lock_guard lock(map.mutex);
+  Trajectory out;
+  for (const FrameRecord& r : frames_)
+    out.push_back({r.t_s, (r.cam_from_reference * r.reference->CamFromWorld()).inverse()});
+  return out;
+}
+
+SlamSummary Slam::Summary() const {
+  SlamSummary summary;
+  {
+    std::lock_guard lock(summary_mutex_);
+    summary = summary_;
+  }
+  const Map& map = *maps_.back();
+  {
+    std::lock_guard lock(map.mutex);
+    const MapCounters counters = map.Counters();
+    summary.keyframes = counters.keyframes;
+    summary.points = counters.points;
+  }
+  summary.mapping = mapper_.Stats();
+  return summary;
+}
+
+}  // namespace amaius::slam

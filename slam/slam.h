@@ -1,0 +1,122 @@
+// The SLAM as the rest of amaius sees it: Track(frame) → TrackResult, AddTelemetry(sample),
+// map snapshots and trajectories. It owns the local mapping thread; metric scale and gravity
+// come from the telemetry (settings.scale: a sliding window of keyframes by default, or once
+// at initialisation as the paper did).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "core/camera_profile.h"
+#include "core/frame.h"
+#include "core/settings.h"
+#include "core/stamped_pose.h"
+#include "core/telemetry.h"
+#include "slam/local_mapper.h"
+#include "slam/telemetry_alignment.h"
+#include "slam/tracker.h"
+
+namespace amaius::slam {
+
+struct VisiblePoint {
+  uint64_t id = 0;
+  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in the (distorted) image
+};
+
+struct TrackResult {
+  int64_t frame_index = 0;
+  double t_s = 0;
+  TrackingState state = TrackingState::kNotInitialised;
+  bool has_pose = false;
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  std::vector<VisiblePoint> points;  // the map points matched in this frame
+  bool keyframe = false, relocalised = false, initialised = false, new_map = false;
+  bool metric = false;               // the map has a metric, gravity-aligned frame
+  int map_index = 0;
+  double tracking_ms = 0;
+};
+
+struct ScaleRecord {
+  double t_s = 0;
+  double scale = 1;        // metres per map unit at initialisation (all corrections so far)
+  double scale_sigma = 0;  // of the latest estimate, relative to its scale
+  double rotation_spread_deg = 0;
+  int keyframes = 0;
+  bool applied = false;
+};
+
+struct MapSnapshot {
+  int map_index = 0;
+  bool metric = false;
+  Trajectory keyframes;  // world_from_cam
+  struct Point {
+    uint64_t id;
+    Eigen::Vector3d position_world;
+    int observations;
+  };
+  std::vector<Point> points;
+};
+
+struct SlamSummary {
+  int64_t frames = 0, tracked = 0, lost = 0, before_initialisation = 0, relocalisations = 0;
+  int maps = 1;
+  int64_t initialised_frame = -1;
+  double initialised_t_s = 0;
+  size_t keyframes = 0, points = 0;
+  std::vector<ScaleRecord> scale;
+  std::vector<double> tracking_ms;
+  LocalMappingStats mapping;
+};
+
+class Slam {
+ public:
+  Slam(const SlamSettings& settings, const CameraProfile& camera);
+  ~Slam();
+  Slam(const Slam&) = delete;
+  Slam& operator=(const Slam&) = delete;
+
+  // frame.gray must be set.
+  TrackResult Track(const Frame& frame);
+  void AddTelemetry(const TelemetrySample& sample);
+  // Waits until local mapping has processed every keyframe.
+  void Finish();
+
+  MapSnapshot map_snapshot() const;
+  Trajectory KeyFrameTrajectory() const;
+  Trajectory FrameTrajectory() const;  // every tracked frame of the current map
+  SlamSummary Summary() const;
+
+ private:
+  void AlignWithTelemetry(Map& map);  // on the mapping thread
+  void StartNewMap();
+
+  SlamSettings settings_;
+  CameraProfile camera_profile_;
+  OrbExtractor orb_;
+  Pinhole camera_;
+  std::vector<std::unique_ptr<Map>> maps_;  // the last one is current
+  LocalMapper mapper_;
+  Tracker tracker_;
+  std::thread mapping_thread_;
+
+  mutable std::mutex telemetry_mutex_;
+  TelemetryTrack telemetry_;
+
+  struct FrameRecord {
+    double t_s;
+    KeyFrame* reference;
+    Eigen::Isometry3d cam_from_reference;
+  };
+  std::vector<FrameRecord> frames_;  // of the current map
+  mutable std::mutex summary_mutex_;
+  SlamSummary summary_;
+  std::atomic<double> scale_total_{1};  // written by the mapping thread
+  std::atomic<bool> metric_{false};
+};
+
+}  // namespace amaius::slam

@@ -1,0 +1,211 @@
+#include "slam/telemetry_alignment.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+namespace amaius::slam {
+namespace {
+
+Eigen::Matrix3d Attitude(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& m) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+double AngleDeg(const Eigen::Matrix3d& r) { return Eigen::AngleAxisd(r).angle() * 180 / M_PI; }
+
+struct Rotations {
+  Eigen::Matrix3d mean = Eigen::Matrix3d::Identity();
+  double spread_deg = 0;
+};
+
+// Chordal mean of world_T_from_slam over the keyframes, dropping those far from it.
+std::optional<Rotations> MeanRotation(const std::vector<Eigen::Matrix3d>& samples) {
+  if (samples.empty()) return std::nullopt;
+  std::vector<char> used(samples.size(), 1);
+  Rotations out;
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    for (size_t i = 0; i < samples.size(); ++i)
+      if (used[i]) sum += samples[i];
+    out.mean = ProjectToRotation(sum);
+    std::vector<double> angles;
+    for (size_t i = 0; i < samples.size(); ++i) angles.push_back(AngleDeg(out.mean.transpose() * samples[i]));
+    std::vector<double> sorted = angles;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    const double limit = std::max(1.0, 3 * sorted[sorted.size() / 2]);
+    double sum2 = 0;
+    int n = 0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      used[i] = angles[i] <= limit ? 1 : 0;
+      if (used[i]) {
+        sum2 += angles[i] * angles[i];
+        ++n;
+      }
+    }
+    if (n == 0) return std::nullopt;
+    out.spread_deg = std::sqrt(sum2 / n);
+  }
+  return out;
+}
+
+}  // namespace
+
+void TelemetryTrack::Add(const TelemetrySample& sample) {
+  const double t = ToSeconds(sample.t);
+  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(sample.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d velocity = yaw * Eigen::Vector3d(sample.velocity_forward_m_s, sample.velocity_left_m_s,
+                                                         sample.velocity_up_m_s);
+  Sample s{t, Eigen::Vector3d(0, 0, sample.height_m), velocity, sample.roll_rad, sample.pitch_rad, sample.yaw_rad};
+  if (!samples_.empty()) {
+    const Sample& last = samples_.back();
+    if (t <= last.t_s) return;
+    // Trapezoid rule in x and y; the height is measured.
+    const Eigen::Vector3d step = 0.5 * (last.velocity_T + velocity) * (t - last.t_s);
+    s.position_T.head<2>() = last.position_T.head<2>() + step.head<2>();
+  }
+  samples_.push_back(s);
+}
+
+std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s) const {
+  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s) return std::nullopt;
+  auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
+                             [](const Sample& s, double t) { return s.t_s < t; });
+  if (it == samples_.begin()) return it->position_T;
+  const Sample& b = *it;
+  const Sample& a = *(it - 1);
+  const double f = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return Eigen::Vector3d((1 - f) * a.position_T + f * b.position_T);
+}
+
+std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
+  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s) return std::nullopt;
+  auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
+                             [](const Sample& s, double t) { return s.t_s < t; });
+  if (it == samples_.begin()) return Attitude(it->roll, it->pitch, it->yaw);
+  const Sample& b = *it;
+  const Sample& a = *(it - 1);
+  const double f = (t_s - a.t_s) / (b.t_s - a.t_s);
+  const Eigen::Quaterniond qa(Attitude(a.roll, a.pitch, a.yaw)), qb(Attitude(b.roll, b.pitch, b.yaw));
+  return qa.slerp(f, qb).toRotationMatrix();
+}
+
+std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
+                                                         const TelemetryTrack& track,
+                                                         const Eigen::Matrix3d& body_from_cam,
+                                                         const AlignmentSettings& settings) {
+  std::vector<KeyframePose> used;
+  std::vector<Eigen::Vector3d> q;
+  std::vector<Eigen::Matrix3d> rotation_samples;
+  for (const KeyframePose& kf : keyframes) {
+    const auto position = track.PositionAt(kf.t_s);
+    const auto attitude = track.RotationAt(kf.t_s);
+    if (!position || !attitude) continue;
+    used.push_back(kf);
+    q.push_back(*position);
+    rotation_samples.push_back(*attitude * body_from_cam * kf.world_from_cam.linear().transpose());
+  }
+  if (used.size() < 3) return std::nullopt;
+  const auto rotations = MeanRotation(rotation_samples);
+  if (!rotations) return std::nullopt;
+  const Eigen::Matrix3d& R = rotations->mean;
+
+  struct Pair {
+    Eigen::Vector3d dq, a;
+    double dt;
+  };
+  std::vector<Pair> pairs;
+  double path = 0;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (i > 0) path += (q[i] - q[i - 1]).norm();
+    for (size_t j = i + 1; j < used.size(); ++j) {
+      const double dt = used[j].t_s - used[i].t_s;
+      if (dt < settings.min_pair_s) continue;
+      pairs.push_back({q[j] - q[i], R * (used[j].world_from_cam.translation() - used[i].world_from_cam.translation()), dt});
+      break;
+    }
+  }
+  if (pairs.size() < 3 || path < settings.min_path_m) return std::nullopt;
+
+  // x = (s, bx, by); three rows per pair, Huber weights from the residuals' MAD.
+  Eigen::Vector3d x(1, 0, 0);
+  std::vector<double> weight(pairs.size(), 1.0);
+  double sigma_residual = 0;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const Pair& p = pairs[k];
+      Eigen::Matrix3d J;  // d(residual)/dx, rows x y z
+      J << p.a.x(), p.dt, 0, p.a.y(), 0, p.dt, p.a.z(), 0, 0;
+      A += weight[k] * J.transpose() * J;
+      b += weight[k] * J.transpose() * p.dq;
+    }
+    if (std::abs(A.determinant()) < 1e-12) return std::nullopt;
+    x = A.ldlt().solve(b);
+    information = A;
+    std::vector<double> residuals;
+    for (const Pair& p : pairs) {
+      const Eigen::Vector3d predicted(x(0) * p.a.x() + x(1) * p.dt, x(0) * p.a.y() + x(2) * p.dt, x(0) * p.a.z());
+      residuals.push_back((p.dq - predicted).norm());
+    }
+    std::vector<double> sorted = residuals;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    sigma_residual = std::max(1e-3, 1.4826 * sorted[sorted.size() / 2]);
+    const double huber = 1.345 * sigma_residual;
+    for (size_t k = 0; k < pairs.size(); ++k) weight[k] = residuals[k] <= huber ? 1.0 : huber / residuals[k];
+  }
+  if (!(x(0) > 0) || !std::isfinite(x(0))) return std::nullopt;
+
+  AlignmentEstimate estimate;
+  estimate.world_T_from_slam.scale = x(0);
+  estimate.world_T_from_slam.rotation = R;
+  // Each residual vector has three components of variance sigma^2 / 3.
+  const Eigen::Matrix3d covariance = information.inverse() * (sigma_residual * sigma_residual / 3);
+  estimate.scale_sigma = std::sqrt(std::max(0.0, covariance(0, 0)));
+  estimate.velocity_bias_m_s = x.tail<2>();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < used.size(); ++i) offset += q[i] - x(0) * (R * used[i].world_from_cam.translation());
+  estimate.world_T_from_slam.translation = offset / static_cast<double>(used.size());
+  estimate.rotation_spread_deg = rotations->spread_deg;
+  estimate.keyframes = static_cast<int>(used.size());
+  estimate.pairs = static_cast<int>(pairs.size());
+  estimate.outlier_pairs = static_cast<int>(std::count_if(weight.begin(), weight.end(), [](double w) { return w < 0.5; }));
+  estimate.path_m = path;
+  return estimate;
+}
+
+std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first, const KeyframePose& second,
+                                                          const TelemetryTrack& track,
+                                                          const Eigen::Matrix3d& body_from_cam) {
+  const auto q1 = track.PositionAt(first.t_s), q2 = track.PositionAt(second.t_s);
+  const auto r1 = track.RotationAt(first.t_s), r2 = track.RotationAt(second.t_s);
+  if (!q1 || !q2 || !r1 || !r2) return std::nullopt;
+  const double slam_distance = (second.world_from_cam.translation() - first.world_from_cam.translation()).norm();
+  if (slam_distance <= 0) return std::nullopt;
+  const auto rotations = MeanRotation({*r1 * body_from_cam * first.world_from_cam.linear().transpose(),
+                                       *r2 * body_from_cam * second.world_from_cam.linear().transpose()});
+  if (!rotations) return std::nullopt;
+  AlignmentEstimate estimate;
+  estimate.world_T_from_slam.scale = (*q2 - *q1).norm() / slam_distance;
+  if (!(estimate.world_T_from_slam.scale > 0)) return std::nullopt;
+  estimate.world_T_from_slam.rotation = rotations->mean;
+  estimate.world_T_from_slam.translation =
+      *q1 - estimate.world_T_from_slam.scale * (rotations->mean * first.world_from_cam.translation());
+  estimate.rotation_spread_deg = rotations->spread_deg;
+  estimate.keyframes = 2;
+  estimate.pairs = 1;
+  estimate.path_m = (*q2 - *q1).norm();
+  return estimate;
+}
+
+}  // namespace amaius::slam

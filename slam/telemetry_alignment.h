@@ -1,0 +1,80 @@
+// Metric scale and gravity for the monocular map from the drone's telemetry.
+//
+// The telemetry gives, per sample, the velocity in the gravity-aligned body-yaw frame, the
+// attitude and the height above take-off. TelemetryTrack dead-reckons it into a z-up world
+// frame T (x, y from the velocity turned by the yaw; z from the height, which does not drift).
+// The alignment finds world_T_from_slam, a similarity:
+//  - rotation from the attitude: each keyframe gives R_T_cam (attitude times the camera's
+//    mount) against R_slam_cam; their chordal mean is the rotation (roll and pitch of the
+//    attitude make the map's z the true vertical);
+//  - scale from displacements between keyframes at least min_pair_s apart, with a constant
+//    horizontal velocity bias estimated alongside: dq_xy = s R dp_xy + b dt, dq_z = s (R dp)_z,
+//    solved by iteratively reweighted least squares (Huber), which also gives the scale's
+//    standard deviation;
+//  - translation as the mean residual offset.
+// The paper's way (one ratio of displacement norms between the two initialisation frames) is
+// EstimateFromTwoKeyframes.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "core/telemetry.h"
+#include "core/umeyama.h"
+
+namespace amaius::slam {
+
+class TelemetryTrack {
+ public:
+  // Samples must come in time order; an older one is ignored.
+  void Add(const TelemetrySample& sample);
+  bool empty() const { return samples_.empty(); }
+  double first_t_s() const { return samples_.empty() ? 0 : samples_.front().t_s; }
+  double last_t_s() const { return samples_.empty() ? 0 : samples_.back().t_s; }
+  // Position in T at t_s (interpolated); nullopt outside the samples' span.
+  std::optional<Eigen::Vector3d> PositionAt(double t_s) const;
+  // world_T_from_body at t_s.
+  std::optional<Eigen::Matrix3d> RotationAt(double t_s) const;
+
+ private:
+  struct Sample {
+    double t_s;
+    Eigen::Vector3d position_T;
+    Eigen::Vector3d velocity_T;
+    double roll, pitch, yaw;
+  };
+  std::vector<Sample> samples_;
+};
+
+struct KeyframePose {
+  double t_s = 0;
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+};
+
+struct AlignmentEstimate {
+  Similarity3 world_T_from_slam;
+  double scale_sigma = 0;      // standard deviation of the scale
+  double rotation_spread_deg = 0;  // RMS of the per-keyframe rotations about their mean
+  int keyframes = 0, pairs = 0, outlier_pairs = 0;
+  double path_m = 0;           // telemetry travel over the window
+  Eigen::Vector2d velocity_bias_m_s = Eigen::Vector2d::Zero();
+};
+
+struct AlignmentSettings {
+  double min_pair_s = 0.5;
+  double min_path_m = 0.3;
+};
+
+// nullopt without enough keyframes inside the telemetry, motion or a sane solution.
+std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
+                                                         const TelemetryTrack& track,
+                                                         const Eigen::Matrix3d& body_from_cam,
+                                                         const AlignmentSettings& settings);
+
+// The paper's estimate between two keyframes (with the rotation from the attitude).
+std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first, const KeyframePose& second,
+                                                          const TelemetryTrack& track,
+                                                          const Eigen::Matrix3d& body_from_cam);
+
+}  // namespace amaius::slam

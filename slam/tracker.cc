@@ -1,0 +1,369 @@
+#include "slam/tracker.h"
+
+#include <algorithm>
+#include <map>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <set>
+
+#include "slam/bundle_adjustment.h"
+#include "slam/matcher.h"
+
+namespace amaius::slam {
+namespace {
+
+constexpr double kMotionSearchRadiusPx = 15;  // ORB-SLAM's monocular window
+constexpr double kInitWindowPx = 100;
+
+MapPoint* Current(MapPoint* point) {
+  while (point != nullptr && point->bad && point->replaced_by != nullptr) point = point->replaced_by;
+  return point != nullptr && point->bad ? nullptr : point;
+}
+
+}  // namespace
+
+Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb, LocalMapper& mapper)
+    : settings_(settings), camera_(camera), orb_(orb), mapper_(mapper) {
+  init_settings_.min_matches = settings.init_min_matches;
+  init_settings_.min_triangulated = settings.init_min_points;
+  init_settings_.min_parallax_deg = settings.init_min_parallax_deg;
+}
+
+void Tracker::Reset() {
+  state_ = TrackingState::kNotInitialised;
+  init_reference_.reset();
+  velocity_.reset();
+  reference_ = last_keyframe_ = nullptr;
+  local_keyframes_.clear();
+  seen_generation_ = 0;
+  last_ = TrackingFrame{};
+}
+
+TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
+  frame.ResetMatches();
+  if (state_ == TrackingState::kNotInitialised) return Initialise(map, frame);
+
+  std::lock_guard lock(map.mutex);
+  FollowMapTransforms(map);
+  for (auto& p : last_.points) p = Current(p);
+  if (reference_ != nullptr && reference_->bad) reference_ = reference_->parent;
+  TrackingOutcome outcome;
+  bool ok = false;
+  if (state_ == TrackingState::kOk) {
+    ok = velocity_ && TrackWithMotionModel(frame);
+    if (!ok) ok = TrackReferenceKeyFrame(frame);
+  } else {
+    ok = Relocalise(map, frame);
+    outcome.relocalised = ok;
+    if (ok) relocalised_t_s_ = frame.t_s;
+  }
+  if (ok) ok = TrackLocalMap(map, frame);
+  if (!ok) {
+    if (state_ == TrackingState::kOk) lost_since_s_ = frame.t_s;
+    state_ = TrackingState::kLost;
+    velocity_.reset();
+    outcome.state = state_;
+    frame.ResetMatches();
+    return outcome;
+  }
+  state_ = TrackingState::kOk;
+  velocity_ = frame.cam_from_world * last_.cam_from_world.inverse();
+  outcome.inliers = DiscardOutliers(frame);
+  if (NeedKeyFrame(map, frame)) {
+    CreateKeyFrame(map, frame);
+    outcome.keyframe = true;
+  }
+  outcome.state = state_;
+  last_ = frame;
+  return outcome;
+}
+
+void Tracker::FollowMapTransforms(Map& map) {
+  const auto& transforms = map.transforms();
+  for (; seen_generation_ < map.generation(); ++seen_generation_) {
+    const Similarity3& s = transforms[static_cast<size_t>(seen_generation_)];
+    last_.cam_from_world = TransformCamFromWorld(last_.cam_from_world, s);
+    if (velocity_) velocity_->translation() *= s.scale;
+  }
+}
+
+TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
+  TrackingOutcome outcome;
+  if (!init_reference_ || static_cast<int>(frame.features.size()) <= init_settings_.min_matches) {
+    if (static_cast<int>(frame.features.size()) > init_settings_.min_matches) {
+      init_reference_ = frame;
+      init_predicted_px_ = frame.features.points_px;
+    }
+    return outcome;
+  }
+  const MatchContext context{camera_, orb_};
+  std::vector<int> matches;
+  const int matched = SearchForInitialisation(context, init_reference_->features, frame.features,
+                                              init_predicted_px_, matches, kInitWindowPx);
+  if (matched < init_settings_.min_matches) {
+    last_init_failure_ = "too few matches (" + std::to_string(matched) + ")";
+    init_reference_ = frame;
+    init_predicted_px_ = frame.features.points_px;
+    return outcome;
+  }
+  std::vector<Eigen::Vector2d> px1, px2;
+  std::vector<std::pair<int, int>> pairs;
+  for (size_t i = 0; i < matches.size(); ++i) {
+    if (matches[i] < 0) continue;
+    px1.push_back(init_reference_->features.points_px[i]);
+    px2.push_back(frame.features.points_px[static_cast<size_t>(matches[i])]);
+    pairs.emplace_back(static_cast<int>(i), matches[i]);
+  }
+  const InitialisationOutcome attempt = ReconstructTwoViews(camera_, px1, px2, init_settings_);
+  if (!attempt.reconstruction) {
+    last_init_failure_ = attempt.reason;
+    return outcome;
+  }
+  std::lock_guard lock(map.mutex);
+  auto make_keyframe = [&](const TrackingFrame& source, const Eigen::Isometry3d& cam_from_world) {
+    auto kf = std::make_unique<KeyFrame>();
+    kf->frame_index = source.index;
+    kf->t_s = source.t_s;
+    kf->cam_from_world = cam_from_world;
+    kf->features = source.features;
+    kf->points.assign(source.features.size(), nullptr);
+    return map.AddKeyFrame(std::move(kf));
+  };
+  KeyFrame* first = make_keyframe(*init_reference_, Eigen::Isometry3d::Identity());
+  KeyFrame* second = make_keyframe(frame, attempt.reconstruction->cam2_from_cam1);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const auto& point = attempt.reconstruction->points_cam1[k];
+    if (!point) continue;
+    MapPoint* created = map.AddPoint(*point, second);
+    created->first_keyframe_id = second->id;
+    map.AddObservation(created, first, pairs[k].first);
+    map.AddObservation(created, second, pairs[k].second);
+    map.UpdatePointAppearance(created, orb_);
+  }
+  map.UpdateConnections(first);
+  map.UpdateConnections(second);
+  second->parent = first;
+  GlobalBundleAdjustment(map, camera_, orb_, 20);
+  const double median_depth = first->MedianDepth();
+  if (median_depth <= 0 || second->TrackedPoints(1) < init_settings_.min_triangulated) {
+    last_init_failure_ = "too few points after bundle adjustment";
+    init_reference_ = frame;
+    init_predicted_px_ = frame.features.points_px;
+    outcome.discard_map = true;
+    return outcome;
+  }
+  // Median scene depth 1: the unit of the map until telemetry makes it metric.
+  Similarity3 normalise;
+  normalise.scale = 1 / median_depth;
+  map.Transform(normalise);
+  seen_generation_ = map.generation();
+
+  frame.cam_from_world = second->cam_from_world;
+  frame.ResetMatches();
+  for (size_t i = 0; i < second->points.size(); ++i) frame.points[i] = second->points[i];
+  last_ = frame;
+  reference_ = last_keyframe_ = second;
+  last_keyframe_t_s_ = frame.t_s;
+  local_keyframes_ = {first, second};
+  state_ = TrackingState::kOk;
+  mapper_.Enqueue(first);
+  mapper_.Enqueue(second);
+  outcome.state = state_;
+  outcome.initialised_now = true;
+  outcome.keyframe = true;
+  outcome.inliers = second->TrackedPoints(1);
+  return outcome;
+}
+
+int Tracker::DiscardOutliers(TrackingFrame& frame) const {
+  int inliers = 0;
+  for (size_t i = 0; i < frame.points.size(); ++i) {
+    if (frame.points[i] == nullptr) continue;
+    if (frame.outlier[i]) {
+      frame.points[i] = nullptr;
+      frame.outlier[i] = 0;
+    } else if (!frame.points[i]->observations.empty()) {
+      ++inliers;
+    }
+  }
+  return inliers;
+}
+
+bool Tracker::TrackWithMotionModel(TrackingFrame& frame) {
+  const MatchContext context{camera_, orb_};
+  frame.cam_from_world = *velocity_ * last_.cam_from_world;
+  frame.ResetMatches();
+  int matches = SearchByProjection(context, frame, last_, kMotionSearchRadiusPx);
+  if (matches < 20) {
+    frame.ResetMatches();
+    matches = SearchByProjection(context, frame, last_, 2 * kMotionSearchRadiusPx);
+  }
+  if (matches < 20) return false;
+  OptimizePose(camera_, orb_, frame);
+  return DiscardOutliers(frame) >= 10;
+}
+
+bool Tracker::TrackReferenceKeyFrame(TrackingFrame& frame) {
+  if (reference_ == nullptr || reference_->bad) return false;
+  frame.ResetMatches();
+  if (SearchByDescriptors(*reference_, frame, 0.7) < 15) return false;
+  frame.cam_from_world = last_.cam_from_world;
+  OptimizePose(camera_, orb_, frame);
+  return DiscardOutliers(frame) >= 10;
+}
+
+bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
+  // Local keyframes: those that see the frame's points, and their best neighbours.
+  std::map<KeyFrame*, int> sharing;
+  for (MapPoint* p : frame.points) {
+    if (p == nullptr || p->bad) continue;
+    for (auto& [kf, index] : p->observations) ++sharing[kf];
+  }
+  if (sharing.empty()) return false;
+  std::vector<std::pair<int, KeyFrame*>> ranked;
+  for (auto& [kf, count] : sharing)
+    if (!kf->bad) ranked.emplace_back(count, kf);
+  std::sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) { return a.first > b.first; });
+  std::set<KeyFrame*> local;
+  local_keyframes_.clear();
+  for (auto& [count, kf] : ranked) {
+    if (local.size() >= 80) break;
+    if (local.insert(kf).second) local_keyframes_.push_back(kf);
+  }
+  if (!ranked.empty()) reference_ = ranked.front().second;
+  const std::vector<KeyFrame*> first_ring = local_keyframes_;
+  for (KeyFrame* kf : first_ring) {
+    if (local.size() >= 80) break;
+    for (KeyFrame* neighbour : kf->BestCovisible(10)) {
+      if (neighbour->bad || !local.insert(neighbour).second) continue;
+      local_keyframes_.push_back(neighbour);
+      break;
+    }
+    if (kf->parent != nullptr && !kf->parent->bad && local.insert(kf->parent).second) local_keyframes_.push_back(kf->parent);
+  }
+  std::set<MapPoint*> matched;
+  for (MapPoint* p : frame.points)
+    if (p != nullptr) {
+      matched.insert(p);
+      ++p->visible;
+    }
+  std::set<MapPoint*> seen;
+  std::vector<MapPoint*> candidates;
+  for (KeyFrame* kf : local_keyframes_)
+    for (MapPoint* p : kf->points)
+      if (p != nullptr && !p->bad && !matched.count(p) && seen.insert(p).second) candidates.push_back(p);
+  const bool just_relocalised = frame.t_s - relocalised_t_s_ < 2 * settings_.keyframe_max_interval_s;
+  const MatchContext context{camera_, orb_};
+  SearchByProjection(context, frame, candidates, just_relocalised ? 3.0 : 1.0);
+  OptimizePose(camera_, orb_, frame);
+  int inliers = 0;
+  for (size_t i = 0; i < frame.points.size(); ++i) {
+    MapPoint* p = frame.points[i];
+    if (p == nullptr || frame.outlier[i]) continue;
+    ++p->found;
+    if (!p->observations.empty()) ++inliers;
+  }
+  (void)map;
+  const int needed = just_relocalised ? std::max(50, settings_.min_tracked_points) : settings_.min_tracked_points;
+  return inliers >= needed;
+}
+
+bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
+  // Candidates: the keyframes around where tracking was lost, newest first, then the rest.
+  std::vector<KeyFrame*> candidates;
+  std::set<KeyFrame*> added;
+  auto add = [&](KeyFrame* kf) {
+    if (kf != nullptr && !kf->bad && added.insert(kf).second) candidates.push_back(kf);
+  };
+  add(reference_);
+  if (reference_ != nullptr)
+    for (KeyFrame* kf : reference_->BestCovisible(10)) add(kf);
+  std::vector<KeyFrame*> all = map.KeyFrames();
+  for (auto it = all.rbegin(); it != all.rend() && candidates.size() < 30; ++it) add(*it);
+  const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
+  const MatchContext context{camera_, orb_};
+  for (KeyFrame* kf : candidates) {
+    frame.ResetMatches();
+    if (SearchByDescriptors(*kf, frame, 0.75) < 15) continue;
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    std::vector<size_t> index;
+    for (size_t i = 0; i < frame.points.size(); ++i) {
+      if (frame.points[i] == nullptr) continue;
+      const Eigen::Vector3d& p = frame.points[i]->position_world;
+      object.emplace_back(p.x(), p.y(), p.z());
+      image.emplace_back(frame.features.points_px[i].x(), frame.features.points_px[i].y());
+      index.push_back(i);
+    }
+    cv::Mat rvec, tvec;
+    std::vector<int> inliers;
+    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99, inliers,
+                            cv::SOLVEPNP_EPNP) ||
+        inliers.size() < 15)
+      continue;
+    cv::Mat R;
+    cv::Rodrigues(rvec, R);
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d translation;
+    cv::cv2eigen(R, rotation);
+    cv::cv2eigen(tvec, translation);
+    frame.cam_from_world.linear() = rotation;
+    frame.cam_from_world.translation() = translation;
+    std::vector<char> keep(frame.points.size(), 0);
+    for (int k : inliers) keep[index[static_cast<size_t>(k)]] = 1;
+    for (size_t i = 0; i < frame.points.size(); ++i)
+      if (!keep[i]) frame.points[i] = nullptr;
+    if (OptimizePose(camera_, orb_, frame) < 10) continue;
+    DiscardOutliers(frame);
+    // More points by projection from the candidate, then once more.
+    std::vector<MapPoint*> more;
+    for (MapPoint* p : kf->points)
+      if (p != nullptr && !p->bad) more.push_back(p);
+    SearchByProjection(context, frame, more, 3.0);
+    if (OptimizePose(camera_, orb_, frame) >= 50) {
+      reference_ = kf;
+      return true;
+    }
+  }
+  frame.ResetMatches();
+  return false;
+}
+
+bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
+  if (reference_ == nullptr) return false;
+  const size_t keyframes = map.Counters().keyframes;
+  const bool just_relocalised = frame.t_s - relocalised_t_s_ < settings_.keyframe_max_interval_s;
+  if (just_relocalised && keyframes > 30) return false;
+  const int reference_points = reference_->TrackedPoints(keyframes <= 2 ? 2 : 3);
+  int tracked = 0;
+  for (size_t i = 0; i < frame.points.size(); ++i)
+    if (frame.points[i] != nullptr && !frame.outlier[i] && !frame.points[i]->observations.empty()) ++tracked;
+  const bool idle = mapper_.Idle();
+  const bool long_gap = frame.t_s - last_keyframe_t_s_ >= settings_.keyframe_max_interval_s;
+  const bool weak = tracked < settings_.keyframe_tracked_ratio * reference_points && tracked > 15;
+  if (!((long_gap || idle) && weak)) return false;
+  if (idle || settings_.wait_for_mapping) return true;
+  mapper_.InterruptBundleAdjustment();
+  return false;
+}
+
+KeyFrame* Tracker::CreateKeyFrame(Map& map, const TrackingFrame& frame) {
+  auto keyframe = std::make_unique<KeyFrame>();
+  keyframe->frame_index = frame.index;
+  keyframe->t_s = frame.t_s;
+  keyframe->cam_from_world = frame.cam_from_world;
+  keyframe->features = frame.features;
+  keyframe->points.assign(frame.features.size(), nullptr);
+  KeyFrame* kf = map.AddKeyFrame(std::move(keyframe));
+  for (size_t i = 0; i < frame.points.size(); ++i)
+    if (MapPoint* p = frame.points[i]; p != nullptr && !p->bad && !frame.outlier[i])
+      map.AddObservation(p, kf, static_cast<int>(i));
+  map.UpdateConnections(kf);
+  if (kf->parent == nullptr) kf->parent = reference_;
+  reference_ = last_keyframe_ = kf;
+  last_keyframe_t_s_ = frame.t_s;
+  mapper_.Enqueue(kf);
+  return kf;
+}
+
+}  // namespace amaius::slam

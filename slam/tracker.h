@@ -1,0 +1,74 @@
+// Tracking (ORB-SLAM §V): pose of each frame from the constant-velocity model or the
+// reference keyframe, refined against the local map; the keyframe decision; monocular
+// initialisation; relocalisation after loss.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/settings.h"
+#include "slam/initializer.h"
+#include "slam/local_mapper.h"
+#include "slam/map.h"
+#include "slam/tracking_frame.h"
+
+namespace amaius::slam {
+
+enum class TrackingState { kNotInitialised, kOk, kLost };
+
+struct TrackingOutcome {
+  TrackingState state = TrackingState::kNotInitialised;
+  bool initialised_now = false;
+  bool relocalised = false;
+  bool keyframe = false;
+  bool discard_map = false;  // initialisation failed after building a map: start a fresh one
+  int inliers = 0;
+};
+
+class Tracker {
+ public:
+  Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb, LocalMapper& mapper);
+
+  // Tracks one frame against `map`; frame.cam_from_world and frame.points hold the result.
+  TrackingOutcome Track(Map& map, TrackingFrame& frame);
+  void Reset();  // back to initialisation (a new map)
+
+  TrackingState state() const { return state_; }
+  KeyFrame* reference() const { return reference_; }
+  double lost_since_s() const { return lost_since_s_; }
+  const std::string& last_init_failure() const { return last_init_failure_; }
+
+ private:
+  void FollowMapTransforms(Map& map);
+  TrackingOutcome Initialise(Map& map, TrackingFrame& frame);
+  bool TrackWithMotionModel(TrackingFrame& frame);
+  bool TrackReferenceKeyFrame(TrackingFrame& frame);
+  bool TrackLocalMap(Map& map, TrackingFrame& frame);
+  bool Relocalise(Map& map, TrackingFrame& frame);
+  bool NeedKeyFrame(Map& map, const TrackingFrame& frame) const;
+  KeyFrame* CreateKeyFrame(Map& map, const TrackingFrame& frame);
+  int DiscardOutliers(TrackingFrame& frame) const;
+
+  SlamSettings settings_;
+  Pinhole camera_;
+  const OrbExtractor& orb_;
+  LocalMapper& mapper_;
+  InitialiserSettings init_settings_;
+
+  TrackingState state_ = TrackingState::kNotInitialised;
+  std::optional<TrackingFrame> init_reference_;
+  std::vector<Eigen::Vector2d> init_predicted_px_;
+  std::string last_init_failure_;
+  TrackingFrame last_;
+  std::optional<Eigen::Isometry3d> velocity_;  // cam_now_from_cam_last
+  KeyFrame* reference_ = nullptr;
+  KeyFrame* last_keyframe_ = nullptr;
+  double last_keyframe_t_s_ = 0;
+  double relocalised_t_s_ = -1e9;
+  double lost_since_s_ = 0;
+  uint64_t seen_generation_ = 0;
+  std::vector<KeyFrame*> local_keyframes_;
+};
+
+}  // namespace amaius::slam
