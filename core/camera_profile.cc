@@ -1,5 +1,9 @@
 #include "core/camera_profile.h"
 
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <vector>
 
 #include "core/config_reader.h"
@@ -46,6 +50,47 @@ CameraProfile LoadCameraProfile(const std::filesystem::path& file) {
   camera.body_from_cam.linear() =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
   camera.body_from_cam.translation() = Eigen::Vector3d(translation_m.data());
+  return camera;
+}
+
+CameraProfile LoadCameraFile(const std::filesystem::path& file) {
+  if (file.extension() == ".yaml" || file.extension() == ".yml") return LoadCameraProfile(file);
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": cannot read the camera file");
+  std::map<std::string, double> values;
+  std::string line;
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string key, value;
+    static const std::set<std::string> known{"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+    while (words >> key) {
+      if (!known.count(key)) continue;  // other words (fps, notes) are not the camera's
+      const std::string where = file.string() + ":" + std::to_string(line_number) + ": " + key;
+      if (!(words >> value)) throw ConfigError(where + ": expected a value");
+      try {
+        values[key] = std::stod(value);
+      } catch (const std::logic_error&) {
+        throw ConfigError(where + ": expected a number, got '" + value + "'");
+      }
+    }
+  }
+  CameraProfile camera;
+  camera.name = file.stem().string();
+  auto required = [&](const char* key) {
+    auto it = values.find(key);
+    if (it == values.end() || !(it->second > 0)) throw ConfigError(file.string() + ": " + key + ": expected a positive number");
+    return it->second;
+  };
+  camera.width_px = static_cast<int>(required("width"));
+  camera.height_px = static_cast<int>(required("height"));
+  camera.fx = required("fx");
+  camera.fy = required("fy");
+  camera.cx = required("cx");
+  camera.cy = required("cy");
+  const char* distortion_keys[] = {"k1", "k2", "p1", "p2", "k3"};
+  for (size_t i = 0; i < 5; ++i)
+    if (auto it = values.find(distortion_keys[i]); it != values.end()) camera.distortion[i] = it->second;
   return camera;
 }
 

@@ -30,4 +30,9 @@ std::filesystem::path ResolveCameraProfilePath(const std::string& profile,
 // Loads and validates a profile file. Throws ConfigError.
 CameraProfile LoadCameraProfile(const std::filesystem::path& file);
 
+// A profile file (.yaml) or plain intrinsics text: "key value" pairs for width, height, fx,
+// fy, cx, cy and optionally k1 k2 p1 p2 k3, any number per line, '#' comments (the form
+// datasets ship, e.g. KITTI's intrinsics.txt). Throws ConfigError naming what is missing.
+CameraProfile LoadCameraFile(const std::filesystem::path& file);
+
 }  // namespace amaius

@@ -12,5 +12,6 @@ int SimCommand(const std::vector<std::string>& args);
 int EvalCommand(const std::vector<std::string>& args);
 int RecordCommand(const std::vector<std::string>& args);
 int ReplayCommand(const std::vector<std::string>& args);
+int SlamCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius
