@@ -70,6 +70,7 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   init_min_points: 50         # ... points it must triangulate ...
   init_min_parallax_deg: 1.0  # ... with at least this parallax
   min_tracked_points: 30      # fewer inliers and tracking is lost
+  keyframe_min_interval_s: 0.1   # no two keyframes closer in time
   keyframe_max_interval_s: 1.0   # a keyframe at least this often while tracking
   keyframe_tracked_ratio: 0.9    # or when the frame tracks less than this share of the reference keyframe's points
   local_ba_iterations: 10     # local bundle adjustment per keyframe

@@ -88,6 +88,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("init_min_points", slam.init_min_points, 8, 10000);
   reader.Read("init_min_parallax_deg", slam.init_min_parallax_deg, 0.0, 45.0);
   reader.Read("min_tracked_points", slam.min_tracked_points, 6, 10000);
+  reader.Read("keyframe_min_interval_s", slam.keyframe_min_interval_s, 0.0, 60.0);
   reader.Read("keyframe_max_interval_s", slam.keyframe_max_interval_s, 0.01, 60.0);
   reader.Read("keyframe_tracked_ratio", slam.keyframe_tracked_ratio, 0.1, 1.0);
   reader.Read("local_ba_iterations", slam.local_ba_iterations, 0, 100);

@@ -96,6 +96,7 @@ struct SlamSettings {
   int init_min_points = 50;
   double init_min_parallax_deg = 1.0;
   int min_tracked_points = 30;     // fewer inliers: tracking is lost
+  double keyframe_min_interval_s = 0.1;  // no two keyframes closer in time
   double keyframe_max_interval_s = 1.0;  // a keyframe at least this often while tracking
   double keyframe_tracked_ratio = 0.9;   // new keyframe below this share of the reference's points
   int local_ba_iterations = 10;

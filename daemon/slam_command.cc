@@ -108,6 +108,8 @@ int Run(const CommandLine& cli) {
       throw InputError(fmt::format("frame {} is {}x{}, the camera {}x{}", frame.index, frame.gray.cols,
                                    frame.gray.rows, camera.width_px, camera.height_px));
     const slam::TrackResult result = slam.Track(frame);
+    log->debug("frame {} t {:.3f} state {} points {} keyframe {} {:.1f} ms", frame.index, result.t_s,
+               static_cast<int>(result.state), result.points.size(), result.keyframe, result.tracking_ms);
     if (result.initialised) log->info("initialised at frame {} (t {:.2f} s)", frame.index, result.t_s);
     if (result.relocalised) log->info("relocalised at frame {}", frame.index);
     if (result.new_map) log->warn("lost too long: new map {} at frame {}", result.map_index, frame.index);

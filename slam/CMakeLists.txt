@@ -4,3 +4,8 @@ amaius_library(amaius_slam
   SOURCES bundle_adjustment.cc initializer.cc local_mapper.cc map.cc matcher.cc orb_extractor.cc
           map_export.cc slam.cc telemetry_alignment.cc tracker.cc two_view_geometry.cc
   DEPS amaius_core Ceres::ceres opencv_features2d opencv_calib3d opencv_imgproc Threads::Threads)
+
+# Hamming distances: the POPCNT instruction (every x86-64 since 2008) instead of a library call.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(orb_extractor.cc PROPERTIES COMPILE_OPTIONS -mpopcnt)
+endif()

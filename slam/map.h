@@ -88,6 +88,9 @@ class Map {
   std::vector<MapPoint*> Points() const;      // good ones, by id
   MapCounters Counters() const;
   KeyFrame* keyframe_origin() const { return origin_; }
+  // Set once the telemetry made the map metric and gravity-aligned (frame T of the
+  // telemetry, shared by every metric map of a flight).
+  bool metric = false;
 
  private:
   std::unordered_map<uint64_t, std::unique_ptr<KeyFrame>> keyframes_;

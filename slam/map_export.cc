@@ -55,6 +55,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   out += fmt::format("lost: {}\n", s.lost);
   out += fmt::format("tracked_after_initialisation: {:.4f}\n", tracked_share);
   out += fmt::format("relocalisations: {}\n", s.relocalisations);
+  out += fmt::format("relocalisations_refused: {}\n", s.relocalisations_refused);
   out += fmt::format("maps: {}\n", s.maps);
   out += fmt::format("keyframes: {}\n", s.keyframes);
   out += fmt::format("points: {}\n", s.points);
@@ -64,6 +65,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
     out += fmt::format("scale_estimates: {}\n", s.scale.size());
     out += fmt::format("scale_final: {:.5f}\n", last.scale);
     out += fmt::format("scale_sigma_relative: {:.5f}\n", last.scale_sigma);
+    out += fmt::format("scale_corrections_refused: {}\n", s.scale_corrections_refused);
   }
   out += fmt::format("tracking_ms_median: {:.2f}\n", Percentile(s.tracking_ms, 0.5));
   out += fmt::format("tracking_ms_p95: {:.2f}\n", Percentile(s.tracking_ms, 0.95));

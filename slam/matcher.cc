@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
 namespace amaius::slam {
@@ -219,30 +220,42 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
   const Eigen::Vector3d centre1_in_2 = kf2.cam_from_world * kf1.CentreWorld();
   const Eigen::Vector2d epipole = context.camera.Project(centre1_in_2);
   const bool epipole_valid = centre1_in_2.z() > 0;
-  std::vector<int> free2;
+  // All Hamming distances between the free keypoints at once (vectorised), then the
+  // epipolar test only for descriptor-close pairs.
+  std::vector<int> free1, free2;
+  for (size_t i = 0; i < kf1.points.size(); ++i)
+    if (kf1.points[i] == nullptr) free1.push_back(static_cast<int>(i));
   for (size_t j = 0; j < kf2.points.size(); ++j)
     if (kf2.points[j] == nullptr) free2.push_back(static_cast<int>(j));
+  if (free1.empty() || free2.empty()) return {};
+  auto gather = [](const cv::Mat& descriptors, const std::vector<int>& rows) {
+    cv::Mat out(static_cast<int>(rows.size()), descriptors.cols, CV_8U);
+    for (size_t r = 0; r < rows.size(); ++r) descriptors.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
+    return out;
+  };
+  cv::Mat distances;
+  cv::batchDistance(gather(kf1.features.descriptors, free1), gather(kf2.features.descriptors, free2), distances,
+                    CV_32S, cv::noArray(), cv::NORM_HAMMING);
   std::vector<int> best_of_second(kf2.points.size(), -1), best_distance_of_second(kf2.points.size(), 256);
   std::vector<int> match_of_first(kf1.points.size(), -1);
-  for (size_t i = 0; i < kf1.points.size(); ++i) {
-    if (kf1.points[i] != nullptr) continue;
+  for (size_t r = 0; r < free1.size(); ++r) {
+    const auto i = static_cast<size_t>(free1[r]);
     const Eigen::Vector2d& x1 = kf1.features.points_px[i];
     const Eigen::Vector3d line = F21 * x1.homogeneous();
     const double line_norm2 = line.x() * line.x() + line.y() * line.y();
     if (line_norm2 <= 0) continue;
+    const int* row = distances.ptr<int>(static_cast<int>(r));
     int best = -1, best_d = kHammingLow + 1;
-    for (int j : free2) {
-      const auto uj = static_cast<size_t>(j);
+    for (size_t c = 0; c < free2.size(); ++c) {
+      if (row[c] >= best_d) continue;
+      const auto uj = static_cast<size_t>(free2[c]);
       const Eigen::Vector2d& x2 = kf2.features.points_px[uj];
       const double num = line.dot(x2.homogeneous());
       const int level2 = kf2.features.levels[uj];
       if (num * num / line_norm2 > 3.84 * context.orb.sigma2(level2)) continue;
       if (epipole_valid && (x2 - epipole).squaredNorm() < 100 * context.orb.sigma2(level2)) continue;
-      const int d = DescriptorDistance(kf1.features.descriptors, static_cast<int>(i), kf2.features.descriptors, j);
-      if (d < best_d) {
-        best_d = d;
-        best = j;
-      }
+      best_d = row[c];
+      best = free2[c];
     }
     if (best < 0) continue;
     const auto ub = static_cast<size_t>(best);

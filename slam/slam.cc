@@ -1,5 +1,6 @@
 #include "slam/slam.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace amaius::slam {
@@ -13,6 +14,8 @@ OrbSettings ToOrb(const SlamSettings& s) {
 constexpr double kMinScaleChange = 0.002;
 constexpr double kMinRotationChangeDeg = 0.1;
 constexpr double kMaxRelativeScaleSigma = 0.05;
+constexpr double kMaxScaleJump = 0.1;
+constexpr double kMaxRotationJumpDeg = 5;
 
 }  // namespace
 
@@ -25,6 +28,12 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
       tracker_(settings, camera_, orb_, mapper_) {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
+  tracker_.SetRotationSource([this](double t_s) -> std::optional<Eigen::Matrix3d> {
+    std::lock_guard lock(telemetry_mutex_);
+    const auto world_from_body = telemetry_.RotationNear(t_s, 0.5);
+    if (!world_from_body) return std::nullopt;
+    return Eigen::Matrix3d(*world_from_body * camera_profile_.body_from_cam.linear());
+  });
   mapping_thread_ = std::thread([this] { mapper_.Run(); });
 }
 
@@ -45,9 +54,7 @@ void Slam::StartNewMap() {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
   tracker_.Reset();
-  frames_.clear();
   scale_total_ = 1;
-  metric_ = false;
   std::lock_guard lock(summary_mutex_);
   ++summary_.maps;
 }
@@ -87,7 +94,7 @@ TrackResult Slam::Track(const Frame& frame) {
     // The frame's pose as tracked now; its trajectory entry follows its reference keyframe.
     result.has_pose = true;
     result.world_from_cam = tracking.cam_from_world.inverse();
-    result.metric = metric_;
+    result.metric = map.metric;
     for (size_t i = 0; i < tracking.points.size(); ++i) {
       const MapPoint* p = tracking.points[i];
       if (p == nullptr || p->bad) continue;
@@ -96,7 +103,8 @@ TrackResult Slam::Track(const Frame& frame) {
     }
     KeyFrame* reference = tracker_.reference();
     if (reference != nullptr)
-      frames_.push_back({result.t_s, reference, tracking.cam_from_world * reference->CamFromWorld().inverse()});
+      frames_.push_back({result.t_s, maps_.size() - 1, reference,
+                         tracking.cam_from_world * reference->CamFromWorld().inverse()});
   }
   result.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -104,6 +112,7 @@ TrackResult Slam::Track(const Frame& frame) {
   ++summary_.frames;
   summary_.tracking_ms.push_back(result.tracking_ms);
   if (outcome.relocalised) ++summary_.relocalisations;
+  summary_.relocalisations_refused = tracker_.relocalisations_refused();
   if (outcome.initialised_now && summary_.initialised_frame < 0) {
     summary_.initialised_frame = frame.index;
     summary_.initialised_t_s = result.t_s;
@@ -116,10 +125,12 @@ TrackResult Slam::Track(const Frame& frame) {
 
 void Slam::AlignWithTelemetry(Map& map) {
   if (settings_.scale == "none") return;
-  if (settings_.scale == "initialisation" && metric_) return;
   std::vector<KeyframePose> poses;
+  bool metric = false;
   {
     std::lock_guard lock(map.mutex);
+    metric = map.metric;
+    if (settings_.scale == "initialisation" && metric) return;
     std::vector<KeyFrame*> keyframes = map.KeyFrames();
     const size_t window = static_cast<size_t>(settings_.scale_window_keyframes);
     if (settings_.scale == "initialisation") {
@@ -147,40 +158,63 @@ void Slam::AlignWithTelemetry(Map& map) {
   const double relative_sigma = estimate->scale_sigma / s.scale;
   const bool confident = settings_.scale == "initialisation" || relative_sigma <= kMaxRelativeScaleSigma;
   const double rotation_change_deg = Eigen::AngleAxisd(s.rotation).angle() * 180 / M_PI;
-  const bool worth_it = !metric_ || std::abs(s.scale - 1) > kMinScaleChange ||
+  const bool worth_it = !metric || std::abs(s.scale - 1) > kMinScaleChange ||
                         rotation_change_deg > kMinRotationChangeDeg || s.translation.norm() > 0.01;
-  const bool apply = confident && worth_it;
+  // A metric map drifts slowly; a window that asks for a large jump holds a bad track or bad
+  // telemetry, and the map is left as it is.
+  const bool plausible = !metric || (std::abs(s.scale - 1) <= kMaxScaleJump && rotation_change_deg <= kMaxRotationJumpDeg);
+  const bool apply = confident && worth_it && plausible;
   if (apply) {
     std::lock_guard lock(map.mutex);
     map.Transform(s);
+    map.metric = true;
     scale_total_ = scale_total_ * s.scale;
-    metric_ = true;
   }
   std::lock_guard lock(summary_mutex_);
+  if (confident && !plausible) ++summary_.scale_corrections_refused;
   summary_.scale.push_back({poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale, relative_sigma,
                             estimate->rotation_spread_deg, estimate->keyframes, apply});
 }
 
+std::vector<size_t> Slam::ExportedMaps() const {
+  bool all_metric = true;
+  for (const auto& map : maps_) {
+    std::lock_guard lock(map->mutex);
+    all_metric = all_metric && (map->metric || map->Counters().keyframes == 0);
+  }
+  if (!all_metric) return {maps_.size() - 1};
+  std::vector<size_t> all(maps_.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
+
 MapSnapshot Slam::map_snapshot() const {
-  const Map& map = *maps_.back();
   MapSnapshot snapshot;
   snapshot.map_index = static_cast<int>(maps_.size()) - 1;
-  std::lock_guard lock(map.mutex);
-  snapshot.metric = metric_;
-  for (const KeyFrame* kf : map.KeyFrames()) snapshot.keyframes.push_back({kf->t_s, kf->cam_from_world.inverse()});
-  for (const MapPoint* p : map.Points())
-    snapshot.points.push_back({p->id, p->position_world, static_cast<int>(p->observations.size())});
+  snapshot.metric = true;
+  for (size_t index : ExportedMaps()) {
+    const Map& map = *maps_[index];
+    std::lock_guard lock(map.mutex);
+    snapshot.metric = snapshot.metric && map.metric;
+    for (const KeyFrame* kf : map.KeyFrames()) snapshot.keyframes.push_back({kf->t_s, kf->cam_from_world.inverse()});
+    for (const MapPoint* p : map.Points())
+      snapshot.points.push_back({p->id, p->position_world, static_cast<int>(p->observations.size())});
+  }
+  std::sort(snapshot.keyframes.begin(), snapshot.keyframes.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
   return snapshot;
 }
 
 Trajectory Slam::KeyFrameTrajectory() const { return map_snapshot().keyframes; }
 
 Trajectory Slam::FrameTrajectory() const {
-  const Map& map = *maps_.back();
-  std::lock_guard lock(map.mutex);
   Trajectory out;
-  for (const FrameRecord& r : frames_)
-    out.push_back({r.t_s, (r.cam_from_reference * r.reference->CamFromWorld()).inverse()});
+  for (size_t index : ExportedMaps()) {
+    std::lock_guard lock(maps_[index]->mutex);
+    for (const FrameRecord& r : frames_)
+      if (r.map == index) out.push_back({r.t_s, (r.cam_from_reference * r.reference->CamFromWorld()).inverse()});
+  }
+  std::sort(out.begin(), out.end(), [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
   return out;
 }
 

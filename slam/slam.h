@@ -65,6 +65,8 @@ struct MapSnapshot {
 struct SlamSummary {
   int64_t frames = 0, tracked = 0, lost = 0, before_initialisation = 0, relocalisations = 0;
   int maps = 1;
+  int relocalisations_refused = 0;  // fits that disagreed with the attitude
+  int scale_corrections_refused = 0;  // window estimates too far from the metric map
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;
@@ -86,9 +88,10 @@ class Slam {
   // Waits until local mapping has processed every keyframe.
   void Finish();
 
+  // The exported maps' keyframes and points (see ExportedMaps).
   MapSnapshot map_snapshot() const;
   Trajectory KeyFrameTrajectory() const;
-  Trajectory FrameTrajectory() const;  // every tracked frame of the current map
+  Trajectory FrameTrajectory() const;  // every tracked frame of the exported maps
   SlamSummary Summary() const;
 
  private:
@@ -109,14 +112,18 @@ class Slam {
 
   struct FrameRecord {
     double t_s;
+    size_t map;
     KeyFrame* reference;
     Eigen::Isometry3d cam_from_reference;
   };
-  std::vector<FrameRecord> frames_;  // of the current map
+  // The maps whose poses the exports hold: every map when all are metric (they share the
+  // telemetry's frame), else the current one.
+  std::vector<size_t> ExportedMaps() const;
+
+  std::vector<FrameRecord> frames_;
   mutable std::mutex summary_mutex_;
   SlamSummary summary_;
   std::atomic<double> scale_total_{1};  // written by the mapping thread
-  std::atomic<bool> metric_{false};
 };
 
 }  // namespace amaius::slam

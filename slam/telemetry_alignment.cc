@@ -98,6 +98,14 @@ std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
   return qa.slerp(f, qb).toRotationMatrix();
 }
 
+std::optional<Eigen::Matrix3d> TelemetryTrack::RotationNear(double t_s, double max_age_s) const {
+  if (!samples_.empty() && t_s > samples_.back().t_s && t_s - samples_.back().t_s <= max_age_s) {
+    const Sample& last = samples_.back();
+    return Attitude(last.roll, last.pitch, last.yaw);
+  }
+  return RotationAt(t_s);
+}
+
 std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
                                                          const TelemetryTrack& track,
                                                          const Eigen::Matrix3d& body_from_cam,

@@ -36,6 +36,9 @@ class TelemetryTrack {
   std::optional<Eigen::Vector3d> PositionAt(double t_s) const;
   // world_T_from_body at t_s.
   std::optional<Eigen::Matrix3d> RotationAt(double t_s) const;
+  // The same, or the newest sample's when t_s is at most max_age_s past it (live, a frame
+  // arrives before the telemetry that covers it).
+  std::optional<Eigen::Matrix3d> RotationNear(double t_s, double max_age_s) const;
 
  private:
   struct Sample {

@@ -268,7 +268,18 @@ bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
   return inliers >= needed;
 }
 
+std::optional<Eigen::Matrix3d> Tracker::PredictedRotation(double t_s) const {
+  if (!rotation_source_) return std::nullopt;
+  const auto then = rotation_source_(last_.t_s), now = rotation_source_(t_s);
+  if (!then || !now) return std::nullopt;
+  // R_world_cam(now) = R_world_cam(then) * R_cam(then)_cam(now), the latter from the attitude.
+  return Eigen::Matrix3d(last_.cam_from_world.linear().transpose() * then->transpose() * *now);
+}
+
 bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
+  // Repeated textures can fit a wrong pose; the attitude says which way the camera looks.
+  constexpr double kMaxRotationDisagreementDeg = 20;
+  const std::optional<Eigen::Matrix3d> predicted_world_from_cam = PredictedRotation(frame.t_s);
   // Candidates: the keyframes around where tracking was lost, newest first, then the rest.
   std::vector<KeyFrame*> candidates;
   std::set<KeyFrame*> added;
@@ -321,6 +332,13 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
       if (p != nullptr && !p->bad) more.push_back(p);
     SearchByProjection(context, frame, more, 3.0);
     if (OptimizePose(camera_, orb_, frame) >= 50) {
+      if (predicted_world_from_cam) {
+        const Eigen::Matrix3d difference = frame.cam_from_world.linear() * *predicted_world_from_cam;
+        if (Eigen::AngleAxisd(difference).angle() * 180 / M_PI > kMaxRotationDisagreementDeg) {
+          ++relocalisations_refused_;
+          continue;
+        }
+      }
       reference_ = kf;
       return true;
     }
@@ -331,6 +349,8 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
 
 bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
   if (reference_ == nullptr) return false;
+  // Within a frame's time of the minimum interval counts as reached (stamps jitter).
+  if (frame.t_s - last_keyframe_t_s_ < settings_.keyframe_min_interval_s - 0.01) return false;
   const size_t keyframes = map.Counters().keyframes;
   const bool just_relocalised = frame.t_s - relocalised_t_s_ < settings_.keyframe_max_interval_s;
   if (just_relocalised && keyframes > 30) return false;

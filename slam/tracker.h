@@ -3,6 +3,7 @@
 // initialisation; relocalisation after loss.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -30,6 +31,11 @@ class Tracker {
  public:
   Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb, LocalMapper& mapper);
 
+  // world_T_from_cam at a time from the drone's attitude, when known: relocalisation must
+  // agree with it.
+  using RotationSource = std::function<std::optional<Eigen::Matrix3d>(double t_s)>;
+  void SetRotationSource(RotationSource source) { rotation_source_ = std::move(source); }
+
   // Tracks one frame against `map`; frame.cam_from_world and frame.points hold the result.
   TrackingOutcome Track(Map& map, TrackingFrame& frame);
   void Reset();  // back to initialisation (a new map)
@@ -38,6 +44,7 @@ class Tracker {
   KeyFrame* reference() const { return reference_; }
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
+  int relocalisations_refused() const { return relocalisations_refused_; }
 
  private:
   void FollowMapTransforms(Map& map);
@@ -46,6 +53,8 @@ class Tracker {
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(Map& map, TrackingFrame& frame);
   bool Relocalise(Map& map, TrackingFrame& frame);
+  // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
+  std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
   bool NeedKeyFrame(Map& map, const TrackingFrame& frame) const;
   KeyFrame* CreateKeyFrame(Map& map, const TrackingFrame& frame);
   int DiscardOutliers(TrackingFrame& frame) const;
@@ -69,6 +78,8 @@ class Tracker {
   double lost_since_s_ = 0;
   uint64_t seen_generation_ = 0;
   std::vector<KeyFrame*> local_keyframes_;
+  RotationSource rotation_source_;
+  int relocalisations_refused_ = 0;
 };
 
 }  // namespace amaius::slam
