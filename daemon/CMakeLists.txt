@@ -1,6 +1,6 @@
 amaius_library(amaius_cli
   SOURCES cli_common.cc command_line.cc detect_command.cc eval_command.cc link_commands.cc
-          progress_line.cc sim_command.cc slam_command.cc
+          progress_line.cc sim_command.cc slam_command.cc slam_runner.cc
   DEPS amaius_core amaius_video amaius_detect amaius_slam amaius_sim amaius_tello amaius_recording opencv_imgcodecs)
 
 add_executable(amaius amaius_main.cc)

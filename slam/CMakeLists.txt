@@ -3,7 +3,7 @@ find_package(Ceres 2.1 REQUIRED)
 amaius_library(amaius_slam
   SOURCES bundle_adjustment.cc initializer.cc local_mapper.cc map.cc matcher.cc orb_extractor.cc
           map_export.cc slam.cc telemetry_alignment.cc tracker.cc two_view_geometry.cc
-  DEPS amaius_core Ceres::ceres opencv_features2d opencv_calib3d opencv_imgproc Threads::Threads)
+  DEPS amaius_core Ceres::ceres spdlog::spdlog opencv_features2d opencv_calib3d opencv_imgproc Threads::Threads)
 
 # Hamming distances: the POPCNT instruction (every x86-64 since 2008) instead of a library call.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

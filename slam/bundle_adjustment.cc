@@ -1,5 +1,7 @@
 #include "slam/bundle_adjustment.h"
 
+#include "slam/two_view_geometry.h"
+
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
@@ -177,49 +179,65 @@ int Apply(Problem& problem, Map& map, const Pinhole& camera, const OrbExtractor&
 }  // namespace
 
 int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame) {
-  PoseBlock pose(frame.cam_from_world);
+  // Gauss-Newton on SE(3) with a left perturbation (p' = exp(w) p + v), Huber-weighted; a
+  // 6x6 system per iteration is far cheaper than a general solver for this one pose.
   std::vector<size_t> matched;
   for (size_t i = 0; i < frame.points.size(); ++i)
     if (frame.points[i] != nullptr && !frame.points[i]->bad) matched.push_back(i);
   if (matched.size() < 3) return 0;
-  std::vector<Eigen::Vector3d> positions(matched.size());
-  for (size_t k = 0; k < matched.size(); ++k) positions[k] = frame.points[matched[k]]->position_world;
+  const double huber = std::sqrt(kChi2Mono);
+  Eigen::Isometry3d pose = frame.cam_from_world;
   for (size_t i : matched) frame.outlier[i] = 0;
-  ceres::EigenQuaternionManifold quaternion_manifold;
   int inliers = 0;
-  constexpr int kRounds = 4;
+  constexpr int kRounds = 4, kIterations = 10;
   for (int round = 0; round < kRounds; ++round) {
-    ceres::Problem::Options problem_options;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    for (size_t k = 0; k < matched.size(); ++k) {
-      const size_t i = matched[k];
-      if (frame.outlier[i]) continue;
-      const double sigma = std::sqrt(orb.sigma2(frame.features.levels[i]));
-      ceres::LossFunction* loss = round + 1 < kRounds ? new ceres::HuberLoss(std::sqrt(kChi2Mono)) : nullptr;
-      problem.AddResidualBlock(ReprojectionError::Create(camera, frame.features.points_px[i], sigma), loss,
-                               pose.q.data(), pose.t.data(), positions[k].data());
-      problem.SetParameterBlockConstant(positions[k].data());
+    const bool robust = round + 1 < kRounds;
+    for (int iteration = 0; iteration < kIterations; ++iteration) {
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      int used = 0;
+      for (size_t i : matched) {
+        if (frame.outlier[i]) continue;
+        const Eigen::Vector3d p = pose * frame.points[i]->position_world;
+        if (p.z() <= 1e-6) continue;
+        const double inverse_z = 1 / p.z();
+        const Eigen::Vector2d error = camera.Project(p) - frame.features.points_px[i];
+        const double information = 1 / orb.sigma2(frame.features.levels[i]);
+        const double chi = std::sqrt(error.squaredNorm() * information);
+        const double weight = information * (robust && chi > huber ? huber / chi : 1.0);
+        Eigen::Matrix<double, 2, 3> projection;
+        projection << camera.fx * inverse_z, 0, -camera.fx * p.x() * inverse_z * inverse_z, 0, camera.fy * inverse_z,
+            -camera.fy * p.y() * inverse_z * inverse_z;
+        Eigen::Matrix<double, 3, 6> point_jacobian;
+        point_jacobian << Skew(-p), Eigen::Matrix3d::Identity();
+        const Eigen::Matrix<double, 2, 6> J = projection * point_jacobian;
+        H += weight * J.transpose() * J;
+        g += weight * J.transpose() * error;
+        ++used;
+      }
+      if (used < 3) break;
+      const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
+      if (!step.allFinite()) break;
+      Eigen::Isometry3d update = Eigen::Isometry3d::Identity();
+      const double angle = step.head<3>().norm();
+      if (angle > 1e-12) update.linear() = Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix();
+      update.translation() = step.tail<3>();
+      pose = update * pose;
+      if (step.squaredNorm() < 1e-12) break;
     }
-    if (problem.NumResidualBlocks() < 3) return 0;
-    problem.SetManifold(pose.q.data(), &quaternion_manifold);
-    ceres::Solver::Options options = SolverOptions(10, false);
-    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
     // Reclassify every match, so an early outlier can come back.
-    const Eigen::Isometry3d cam_from_world = pose.Pose();
     inliers = 0;
-    for (size_t k = 0; k < matched.size(); ++k) {
-      const size_t i = matched[k];
-      const double chi2 = Chi2(camera, cam_from_world, positions[k], frame.features.points_px[i],
+    for (size_t i : matched) {
+      const double chi2 = Chi2(camera, pose, frame.points[i]->position_world, frame.features.points_px[i],
                                orb.sigma2(frame.features.levels[i]));
       frame.outlier[i] = chi2 > kChi2Mono ? 1 : 0;
       inliers += frame.outlier[i] ? 0 : 1;
     }
     if (inliers < 10) break;
   }
-  frame.cam_from_world = pose.Pose();
+  // Keep the rotation orthonormal after many small updates.
+  pose.linear() = Eigen::Quaterniond(pose.linear()).normalized().toRotationMatrix();
+  frame.cam_from_world = pose;
   return inliers;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/logging.h"
 #include "slam/matcher.h"
 #include "slam/two_view_geometry.h"
 
@@ -11,7 +12,8 @@ namespace amaius::slam {
 
 LocalMapper::LocalMapper(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
                          AfterKeyFrame after_keyframe)
-    : settings_(settings), camera_(camera), orb_(orb), after_keyframe_(std::move(after_keyframe)) {}
+    : settings_(settings), camera_(camera), orb_(orb), after_keyframe_(std::move(after_keyframe)),
+      log_(ModuleLogger("slam")) {}
 
 void LocalMapper::Run() {
   while (true) {
@@ -82,6 +84,11 @@ LocalMappingStats LocalMapper::Stats() const {
 
 void LocalMapper::Process(KeyFrame* keyframe) {
   abort_ba_ = false;
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  auto t0 = Clock::now();
+  double triangulate_ms = 0, fuse_ms = 0, ba_ms = 0, cull_ms = 0;
+  BaReport ba_report;
   {
     std::lock_guard lock(map_->mutex);
     if (keyframe->bad) return;
@@ -94,15 +101,30 @@ void LocalMapper::Process(KeyFrame* keyframe) {
     map_->UpdateConnections(keyframe);
     CullRecentPoints(keyframe);
   }
+  const double insert_ms = ms_since(t0);
+  t0 = Clock::now();
   CreateNewPoints(keyframe);
-  if (QueueLength() == 0) FuseWithNeighbours(keyframe);
+  triangulate_ms = ms_since(t0);
+  if (QueueLength() == 0) {
+    t0 = Clock::now();
+    FuseWithNeighbours(keyframe);
+    fuse_ms = ms_since(t0);
+  }
   if (QueueLength() == 0) {
     LocalBaSettings ba{settings_.local_ba_iterations, settings_.local_ba_max_s};
+    t0 = Clock::now();
     if (map_->Counters().keyframes > 2 && ba.max_iterations > 0)
-      LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_);
+      ba_report = LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_);
+    ba_ms = ms_since(t0);
+    t0 = Clock::now();
     CullKeyFrames(keyframe);
+    cull_ms = ms_since(t0);
   }
   if (after_keyframe_) after_keyframe_(*map_, keyframe);
+  log_->debug("keyframe {}: insert {:.0f} ms, triangulate {:.0f} ms, fuse {:.0f} ms, BA {:.0f} ms ({} free, {} fixed, "
+              "{} points, {} observations), culling {:.0f} ms",
+              keyframe->id, insert_ms, triangulate_ms, fuse_ms, ba_ms, ba_report.keyframes, ba_report.fixed_keyframes,
+              ba_report.points, ba_report.observations, cull_ms);
 }
 
 void LocalMapper::CullRecentPoints(KeyFrame* keyframe) {

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <vector>
 
+#include <spdlog/spdlog.h>
+
 #include "core/settings.h"
 #include "slam/bundle_adjustment.h"
 #include "slam/map.h"
@@ -65,6 +67,7 @@ class LocalMapper {
   std::atomic<bool> abort_ba_{false};
   std::list<MapPoint*> recent_points_;
   LocalMappingStats stats_;
+  std::shared_ptr<spdlog::logger> log_;
 };
 
 }  // namespace amaius::slam

@@ -81,6 +81,8 @@ TrackResult Slam::Track(const Frame& frame) {
     maps_.back() = std::make_unique<Map>();
     mapper_.SetMap(maps_.back().get());
   }
+  // Tracking time ends here: waiting for the mapper (offline mode) is not tracking.
+  result.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (settings_.wait_for_mapping && outcome.keyframe) mapper_.WaitIdle();
 
   Map& map = *maps_.back();
@@ -106,7 +108,6 @@ TrackResult Slam::Track(const Frame& frame) {
       frames_.push_back({result.t_s, maps_.size() - 1, reference,
                          tracking.cam_from_world * reference->CamFromWorld().inverse()});
   }
-  result.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
   std::lock_guard lock(summary_mutex_);
   ++summary_.frames;

@@ -93,6 +93,8 @@ class Slam {
   Trajectory KeyFrameTrajectory() const;
   Trajectory FrameTrajectory() const;  // every tracked frame of the exported maps
   SlamSummary Summary() const;
+  // Why the last initialisation attempt failed (for logs).
+  std::string last_init_failure() const { return tracker_.last_init_failure(); }
 
  private:
   void AlignWithTelemetry(Map& map);  // on the mapping thread

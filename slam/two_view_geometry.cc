@@ -1,6 +1,6 @@
 #include "slam/two_view_geometry.h"
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 namespace amaius::slam {
 
@@ -22,8 +22,10 @@ std::optional<Eigen::Vector3d> Triangulate(const Pinhole& camera, const Eigen::V
   A.row(1) = x1.y() * P1.row(2) - P1.row(1);
   A.row(2) = x2.x() * P2.row(2) - P2.row(0);
   A.row(3) = x2.y() * P2.row(2) - P2.row(1);
-  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(A, Eigen::ComputeFullV);
-  const Eigen::Vector4d X = svd.matrixV().col(3);
+  // The null vector of A is the eigenvector of A^T A with the smallest eigenvalue; the 4x4
+  // symmetric eigensolver is several times faster than an SVD.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(A.transpose() * A);
+  const Eigen::Vector4d X = eigen.eigenvectors().col(0);
   if (std::abs(X.w()) < 1e-12) return std::nullopt;
   return Eigen::Vector3d(X.head<3>() / X.w());
 }

@@ -1,0 +1,136 @@
+#include "daemon/slam_runner.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "core/tum_trajectory.h"
+#include "drivers/recording/recording.h"
+#include "drivers/recording/replayer.h"
+#include "drivers/video/video_decoder.h"
+#include "slam/map_export.h"
+
+namespace amaius {
+namespace {
+
+// Feeds frames to the SLAM and collects its outputs.
+class Feeder {
+ public:
+  Feeder(const Settings& settings, const CameraProfile& camera, const SlamRunOptions& options)
+      : camera_(camera), options_(options), slam_(settings.slam, camera) {}
+
+  bool Done() const { return options_.max_frames >= 0 && frames_ >= options_.max_frames; }
+
+  void Track(const Frame& frame) {
+    if (Done()) return;
+    if (frame.gray.cols != camera_.width_px || frame.gray.rows != camera_.height_px)
+      throw std::runtime_error(fmt::format("frame {} is {}x{}, the camera {}x{}", frame.index, frame.gray.cols,
+                                           frame.gray.rows, camera_.width_px, camera_.height_px));
+    const slam::TrackResult result = slam_.Track(frame);
+    ++frames_;
+    if (options_.on_frame) options_.on_frame(frame, result, slam_);
+  }
+
+  slam::Slam& slam() { return slam_; }
+
+  SlamRun Finish() {
+    slam_.Finish();
+    SlamRun run;
+    run.summary = slam_.Summary();
+    run.snapshot = slam_.map_snapshot();
+    run.keyframes = run.snapshot.keyframes;
+    run.frames = slam_.FrameTrajectory();
+    return run;
+  }
+
+ private:
+  CameraProfile camera_;
+  SlamRunOptions options_;
+  slam::Slam slam_;
+  int64_t frames_ = 0;
+};
+
+Settings ForMode(Settings settings, const SlamRunOptions& options) {
+  // Offline, each keyframe is mapped before the next frame: repeatable, and as a live
+  // mapper that keeps up would do.
+  if (!options.realtime) settings.slam.wait_for_mapping = true;
+  return settings;
+}
+
+}  // namespace
+
+CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
+                              const std::filesystem::path& config_dir) {
+  std::string profile = settings.camera.profile;
+  try {
+    const YAML::Node meta = YAML::LoadFile((dir / "meta.yaml").string());
+    if (meta["camera_profile"]) profile = meta["camera_profile"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error((dir / "meta.yaml").string() + ": " + e.what());
+  }
+  return LoadCameraProfile(ResolveCameraProfilePath(profile, config_dir));
+}
+
+SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings, const CameraProfile& camera,
+                           const SlamRunOptions& options) {
+  const Recording recording = ReadRecording(dir);
+  Feeder feeder(ForMode(settings, options), camera, options);
+  VideoDecoderOptions decoder_options = VideoDecoderOptions::From(settings.video);
+  decoder_options.want_bgr = false;
+  VideoDecoder decoder(decoder_options);
+  auto on_frame = [&](Frame&& frame) { feeder.Track(frame); };
+  std::atomic<bool> stop{false};
+  Replay(recording, !options.realtime,
+         {[&](const TelemetrySample& sample) { feeder.slam().AddTelemetry(sample); },
+          [&](std::span<const uint8_t> unit, Timestamp t) {
+            decoder.Feed(unit, t, on_frame);
+            decoder.EndOfAccessUnit(on_frame);
+            if (feeder.Done()) stop = true;
+          }},
+         &stop);
+  decoder.Flush(on_frame);
+  SlamRun run = feeder.Finish();
+  run.input_errors = recording.errors;
+  return run;
+}
+
+SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings, const CameraProfile& camera,
+                        const SlamRunOptions& options) {
+  std::ifstream in(list);
+  if (!in) throw std::runtime_error("cannot read " + list.string());
+  Feeder feeder(ForMode(settings, options), camera, options);
+  std::string line;
+  int64_t index = 0;
+  for (int n = 1; std::getline(in, line) && !feeder.Done(); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    double t_s = 0;
+    std::string path;
+    if (!(words >> t_s >> path)) throw std::runtime_error(fmt::format("{}:{}: expected 'time path'", list.string(), n));
+    Frame frame;
+    frame.index = index++;
+    frame.t = FromSeconds(t_s);
+    frame.gray = cv::imread((list.parent_path() / path).string(), cv::IMREAD_GRAYSCALE);
+    if (frame.gray.empty()) throw std::runtime_error(fmt::format("{}:{}: cannot read image {}", list.string(), n, path));
+    feeder.Track(frame);
+  }
+  if (index == 0) throw std::runtime_error(list.string() + ": no images listed");
+  return feeder.Finish();
+}
+
+void WriteSlamOutputs(const SlamRun& run, const std::filesystem::path& out) {
+  std::filesystem::create_directories(out);
+  WriteTumTrajectory(run.keyframes, out / "trajectory_kf.txt");
+  WriteTumTrajectory(run.frames, out / "trajectory.txt");
+  slam::WritePly(run.snapshot, out / "map.ply");
+  slam::WriteScaleHistory(run.summary, out / "scale.csv");
+  std::ofstream summary(out / "summary.yaml");
+  summary << slam::FormatSummary(run.summary, run.snapshot.metric);
+  summary.flush();
+  if (!summary) throw std::runtime_error("cannot write " + (out / "summary.yaml").string());
+}
+
+}  // namespace amaius
