@@ -9,3 +9,7 @@ amaius_library(amaius_slam
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(orb_extractor.cc PROPERTIES COMPILE_OPTIONS -mpopcnt)
 endif()
+
+amaius_test(slam_test
+  SOURCES bundle_adjustment_test.cc map_test.cc orb_extractor_test.cc telemetry_alignment_test.cc two_view_test.cc
+  DEPS amaius_slam opencv_imgcodecs)

@@ -160,9 +160,28 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
                                    settings.ransac_iterations, 0.99);
     return ScoreHomography(H, px1, px2);
   });
-  cv::Mat F = cv::findFundamentalMat(p1, p2, cv::FM_RANSAC, std::sqrt(kChi2OneDof), 0.99,
-                                     settings.ransac_iterations);
-  if (!F.empty()) F = F.rowRange(0, 3).clone();
+  // The calibrated counterpart of F: the essential matrix by the five-point solver, far more
+  // accurate than an eight-point F at the same noise; it is scored as F = K^-T E K^-1.
+  const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+  cv::Mat inlier_mask;
+  cv::Mat E = cv::findEssentialMat(p1, p2, K, cv::RANSAC, 0.999, std::sqrt(kChi2OneDof), settings.ransac_iterations,
+                                   inlier_mask);
+  if (E.rows > 3) E = E.rowRange(0, 3).clone();
+  cv::Mat F;
+  if (!E.empty()) {
+    // RANSAC keeps a minimal sample's model; refit F to all its inliers (normalised eight
+    // points, least squares) and project back onto the essential manifold.
+    std::vector<cv::Point2f> q1, q2;
+    for (int i = 0; i < inlier_mask.rows; ++i)
+      if (inlier_mask.at<uint8_t>(i)) q1.push_back(p1[static_cast<size_t>(i)]), q2.push_back(p2[static_cast<size_t>(i)]);
+    const cv::Mat refit = q1.size() >= 8 ? cv::findFundamentalMat(q1, q2, cv::FM_8POINT) : cv::Mat();
+    if (refit.rows == 3) {
+      const cv::Mat E_refit = cv::Mat(K.t()) * refit * cv::Mat(K);
+      cv::SVD svd(E_refit);
+      E = svd.u * cv::Mat::diag(cv::Mat(cv::Vec3d(1, 1, 0))) * svd.vt;
+    }
+    F = cv::Mat(K.inv().t()) * E * cv::Mat(K.inv());
+  }
   const Model fundamental = ScoreFundamental(F, px1, px2);
   const Model homography_model = homography.get();
   const double total = homography_model.score + fundamental.score;
@@ -171,7 +190,6 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
     outcome.reason = "no model fits";
     return outcome;
   }
-  const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   std::vector<Hypothesis> hypotheses;
   const bool use_homography = outcome.homography_score_ratio > settings.homography_ratio;
   const Model& model = use_homography ? homography_model : fundamental;
@@ -186,7 +204,6 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
       hypotheses.push_back(CheckMotion(camera, ToEigen(rotations[i]), t, px1, px2, model.inlier));
     }
   } else {
-    const cv::Mat E = cv::Mat(K.t()) * model.matrix * cv::Mat(K);
     cv::Mat R1, R2, t;
     cv::decomposeEssentialMat(E, R1, R2, t);
     Eigen::Vector3d te;

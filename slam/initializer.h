@@ -1,5 +1,6 @@
 // Monocular initialisation from two frames (ORB-SLAM, Mur-Artal et al. 2015, §IV): a
-// homography and a fundamental matrix estimated in parallel with RANSAC, the model chosen by
+// homography and an essential matrix (scored as the fundamental matrix) estimated in
+// parallel with RANSAC, the model chosen by
 // the ratio of their scores, motion recovered from it and accepted only with a clear winner
 // among the motion hypotheses, enough parallax and enough triangulated points.
 #pragma once

@@ -109,8 +109,10 @@ void Map::EraseKeyFrame(KeyFrame* keyframe) {
   KeyFrame* parent = keyframe->parent;
   if (parent == nullptr || parent->bad) parent = keyframe->covisible_by_weight.empty() ? origin_
                                                                                       : keyframe->covisible_by_weight.front();
+  // Good children move to the new parent; culled ones keep theirs, since their pose is
+  // stored relative to it (and it stays resolvable through its own parent).
   for (auto& [id, other] : keyframes_)
-    if (other->parent == keyframe) other->parent = parent;
+    if (other->parent == keyframe && !other->bad) other->parent = parent;
   keyframe->parent = parent;
   keyframe->cam_from_parent = keyframe->cam_from_world * parent->cam_from_world.inverse();
   keyframe->covisibility.clear();

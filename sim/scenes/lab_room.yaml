@@ -27,10 +27,23 @@ objects:
 passages:
   - {name: between table and couch, from_m: [3.5, 1.1], to_m: [3.5, 3.9]}
   - {name: along the bench, from_m: [1.0, 1.8], to_m: [1.0, 3.2]}
+# Two loops round the room's centre with the camera facing the walls: the drone turns while
+# it moves, as a monocular survey is flown (yaw in place gives the camera no baseline).
 flight:
-  - {position_m: [3.5, 2.5, 1.3], yaw_deg: -90, hover_s: 2}
-  - {position_m: [3.5, 2.4, 1.3], yaw_deg: 0, speed_m_s: 0.3}
-  - {position_m: [4.5, 2.0, 1.4], yaw_deg: 90, speed_m_s: 0.3}
-  - {position_m: [3.5, 2.8, 1.3], yaw_deg: 180, speed_m_s: 0.3}
-  - {position_m: [2.5, 3.0, 1.2], yaw_deg: 270, speed_m_s: 0.3, hover_s: 1}
-  - {position_m: [3.5, 2.5, 1.3], yaw_deg: 270, speed_m_s: 0.3}
+  - {position_m: [3.5, 1.3, 1.3], yaw_deg: -90, hover_s: 2}
+  - {position_m: [4.35, 1.65, 1.35], yaw_deg: -45, speed_m_s: 0.3}
+  - {position_m: [4.70, 2.50, 1.40], yaw_deg: 0, speed_m_s: 0.3}
+  - {position_m: [4.35, 3.35, 1.35], yaw_deg: 45, speed_m_s: 0.3}
+  - {position_m: [3.50, 3.70, 1.30], yaw_deg: 90, speed_m_s: 0.3}
+  - {position_m: [2.65, 3.35, 1.25], yaw_deg: 135, speed_m_s: 0.3}
+  - {position_m: [2.30, 2.50, 1.20], yaw_deg: 180, speed_m_s: 0.3}
+  - {position_m: [2.65, 1.65, 1.25], yaw_deg: 225, speed_m_s: 0.3}
+  - {position_m: [3.50, 1.30, 1.30], yaw_deg: 270, speed_m_s: 0.3, hover_s: 1}
+  - {position_m: [4.35, 1.65, 1.35], yaw_deg: 315, speed_m_s: 0.3}
+  - {position_m: [4.70, 2.50, 1.40], yaw_deg: 360, speed_m_s: 0.3}
+  - {position_m: [4.35, 3.35, 1.35], yaw_deg: 405, speed_m_s: 0.3}
+  - {position_m: [3.50, 3.70, 1.30], yaw_deg: 450, speed_m_s: 0.3}
+  - {position_m: [2.65, 3.35, 1.25], yaw_deg: 495, speed_m_s: 0.3}
+  - {position_m: [2.30, 2.50, 1.20], yaw_deg: 540, speed_m_s: 0.3}
+  - {position_m: [2.65, 1.65, 1.25], yaw_deg: 585, speed_m_s: 0.3}
+  - {position_m: [3.50, 1.30, 1.30], yaw_deg: 630, speed_m_s: 0.3}

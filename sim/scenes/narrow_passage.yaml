@@ -18,8 +18,12 @@ objects:
   - {class: potted plant, position_m: [8.75, 0.95], size_m: [0.4, 0.4, 1.0]}  # beyond the passage
 passages:
   - {name: passage, from_m: [0.5, 0.6], to_m: [8.5, 0.6]}
+# At the end the drone turns round in an arc, moving while it turns (a monocular survey
+# loses its baseline when it yaws in place).
 flight:
   - {position_m: [0.6, 0.65, 1.2], yaw_deg: 0, hover_s: 2}
-  - {position_m: [7.5, 0.7, 1.3], yaw_deg: 0, speed_m_s: 0.35, hover_s: 1}
-  - {position_m: [7.5, 0.6, 1.3], yaw_deg: 180, hover_s: 1}
-  - {position_m: [0.8, 0.6, 1.2], yaw_deg: 180, speed_m_s: 0.35}
+  - {position_m: [7.5, 0.45, 1.3], yaw_deg: 0, speed_m_s: 0.35}
+  - {position_m: [8.05, 0.5, 1.3], yaw_deg: 70, speed_m_s: 0.2}
+  - {position_m: [8.15, 0.8, 1.3], yaw_deg: 130, speed_m_s: 0.2}
+  - {position_m: [7.6, 0.8, 1.25], yaw_deg: 180, speed_m_s: 0.2}
+  - {position_m: [0.8, 0.6, 1.2], yaw_deg: 180, speed_m_s: 0.35, hover_s: 1}

@@ -25,9 +25,14 @@ objects:
   - {class: potted plant, position_m: [10.3, 1.85], size_m: [0.5, 0.5, 1.1]}
 passages:
   - {name: corridor, from_m: [0.5, 1.1], to_m: [11.5, 1.1]}
+# At the end the drone turns round in an arc, moving while it turns (a monocular survey
+# loses its baseline when it yaws in place).
 flight:
   - {position_m: [0.7, 1.1, 1.2], yaw_deg: 0, hover_s: 2}
   - {position_m: [6.0, 1.0, 1.3], yaw_deg: 0, speed_m_s: 0.4}
-  - {position_m: [11.0, 1.1, 1.2], yaw_deg: 0, speed_m_s: 0.4, hover_s: 1}
-  - {position_m: [11.0, 1.1, 1.2], yaw_deg: 180, hover_s: 1}
-  - {position_m: [1.0, 1.2, 1.3], yaw_deg: 180, speed_m_s: 0.4, hover_s: 1}
+  - {position_m: [10.2, 0.7, 1.2], yaw_deg: 0, speed_m_s: 0.4}
+  - {position_m: [10.9, 1.0, 1.25], yaw_deg: 60, speed_m_s: 0.25}
+  - {position_m: [11.0, 1.5, 1.3], yaw_deg: 120, speed_m_s: 0.25}
+  - {position_m: [10.4, 1.7, 1.25], yaw_deg: 180, speed_m_s: 0.25}
+  - {position_m: [6.0, 1.3, 1.3], yaw_deg: 180, speed_m_s: 0.4}
+  - {position_m: [1.2, 1.2, 1.2], yaw_deg: 180, speed_m_s: 0.4, hover_s: 1}

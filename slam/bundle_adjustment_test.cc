@@ -1,0 +1,116 @@
+#include "slam/bundle_adjustment.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace amaius::slam {
+namespace {
+
+const Pinhole kCamera{500, 500, 320, 240, {0, 0}, {640, 480}};
+
+CameraProfile Profile() {
+  CameraProfile camera;
+  camera.width_px = 640;
+  camera.height_px = 480;
+  camera.fx = camera.fy = 500;
+  camera.cx = 320;
+  camera.cy = 240;
+  return camera;
+}
+
+Eigen::Isometry3d Pose(double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  pose.translation() = t;
+  return pose;
+}
+
+double AngleBetween(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle();
+}
+
+TEST(OptimizePose, RecoversAPerturbedPoseAndFlagsOutliers) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  Map map;
+  const Eigen::Isometry3d truth = Pose(0.2, {0.3, 1, 0.1}, {0.2, -0.1, 0.3});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2, 2), depth(3, 8);
+  std::normal_distribution<double> noise(0, 0.7);
+  TrackingFrame frame;
+  const Eigen::Isometry3d world_from_cam = truth.inverse();
+  while (frame.points.size() < 200) {
+    const Eigen::Vector3d p_cam(u(rng), u(rng), depth(rng));
+    const Eigen::Vector2d px = kCamera.Project(p_cam);
+    if (!kCamera.InImage(px)) continue;
+    MapPoint* point = map.AddPoint(world_from_cam * p_cam, nullptr);
+    frame.points.push_back(point);
+    const bool outlier = frame.points.size() % 10 == 0;  // 10 % wrong matches
+    frame.features.points_px.push_back(outlier ? Eigen::Vector2d(u(rng) * 100 + 320, u(rng) * 100 + 240)
+                                               : Eigen::Vector2d(px + Eigen::Vector2d(noise(rng), noise(rng))));
+    frame.features.levels.push_back(0);
+    frame.outlier.push_back(0);
+  }
+  frame.cam_from_world = Pose(0.05, {1, 0, 0}, Eigen::Vector3d(0.1, 0.1, -0.1)) * truth;
+  const int inliers = OptimizePose(kCamera, orb, frame);
+  EXPECT_GE(inliers, 170);
+  EXPECT_LE(inliers, 182);
+  EXPECT_LT(AngleBetween(frame.cam_from_world, truth), 0.003);
+  EXPECT_LT((frame.cam_from_world.translation() - truth.translation()).norm(), 0.02);
+  int flagged = 0;
+  for (size_t i = 9; i < frame.points.size(); i += 10) flagged += frame.outlier[i];
+  EXPECT_GE(flagged, 18);
+}
+
+// Two keyframes and the points between them, with noise on the second pose and the points.
+TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  Map map;
+  const Eigen::Isometry3d pose1 = Eigen::Isometry3d::Identity(), pose2 = Pose(0.05, {0, 1, 0}, {-0.5, 0, 0});
+  std::vector<KeyFrame*> keyframes;
+  for (const Eigen::Isometry3d& pose : {pose1, pose2}) {
+    auto kf = std::make_unique<KeyFrame>();
+    kf->cam_from_world = pose;
+    keyframes.push_back(map.AddKeyFrame(std::move(kf)));
+  }
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), depth(3, 6);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::vector<Eigen::Vector3d> truth;
+  while (truth.size() < 150) {
+    const Eigen::Vector3d p(u(rng), u(rng), depth(rng));
+    if (!kCamera.InImage(kCamera.Project(p)) || !kCamera.InImage(kCamera.Project(pose2 * p))) continue;
+    truth.push_back(p);
+  }
+  for (KeyFrame* kf : keyframes) {
+    kf->features.descriptors = cv::Mat::zeros(static_cast<int>(truth.size()), 32, CV_8U);
+    kf->features.levels.assign(truth.size(), 0);
+    kf->points.assign(truth.size(), nullptr);
+    for (const Eigen::Vector3d& p : truth) kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
+  }
+  for (size_t i = 0; i < truth.size(); ++i) {
+    MapPoint* point = map.AddPoint(truth[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), keyframes[0]);
+    map.AddObservation(point, keyframes[0], static_cast<int>(i));
+    map.AddObservation(point, keyframes[1], static_cast<int>(i));
+  }
+  keyframes[1]->cam_from_world = Pose(0.01, {1, 0, 0}, {0.02, 0, 0}) * pose2;
+  auto rms = [&] {
+    double sum = 0;
+    int n = 0;
+    for (KeyFrame* kf : keyframes)
+      for (size_t i = 0; i < kf->points.size(); ++i) {
+        sum += (kCamera.Project(kf->cam_from_world * kf->points[i]->position_world) - kf->features.points_px[i]).squaredNorm();
+        ++n;
+      }
+    return std::sqrt(sum / n);
+  };
+  const double before = rms();
+  const BaReport report = GlobalBundleAdjustment(map, kCamera, orb, 20);
+  EXPECT_TRUE(report.applied);
+  EXPECT_GT(before, 2.0);
+  EXPECT_LT(rms(), 0.05);
+  EXPECT_EQ(keyframes[0]->cam_from_world.translation(), Eigen::Vector3d::Zero());  // held fixed
+}
+
+}  // namespace
+}  // namespace amaius::slam

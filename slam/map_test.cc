@@ -1,0 +1,95 @@
+#include "slam/map.h"
+
+#include <gtest/gtest.h>
+
+namespace amaius::slam {
+namespace {
+
+Eigen::Isometry3d Pose(double yaw, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  pose.translation() = t;
+  return pose;
+}
+
+KeyFrame* AddKeyFrame(Map& map, const Eigen::Isometry3d& cam_from_world, size_t keypoints) {
+  auto kf = std::make_unique<KeyFrame>();
+  kf->cam_from_world = cam_from_world;
+  kf->points.assign(keypoints, nullptr);
+  kf->features.levels.assign(keypoints, 0);
+  kf->features.descriptors = cv::Mat::zeros(static_cast<int>(keypoints), 32, CV_8U);
+  kf->features.points_px.assign(keypoints, Eigen::Vector2d::Zero());
+  return map.AddKeyFrame(std::move(kf));
+}
+
+TEST(Map, TransformKeepsWhatEachCameraSees) {
+  Map map;
+  KeyFrame* kf = AddKeyFrame(map, Pose(0.3, {0.1, 0.2, 0.3}), 1);
+  MapPoint* point = map.AddPoint({0.5, -0.2, 3}, kf);
+  const Eigen::Vector3d before = kf->cam_from_world * point->position_world;
+  Similarity3 s;
+  s.scale = 2.5;
+  s.rotation = Eigen::AngleAxisd(0.8, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  s.translation = {1, -2, 0.5};
+  map.Transform(s);
+  const Eigen::Vector3d after = kf->cam_from_world * point->position_world;
+  EXPECT_LT((after - s.scale * before).norm(), 1e-9);  // same direction, metric depth
+  EXPECT_EQ(map.generation(), 1u);
+}
+
+TEST(Map, CovisibilityCountsSharedPoints) {
+  Map map;
+  KeyFrame* a = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 40);
+  KeyFrame* b = AddKeyFrame(map, Pose(0.1, {0.1, 0, 0}), 40);
+  KeyFrame* c = AddKeyFrame(map, Pose(0.2, {0.2, 0, 0}), 40);
+  for (int i = 0; i < 40; ++i) {
+    MapPoint* p = map.AddPoint({0, 0, 3}, a);
+    map.AddObservation(p, a, i);
+    map.AddObservation(p, b, i);
+    if (i < 10) map.AddObservation(p, c, i);  // under the threshold of 15
+  }
+  map.UpdateConnections(a);
+  EXPECT_EQ(a->covisibility[b], 40);
+  EXPECT_EQ(a->covisibility.count(c), 0u);
+  EXPECT_EQ(a->BestCovisible(1).front(), b);
+  EXPECT_EQ(b->covisibility[a], 40);
+}
+
+TEST(Map, CulledKeyFrameFollowsItsParent) {
+  Map map;
+  KeyFrame* origin = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 20);
+  KeyFrame* middle = AddKeyFrame(map, Pose(0.1, {0.3, 0, 0}), 20);
+  KeyFrame* last = AddKeyFrame(map, Pose(0.2, {0.6, 0, 0}), 20);
+  middle->parent = origin;
+  last->parent = middle;
+  const Eigen::Isometry3d middle_pose = middle->cam_from_world;
+  map.EraseKeyFrame(middle);
+  EXPECT_TRUE(middle->bad);
+  EXPECT_EQ(last->parent, origin);
+  EXPECT_TRUE(middle->CamFromWorld().isApprox(middle_pose));
+  // A later correction of the parent carries the culled keyframe with it.
+  Similarity3 s;
+  s.scale = 2;
+  map.Transform(s);
+  EXPECT_LT((middle->CamFromWorld().translation() - 2 * middle_pose.translation()).norm(), 1e-9);
+  map.EraseKeyFrame(origin);  // the origin is never culled
+  EXPECT_FALSE(origin->bad);
+}
+
+TEST(Map, PointWithTooFewObservationsIsErased) {
+  Map map;
+  KeyFrame* a = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 1);
+  KeyFrame* b = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 1);
+  KeyFrame* c = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 1);
+  MapPoint* p = map.AddPoint({0, 0, 1}, a);
+  map.AddObservation(p, a, 0);
+  map.AddObservation(p, b, 0);
+  map.AddObservation(p, c, 0);
+  map.EraseObservation(p, c);
+  EXPECT_TRUE(p->bad);
+  EXPECT_EQ(a->points[0], nullptr);
+  EXPECT_EQ(map.Counters().points, 0u);
+}
+
+}  // namespace
+}  // namespace amaius::slam

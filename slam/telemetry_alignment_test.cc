@@ -1,0 +1,113 @@
+#include "slam/telemetry_alignment.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace amaius::slam {
+namespace {
+
+// Body frame FLU; the camera looks forward (OpenCV axes: x right, y down, z forward).
+Eigen::Matrix3d BodyFromCam() {
+  Eigen::Matrix3d r;
+  r << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return r;
+}
+
+struct Flight {
+  std::vector<TelemetrySample> telemetry;
+  std::vector<KeyframePose> keyframes;  // in a SLAM frame: rotated, scaled and shifted
+};
+
+// A drone flying a loop at 0.3 m/s with yaw following the path; the SLAM sees it at 1/scale
+// in a frame turned by slam_from_world.
+Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world, const Eigen::Vector2d& bias_m_s,
+                  double noise_m_s) {
+  std::mt19937 rng(2);
+  std::normal_distribution<double> noise(0, noise_m_s);
+  Flight flight;
+  const double radius = 1.5, speed = 0.3;
+  for (double t = 0; t <= 40; t += 0.1) {
+    const double angle = speed * t / radius;
+    const double yaw = angle;  // heading along the path
+    TelemetrySample s;
+    s.t = FromSeconds(t);
+    s.velocity_forward_m_s = speed + bias_m_s.x() * std::cos(yaw) + bias_m_s.y() * std::sin(yaw) + noise(rng);
+    s.velocity_left_m_s = -bias_m_s.x() * std::sin(yaw) + bias_m_s.y() * std::cos(yaw) + noise(rng);
+    s.velocity_up_m_s = 0.1 * std::cos(t);
+    s.height_m = 1.2 + 0.1 * std::sin(t);
+    s.yaw_rad = yaw;
+    flight.telemetry.push_back(s);
+    if (std::fmod(t + 1e-9, 0.5) < 0.1) {
+      const Eigen::Vector3d position(radius * std::sin(angle), radius * (1 - std::cos(angle)), 1.2 + 0.1 * std::sin(t));
+      const Eigen::Matrix3d world_from_cam = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * BodyFromCam();
+      KeyframePose kf;
+      kf.t_s = t;
+      kf.world_from_cam.linear() = slam_from_world * world_from_cam;
+      kf.world_from_cam.translation() = slam_from_world * (position - Eigen::Vector3d(0, 0, 1.2)) / scale;
+      flight.keyframes.push_back(kf);
+    }
+  }
+  return flight;
+}
+
+TEST(TelemetryAlignment, RecoversScaleAndGravityOverAWindow) {
+  const Eigen::Matrix3d slam_from_world =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  const Flight flight = MakeFlight(4.0, slam_from_world, {0.02, -0.01}, 0.03);
+  TelemetryTrack track;
+  for (const auto& s : flight.telemetry) track.Add(s);
+  const auto estimate = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {});
+  ASSERT_TRUE(estimate);
+  EXPECT_NEAR(estimate->world_T_from_slam.scale, 4.0, 0.04);
+  EXPECT_LT(estimate->scale_sigma, 0.04);
+  EXPECT_GT(estimate->scale_sigma, 0);
+  // The map's z lands on the vertical.
+  const Eigen::Vector3d up = estimate->world_T_from_slam.rotation * slam_from_world * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, up.z())) * 180 / M_PI, 0.5);
+  EXPECT_NEAR(estimate->velocity_bias_m_s.x(), 0.02, 0.01);
+  EXPECT_NEAR(estimate->velocity_bias_m_s.y(), -0.01, 0.01);
+}
+
+TEST(TelemetryAlignment, NeedsMotion) {
+  Flight flight = MakeFlight(2.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+  TelemetryTrack track;
+  for (auto s : flight.telemetry) {
+    s.velocity_forward_m_s = s.velocity_left_m_s = 0;
+    s.height_m = 1.2;
+    track.Add(s);
+  }
+  EXPECT_FALSE(EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {}));
+}
+
+TEST(TelemetryAlignment, PaperModeUsesTwoKeyframes) {
+  const Flight flight = MakeFlight(3.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+  TelemetryTrack track;
+  for (const auto& s : flight.telemetry) track.Add(s);
+  const auto estimate = EstimateFromTwoKeyframes(flight.keyframes[2], flight.keyframes[8], track, BodyFromCam());
+  ASSERT_TRUE(estimate);
+  EXPECT_NEAR(estimate->world_T_from_slam.scale, 3.0, 0.1);
+}
+
+TEST(TelemetryTrack, IntegratesVelocityAndKeepsHeight) {
+  TelemetryTrack track;
+  for (int i = 0; i <= 10; ++i) {
+    TelemetrySample s;
+    s.t = FromSeconds(i * 0.1);
+    s.velocity_forward_m_s = 1.0;
+    s.yaw_rad = M_PI / 2;  // facing +y
+    s.height_m = 2.0;
+    track.Add(s);
+  }
+  const auto p = track.PositionAt(1.0);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x(), 0, 1e-9);
+  EXPECT_NEAR(p->y(), 1.0, 1e-9);
+  EXPECT_NEAR(p->z(), 2.0, 1e-9);
+  EXPECT_FALSE(track.PositionAt(1.5));
+  EXPECT_TRUE(track.RotationNear(1.3, 0.5));
+  EXPECT_FALSE(track.RotationNear(1.8, 0.5));
+}
+
+}  // namespace
+}  // namespace amaius::slam
