@@ -1,5 +1,7 @@
 #include "sim/trajectory_metrics.h"
 
+#include <Eigen/SVD>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -90,6 +92,15 @@ TrajectoryEvaluation EvaluateTrajectory(const Trajectory& ground_truth, const Tr
   }
   const Similarity3& align = result.ground_truth_from_estimate;
 
+  Eigen::Matrix3d rotation_sum = Eigen::Matrix3d::Zero();
+  for (const auto& [g, e] : pairs)
+    rotation_sum += ground_truth[g].world_from_cam.linear() * estimate[e].world_from_cam.linear().transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rotation_sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d fix = Eigen::Matrix3d::Identity();
+  fix(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  const Eigen::Vector3d estimate_up_in_truth = svd.matrixU() * fix * svd.matrixV().transpose() * Eigen::Vector3d::UnitZ();
+  result.gravity_error_deg = std::acos(std::clamp(estimate_up_in_truth.z(), -1.0, 1.0)) * 180 / M_PI;
+
   std::vector<double> position_errors;
   for (size_t i = 0; i < pairs.size(); ++i) {
     position_errors.push_back((truth_positions[i] - align * estimate_positions[i]).norm());
@@ -163,6 +174,7 @@ std::string FormatText(const TrajectoryEvaluation& e) {
   const std::string delta = fmt::format("{} {}", e.rpe_delta, e.rpe_delta_in_frames ? "frames" : "s");
   text += StatsText(("RPE trans / " + delta).c_str(), e.rpe_translation_m, 100, "cm");
   text += StatsText(("RPE rot / " + delta).c_str(), e.rpe_rotation_deg, 1, "deg");
+  text += fmt::format("gravity error        {:.3f} deg (the estimate's z against the true vertical)\n", e.gravity_error_deg);
   return text;
 }
 
@@ -172,11 +184,12 @@ std::string FormatJson(const TrajectoryEvaluation& e) {
   return fmt::format(
       R"({{"schema": "amaius.eval.traj/1", "pairs": {}, "alignment": "{}", "scale": {:.9g}, )"
       R"("rotation_xyzw": [{:.9g}, {:.9g}, {:.9g}, {:.9g}], "translation_m": [{:.9g}, {:.9g}, {:.9g}], )"
-      R"("ate_m": {}, "rpe": {{"delta": {}, "delta_unit": "{}", "translation_m": {}, "rotation_deg": {}}}}})",
+      R"("ate_m": {}, "rpe": {{"delta": {}, "delta_unit": "{}", "translation_m": {}, "rotation_deg": {}}}, )"
+      R"("gravity_error_deg": {:.6g}}})",
       e.pairs, AlignmentName(e.alignment), e.ground_truth_from_estimate.scale, q.x(), q.y(), q.z(),
       q.w(), t.x(), t.y(), t.z(), StatsJson(e.ate_m), e.rpe_delta,
       e.rpe_delta_in_frames ? "frames" : "s", StatsJson(e.rpe_translation_m),
-      StatsJson(e.rpe_rotation_deg));
+      StatsJson(e.rpe_rotation_deg), e.gravity_error_deg);
 }
 
 }  // namespace amaius

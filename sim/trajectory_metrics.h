@@ -41,6 +41,10 @@ struct TrajectoryEvaluation {
   ErrorStats rpe_rotation_deg;
   double rpe_delta = 0;
   bool rpe_delta_in_frames = false;
+  // How far the estimate's world z is from the true vertical: the angle between z and
+  // R z, where R (chordal mean of R_truth R_estimate^T over the pairs) turns the estimate's
+  // world into the truth's. Meaningful when both worlds are meant to be z up.
+  double gravity_error_deg = 0;
 };
 
 // Throws std::runtime_error when fewer than 3 poses associate or the alignment is degenerate.

@@ -61,6 +61,16 @@ TEST(TrajectoryMetrics, AScaledRotatedCopyHasNoErrorAfterSim3) {
   EXPECT_GT(EvaluateTrajectory(truth, estimate, Alignment::kSe3, 0.01, 0, {}).ate_m.rmse, 0.5);
 }
 
+TEST(TrajectoryMetrics, GravityErrorIsTheTiltBetweenTheWorlds) {
+  const Trajectory truth = Circle(1.0, Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d yawed = Eigen::Isometry3d::Identity();
+  yawed.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_LT(EvaluateTrajectory(truth, Circle(1.0, yawed), Alignment::kSe3, 0.01, 0, {}).gravity_error_deg, 1e-6);
+  Eigen::Isometry3d tilted = Eigen::Isometry3d::Identity();
+  tilted.linear() = Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d::UnitX()).toRotationMatrix() * yawed.linear();
+  EXPECT_NEAR(EvaluateTrajectory(truth, Circle(1.0, tilted), Alignment::kSe3, 0.01, 0, {}).gravity_error_deg, 2.0, 1e-6);
+}
+
 TEST(TrajectoryMetrics, OffsetShiftsTheEstimateStamps) {
   const Trajectory truth = Circle(1.0, Eigen::Isometry3d::Identity());
   const Trajectory late = Circle(1.0, Eigen::Isometry3d::Identity(), 100.0);

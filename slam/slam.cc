@@ -106,7 +106,7 @@ TrackResult Slam::Track(const Frame& frame) {
     KeyFrame* reference = tracker_.reference();
     if (reference != nullptr)
       frames_.push_back({result.t_s, maps_.size() - 1, reference,
-                         tracking.cam_from_world * reference->CamFromWorld().inverse()});
+                         tracking.cam_from_world * reference->CamFromWorld().inverse(), map.generation()});
   }
 
   std::lock_guard lock(summary_mutex_);
@@ -211,9 +211,15 @@ Trajectory Slam::KeyFrameTrajectory() const { return map_snapshot().keyframes; }
 Trajectory Slam::FrameTrajectory() const {
   Trajectory out;
   for (size_t index : ExportedMaps()) {
-    std::lock_guard lock(maps_[index]->mutex);
-    for (const FrameRecord& r : frames_)
-      if (r.map == index) out.push_back({r.t_s, (r.cam_from_reference * r.reference->CamFromWorld()).inverse()});
+    const Map& map = *maps_[index];
+    std::lock_guard lock(map.mutex);
+    for (const FrameRecord& r : frames_) {
+      if (r.map != index) continue;
+      Eigen::Isometry3d cam_from_reference = r.cam_from_reference;
+      for (uint64_t g = r.map_generation; g < map.generation(); ++g)
+        cam_from_reference.translation() *= map.transforms()[static_cast<size_t>(g)].scale;
+      out.push_back({r.t_s, (cam_from_reference * r.reference->CamFromWorld()).inverse()});
+    }
   }
   std::sort(out.begin(), out.end(), [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
   return out;

@@ -117,6 +117,7 @@ class Slam {
     size_t map;
     KeyFrame* reference;
     Eigen::Isometry3d cam_from_reference;
+    uint64_t map_generation;  // later map transforms scale cam_from_reference's translation
   };
   // The maps whose poses the exports hold: every map when all are metric (they share the
   // telemetry's frame), else the current one.

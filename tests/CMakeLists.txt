@@ -27,3 +27,9 @@ if(NOT AMAIUS_FUZZ AND NOT AMAIUS_SANITIZE)
   set_tests_properties(TelloPeers.NpmClientsAndRecordAtTheDronesAddress PROPERTIES
                        LABELS integration SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300)
 endif()
+
+# The SLAM on KITTI 07, the stationary EuRoC excerpt and a simulated flight.
+amaius_test(slam_datasets_test
+  SOURCES slam_datasets_test.cc
+  DEPS amaius_cli amaius_sim
+  LABELS integration)
