@@ -50,6 +50,8 @@ bench: build models
 	$(BUILD)/bench/render_bench
 	$(BUILD)/bench/sim_detection_rates
 	$(BUILD)/bench/tello_link_bench
+	$(BUILD)/bench/slam_bench
+	$(BUILD)/bench/slam_accuracy_bench
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

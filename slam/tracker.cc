@@ -288,9 +288,13 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   };
   add(reference_);
   if (reference_ != nullptr)
-    for (KeyFrame* kf : reference_->BestCovisible(10)) add(kf);
+    for (KeyFrame* kf : reference_->BestCovisible(4)) add(kf);
+  // Then the rest, a few per frame in turn, so a lost frame costs a bounded time.
+  constexpr size_t kCandidatesPerFrame = 8;
   std::vector<KeyFrame*> all = map.KeyFrames();
-  for (auto it = all.rbegin(); it != all.rend() && candidates.size() < 30; ++it) add(*it);
+  for (size_t k = 0; k < all.size() && candidates.size() < kCandidatesPerFrame; ++k)
+    add(all[(relocalisation_cursor_ + k) % all.size()]);
+  relocalisation_cursor_ += kCandidatesPerFrame;
   const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
   const MatchContext context{camera_, orb_};
   for (KeyFrame* kf : candidates) {
@@ -358,6 +362,14 @@ bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
   int tracked = 0;
   for (size_t i = 0; i < frame.points.size(); ++i)
     if (frame.points[i] != nullptr && !frame.outlier[i] && !frame.points[i]->observations.empty()) ++tracked;
+  // A camera that has neither moved nor turned since the last keyframe gives it nothing to
+  // triangulate: hovering must not fill the map with copies (and cull its points by them).
+  if (last_keyframe_ != nullptr && !last_keyframe_->bad && tracked > 2 * settings_.min_tracked_points) {
+    const Eigen::Isometry3d kf_from_frame = last_keyframe_->cam_from_world * frame.cam_from_world.inverse();
+    const double baseline = kf_from_frame.translation().norm();
+    const double turned_deg = Eigen::AngleAxisd(kf_from_frame.linear()).angle() * 180 / M_PI;
+    if (baseline < 0.02 * last_keyframe_->MedianDepth() && turned_deg < 5) return false;
+  }
   const bool idle = mapper_.Idle();
   const bool long_gap = frame.t_s - last_keyframe_t_s_ >= settings_.keyframe_max_interval_s;
   const bool weak = tracked < settings_.keyframe_tracked_ratio * reference_points && tracked > 15;

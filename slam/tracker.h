@@ -80,6 +80,7 @@ class Tracker {
   std::vector<KeyFrame*> local_keyframes_;
   RotationSource rotation_source_;
   int relocalisations_refused_ = 0;
+  size_t relocalisation_cursor_ = 0;
 };
 
 }  // namespace amaius::slam
