@@ -78,5 +78,5 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   new_map_after_lost_s: 3.0   # relocalisation failing this long starts a new map (the old one is kept)
   wait_for_mapping: false     # true: tracking waits for each keyframe's local mapping (offline, repeatable)
   scale: window               # window (sliding-window alignment with telemetry), initialisation (once, the paper's way) or none
-  scale_window_keyframes: 60  # keyframes in the sliding window
+  scale_window_keyframes: 300 # keyframes in the sliding window (a 60 s flight fits whole)
   scale_min_path_m: 0.3       # travel by telemetry before the first scale estimate

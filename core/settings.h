@@ -104,7 +104,7 @@ struct SlamSettings {
   double new_map_after_lost_s = 3.0;  // relocalisation failing this long starts a new map
   bool wait_for_mapping = false;   // true: tracking waits for each keyframe's local mapping (offline, repeatable)
   std::string scale = "window";    // metric scale and gravity: window, initialisation or none
-  int scale_window_keyframes = 60; // keyframes of the sliding window
+  int scale_window_keyframes = 300;  // keyframes of the sliding window (a 60 s flight fits)
   double scale_min_path_m = 0.3;   // travel (by telemetry) before the first estimate
   bool operator==(const SlamSettings&) const = default;
 };

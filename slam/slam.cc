@@ -93,6 +93,9 @@ TrackResult Slam::Track(const Frame& frame) {
   result.map_index = static_cast<int>(maps_.size()) - 1;
   if (outcome.state == TrackingState::kOk) {
     std::lock_guard lock(map.mutex);
+    // The mapper may have moved the map (a scale correction) since the tracker let go of it.
+    for (uint64_t g = tracker_.seen_generation(); g < map.generation(); ++g)
+      tracking.cam_from_world = TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
     // The frame's pose as tracked now; its trajectory entry follows its reference keyframe.
     result.has_pose = true;
     result.world_from_cam = tracking.cam_from_world.inverse();

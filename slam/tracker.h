@@ -45,6 +45,8 @@ class Tracker {
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
   int relocalisations_refused() const { return relocalisations_refused_; }
+  // The map generation the last frame's pose is expressed in.
+  uint64_t seen_generation() const { return seen_generation_; }
 
  private:
   void FollowMapTransforms(Map& map);
