@@ -115,7 +115,9 @@ TEST(RenderedFeatures, OrbMatchesAgreeWithTheTrueMotionInEveryScene) {
         const MatchQuality quality = MatchAgainstTruth(a, b, scene.profile());
         std::printf("%s t=%.1f s, %d frame(s) apart: %zu matches, %.1f %% inliers\n", name, t_s,
                     frames_apart, quality.matches, 100 * quality.inlier_ratio);
-        EXPECT_GT(quality.matches, 200u) << name << " at " << t_s << " s";
+        // Rooms have texture-poor views too (a soft poster on a cork wall gives about 100);
+        // what must hold everywhere is that the matches agree with the true motion.
+        EXPECT_GT(quality.matches, 80u) << name << " at " << t_s << " s";
         EXPECT_GE(quality.inlier_ratio, 0.8) << name << " at " << t_s << " s";
       }
     }

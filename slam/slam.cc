@@ -181,15 +181,13 @@ void Slam::AlignWithTelemetry(Map& map) {
 }
 
 std::vector<size_t> Slam::ExportedMaps() const {
-  bool all_metric = true;
-  for (const auto& map : maps_) {
-    std::lock_guard lock(map->mutex);
-    all_metric = all_metric && (map->metric || map->Counters().keyframes == 0);
+  std::vector<size_t> metric;
+  for (size_t i = 0; i < maps_.size(); ++i) {
+    std::lock_guard lock(maps_[i]->mutex);
+    if (maps_[i]->metric) metric.push_back(i);
   }
-  if (!all_metric) return {maps_.size() - 1};
-  std::vector<size_t> all(maps_.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  return all;
+  if (metric.empty()) return {maps_.size() - 1};
+  return metric;
 }
 
 MapSnapshot Slam::map_snapshot() const {

@@ -119,8 +119,8 @@ class Slam {
     Eigen::Isometry3d cam_from_reference;
     uint64_t map_generation;  // later map transforms scale cam_from_reference's translation
   };
-  // The maps whose poses the exports hold: every map when all are metric (they share the
-  // telemetry's frame), else the current one.
+  // The maps whose poses the exports hold: the metric ones (they share the telemetry's
+  // frame), or the current one while none is metric.
   std::vector<size_t> ExportedMaps() const;
 
   std::vector<FrameRecord> frames_;
