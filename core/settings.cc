@@ -98,6 +98,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.ReadChoice("scale", slam.scale, {"window", "initialisation", "none"});
   reader.Read("scale_window_keyframes", slam.scale_window_keyframes, 3, 10000);
   reader.Read("scale_min_path_m", slam.scale_min_path_m, 0.0, 100.0);
+  reader.Read("telemetry_in_bundle_adjustment", slam.telemetry_in_bundle_adjustment);
 }
 
 }  // namespace

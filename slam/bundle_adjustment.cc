@@ -41,6 +41,27 @@ struct ReprojectionError {
   double fx, fy, cx, cy, u, v, inverse_sigma;
 };
 
+// Camera centres C = -R^T t of two poses against a measured displacement, over its sigma.
+struct DisplacementError {
+  DisplacementError(const MeasuredDisplacement& m) : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
+
+  template <typename T>
+  bool operator()(const T* q1_xyzw, const T* t1, const T* q2_xyzw, const T* t2, T* residual) const {
+    const Eigen::Quaternion<T> q1(q1_xyzw[3], q1_xyzw[0], q1_xyzw[1], q1_xyzw[2]);
+    const Eigen::Quaternion<T> q2(q2_xyzw[3], q2_xyzw[0], q2_xyzw[1], q2_xyzw[2]);
+    const Eigen::Matrix<T, 3, 1> c1 = -(q1.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t1));
+    const Eigen::Matrix<T, 3, 1> c2 = -(q2.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t2));
+    for (int k = 0; k < 3; ++k) residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasuredDisplacement& m) {
+    return new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 3, 4, 3>(new DisplacementError(m));
+  }
+
+  Eigen::Vector3d measured, inverse_sigma;
+};
+
 double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world, const Eigen::Vector3d& p_world,
             const Eigen::Vector2d& px, double sigma2, bool* behind = nullptr) {
   const Eigen::Vector3d p = cam_from_world * p_world;
@@ -83,7 +104,13 @@ struct Observation {
   MapPoint* map_point;
 };
 
+struct Displacement {
+  size_t from_pose, to_pose;
+  MeasuredDisplacement measured;
+};
+
 struct Problem {
+  std::vector<Displacement> displacements;
   std::vector<PoseBlock> poses;
   std::vector<char> pose_fixed;
   std::vector<KeyFrame*> keyframes;
@@ -131,6 +158,11 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
     ceres_problem.AddResidualBlock(ReprojectionError::Create(camera, o.px, std::sqrt(o.sigma2)),
                                    new ceres::HuberLoss(huber), problem.poses[o.pose].q.data(),
                                    problem.poses[o.pose].t.data(), problem.points[o.point].data());
+  }
+  for (Displacement& d : problem.displacements) {
+    ceres_problem.AddResidualBlock(DisplacementError::Create(d.measured), new ceres::HuberLoss(3.0),
+                                   problem.poses[d.from_pose].q.data(), problem.poses[d.from_pose].t.data(),
+                                   problem.poses[d.to_pose].q.data(), problem.poses[d.to_pose].t.data());
   }
   for (size_t i = 0; i < problem.poses.size(); ++i) {
     double* q = problem.poses[i].q.data();
@@ -243,10 +275,11 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
 
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
-                               const std::atomic<bool>* abort) {
+                               const std::atomic<bool>* abort, const DisplacementSource& displacements) {
   BaReport report;
   Problem problem;
   uint64_t generation = 0;
+  bool metric = false;
   {
     std::lock_guard lock(map.mutex);
     if (keyframe->bad) return report;
@@ -277,12 +310,27 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     }
     problem = Collect(free_keyframes, fixed, points, orb);
     generation = map.generation();
+    metric = map.metric;
     report.keyframes = static_cast<int>(free_keyframes.size());
     report.fixed_keyframes = static_cast<int>(fixed.size());
     report.points = static_cast<int>(points.size());
     report.observations = static_cast<int>(problem.observations.size());
   }
   if (problem.observations.empty()) return report;
+  if (metric && displacements) {
+    // Consecutive keyframes of the window in time, at least one of each pair free.
+    std::vector<size_t> order(problem.poses.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return problem.keyframes[a]->t_s < problem.keyframes[b]->t_s; });
+    for (size_t k = 0; k + 1 < order.size(); ++k) {
+      const size_t a = order[k], b = order[k + 1];
+      if (problem.pose_fixed[a] && problem.pose_fixed[b]) continue;
+      if (const auto measured = displacements(problem.keyframes[a]->t_s, problem.keyframes[b]->t_s))
+        problem.displacements.push_back({a, b, *measured});
+    }
+    report.displacements = static_cast<int>(problem.displacements.size());
+  }
   Solve(problem, camera, settings.max_iterations, abort, settings.max_seconds);
   std::lock_guard lock(map.mutex);
   if (map.generation() != generation) return report;

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
+#include <optional>
 
 #include "slam/map.h"
 #include "slam/pinhole.h"
@@ -25,17 +27,28 @@ struct LocalBaSettings {
   bool operator==(const LocalBaSettings&) const = default;
 };
 
+// The displacement between two keyframes' camera centres the drone's own sensors measured
+// (metric, in the map frame once the map is metric), with its standard deviation.
+struct MeasuredDisplacement {
+  Eigen::Vector3d displacement_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();
+};
+using DisplacementSource = std::function<std::optional<MeasuredDisplacement>(double from_t_s, double to_t_s)>;
+
 struct BaReport {
   int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0, outliers_removed = 0;
+  int displacements = 0;  // telemetry terms between consecutive keyframes
   bool applied = false;  // false when the map moved underneath (a scale correction)
 };
 
 // Adjusts the keyframe, its covisible neighbours and the points they see; keyframes that see
 // those points but are not neighbours hold still. Reads and writes the map under its mutex
-// and solves without it. abort stops the solver early (a new keyframe waits).
+// and solves without it. abort stops the solver early (a new keyframe waits). On a metric
+// map, displacements (when given) tie consecutive keyframes of the window to what the
+// telemetry measured, so the scale cannot drift inside the map.
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
-                               const std::atomic<bool>* abort);
+                               const std::atomic<bool>* abort, const DisplacementSource& displacements = {});
 
 // Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex.
 BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,

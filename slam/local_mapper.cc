@@ -11,8 +11,9 @@
 namespace amaius::slam {
 
 LocalMapper::LocalMapper(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
-                         AfterKeyFrame after_keyframe)
+                         AfterKeyFrame after_keyframe, DisplacementSource displacements)
     : settings_(settings), camera_(camera), orb_(orb), after_keyframe_(std::move(after_keyframe)),
+      displacements_(std::move(displacements)),
       log_(ModuleLogger("slam")) {}
 
 void LocalMapper::Run() {
@@ -114,7 +115,7 @@ void LocalMapper::Process(KeyFrame* keyframe) {
     LocalBaSettings ba{settings_.local_ba_iterations, settings_.local_ba_max_s};
     t0 = Clock::now();
     if (map_->Counters().keyframes > 2 && ba.max_iterations > 0)
-      ba_report = LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_);
+      ba_report = LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_, displacements_);
     ba_ms = ms_since(t0);
     t0 = Clock::now();
     CullKeyFrames(keyframe);
@@ -122,9 +123,9 @@ void LocalMapper::Process(KeyFrame* keyframe) {
   }
   if (after_keyframe_) after_keyframe_(*map_, keyframe);
   log_->debug("keyframe {}: insert {:.0f} ms, triangulate {:.0f} ms, fuse {:.0f} ms, BA {:.0f} ms ({} free, {} fixed, "
-              "{} points, {} observations), culling {:.0f} ms",
+              "{} points, {} observations, {} displacements), culling {:.0f} ms",
               keyframe->id, insert_ms, triangulate_ms, fuse_ms, ba_ms, ba_report.keyframes, ba_report.fixed_keyframes,
-              ba_report.points, ba_report.observations, cull_ms);
+              ba_report.points, ba_report.observations, ba_report.displacements, cull_ms);
 }
 
 void LocalMapper::CullRecentPoints(KeyFrame* keyframe) {

@@ -32,7 +32,7 @@ class LocalMapper {
   using AfterKeyFrame = std::function<void(Map&, KeyFrame*)>;
 
   LocalMapper(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
-              AfterKeyFrame after_keyframe);
+              AfterKeyFrame after_keyframe, DisplacementSource displacements = {});
 
   // Runs until Stop(); the thread that calls it is the mapping thread.
   void Run();
@@ -57,6 +57,7 @@ class LocalMapper {
   Pinhole camera_;
   const OrbExtractor& orb_;
   AfterKeyFrame after_keyframe_;
+  DisplacementSource displacements_;
   Map* map_ = nullptr;
 
   mutable std::mutex queue_mutex_;

@@ -24,7 +24,8 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
       camera_profile_(camera),
       orb_(ToOrb(settings), camera),
       camera_(Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
-      mapper_(settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); }),
+      mapper_(settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
+              [this](double from_t_s, double to_t_s) { return MeasuredDisplacementBetween(from_t_s, to_t_s); }),
       tracker_(settings, camera_, orb_, mapper_) {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
@@ -127,6 +128,21 @@ TrackResult Slam::Track(const Frame& frame) {
   return result;
 }
 
+std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s, double to_t_s) const {
+  if (!settings_.telemetry_in_bundle_adjustment) return std::nullopt;
+  std::lock_guard lock(telemetry_mutex_);
+  const auto from = telemetry_.PositionAt(from_t_s), to = telemetry_.PositionAt(to_t_s);
+  if (!from || !to) return std::nullopt;
+  const double dt = to_t_s - from_t_s;
+  MeasuredDisplacement measured;
+  measured.displacement_m = *to - *from;
+  measured.displacement_m.head<2>() -= velocity_bias_m_s_ * dt;
+  // Velocity noise and the wire's rounding integrate to about 1 cm plus 3 cm per second; the
+  // height is measured directly.
+  measured.sigma_m = Eigen::Vector3d(0.01 + 0.03 * dt, 0.01 + 0.03 * dt, 0.015);
+  return measured;
+}
+
 void Slam::AlignWithTelemetry(Map& map) {
   if (settings_.scale == "none") return;
   std::vector<KeyframePose> poses;
@@ -173,6 +189,10 @@ void Slam::AlignWithTelemetry(Map& map) {
     map.Transform(s);
     map.metric = true;
     scale_total_ = scale_total_ * s.scale;
+  }
+  if (confident) {
+    std::lock_guard telemetry_lock(telemetry_mutex_);
+    velocity_bias_m_s_ = estimate->velocity_bias_m_s;
   }
   std::lock_guard lock(summary_mutex_);
   if (confident && !plausible) ++summary_.scale_corrections_refused;

@@ -98,6 +98,7 @@ class Slam {
 
  private:
   void AlignWithTelemetry(Map& map);  // on the mapping thread
+  std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s, double to_t_s) const;
   void StartNewMap();
 
   SlamSettings settings_;
@@ -111,6 +112,7 @@ class Slam {
 
   mutable std::mutex telemetry_mutex_;
   TelemetryTrack telemetry_;
+  Eigen::Vector2d velocity_bias_m_s_ = Eigen::Vector2d::Zero();  // the alignment's latest estimate
 
   struct FrameRecord {
     double t_s;
