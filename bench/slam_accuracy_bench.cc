@@ -28,19 +28,24 @@ fs::path BenchDir() { return fs::temp_directory_path() / "amaius-bench"; }
 fs::path RenderOnce(const std::string& scene_name, uint64_t seed, double duration_s) {
   const auto dir = BenchDir() / fmt::format("{}_{}_{:.0f}s", scene_name, seed, duration_s);
   if (fs::exists(dir / "meta.yaml")) return dir;
-  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
+  const Scene scene =
+      LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
   SurveyRenderOptions options;
   options.seed = seed;
   options.duration_s = duration_s;
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())), options, dir);
+  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())),
+               options, dir);
   return dir;
 }
 
 // When the drone first moves 5 cm or turns 3 degrees.
 double MotionStart(const Trajectory& truth) {
   for (const StampedPose& p : truth) {
-    const double moved = (p.world_from_cam.translation() - truth.front().world_from_cam.translation()).norm();
-    const double turned = Eigen::AngleAxisd(p.world_from_cam.linear() * truth.front().world_from_cam.linear().transpose()).angle();
+    const double moved =
+        (p.world_from_cam.translation() - truth.front().world_from_cam.translation()).norm();
+    const double turned = Eigen::AngleAxisd(p.world_from_cam.linear() *
+                                            truth.front().world_from_cam.linear().transpose())
+                              .angle();
     if (moved > 0.05 || turned > 3 * M_PI / 180) return p.t_s;
   }
   return truth.back().t_s;
@@ -52,8 +57,8 @@ double TrackedShare(const slam::SlamSummary& s) {
 }
 
 void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
-  std::printf("%-16s %4s %8s %9s %10s %10s %9s %9s %4s %6s\n", "scene", "seed", "tracked", "init_s", "ate_sim3",
-              "ate_se3", "scale_err", "gravity", "maps", "reloc");
+  std::printf("%-16s %4s %8s %9s %10s %10s %9s %9s %4s %6s\n", "scene", "seed", "tracked", "init_s",
+              "ate_sim3", "ate_se3", "scale_err", "gravity", "maps", "reloc");
   for (const std::string& scene : scenes) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const fs::path dir = RenderOnce(scene, seed, 60);
@@ -63,13 +68,16 @@ void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
       try {
         const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
         const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
-        std::printf("%-16s %4llu %7.1f%% %8.2fs %8.2fcm %8.2fcm %8.2f%% %7.2fdeg %4d %6lld\n", scene.c_str(),
-                    static_cast<unsigned long long>(seed), 100 * TrackedShare(run.summary),
-                    run.summary.initialised_t_s - MotionStart(truth), 100 * sim3.ate_m.rmse, 100 * se3.ate_m.rmse,
-                    100 * std::abs(sim3.ground_truth_from_estimate.scale - 1), se3.gravity_error_deg,
-                    run.summary.maps, static_cast<long long>(run.summary.relocalisations));
+        std::printf("%-16s %4llu %7.1f%% %8.2fs %8.2fcm %8.2fcm %8.2f%% %7.2fdeg %4d %6lld\n",
+                    scene.c_str(), static_cast<unsigned long long>(seed),
+                    100 * TrackedShare(run.summary),
+                    run.summary.initialised_t_s - MotionStart(truth), 100 * sim3.ate_m.rmse,
+                    100 * se3.ate_m.rmse, 100 * std::abs(sim3.ground_truth_from_estimate.scale - 1),
+                    se3.gravity_error_deg, run.summary.maps,
+                    static_cast<long long>(run.summary.relocalisations));
       } catch (const std::runtime_error& e) {
-        std::printf("%-16s %4llu failed: %s\n", scene.c_str(), static_cast<unsigned long long>(seed), e.what());
+        std::printf("%-16s %4llu failed: %s\n", scene.c_str(),
+                    static_cast<unsigned long long>(seed), e.what());
       }
       std::fflush(stdout);
     }
@@ -88,25 +96,30 @@ fs::path WithBlackout(const fs::path& source, double from_s, double to_s) {
   }
   for (const TelemetrySample& sample : recording.telemetry) writer.AddTelemetry(sample);
   writer.Close({{"drone", "tello"}, {"camera_profile", "tello"}});
-  for (const char* file : {"groundtruth.txt"}) fs::copy_file(source / file, dir / file, fs::copy_options::overwrite_existing);
+  for (const char* file : {"groundtruth.txt"})
+    fs::copy_file(source / file, dir / file, fs::copy_options::overwrite_existing);
   return dir;
 }
 
 void Blackout(const Settings& settings) {
   const fs::path dir = WithBlackout(RenderOnce("lab_room", 1, 60), 20, 22);
-  const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
+  const CameraProfile camera =
+      LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
   double first_after_s = -1, tracked_after_s = -1, start_s = -1;
   SlamRunOptions options;
   options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
     const double t = ToSeconds(frame.t);
     if (start_s < 0) start_s = t;
     if (t - start_s >= 22 && first_after_s < 0) first_after_s = t;
-    if (first_after_s >= 0 && tracked_after_s < 0 && result.state == slam::TrackingState::kOk) tracked_after_s = t;
+    if (first_after_s >= 0 && tracked_after_s < 0 && result.state == slam::TrackingState::kOk)
+      tracked_after_s = t;
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, options);
-  std::printf("slam_blackout_2s lab_room resumed_after_s=%.3f relocalisations=%lld maps=%d (target <= 1 s)\n",
-              tracked_after_s >= 0 ? tracked_after_s - first_after_s : -1.0,
-              static_cast<long long>(run.summary.relocalisations), run.summary.maps);
+  std::printf(
+      "slam_blackout_2s lab_room resumed_after_s=%.3f relocalisations=%lld maps=%d (target <= 1 "
+      "s)\n",
+      tracked_after_s >= 0 ? tracked_after_s - first_after_s : -1.0,
+      static_cast<long long>(run.summary.relocalisations), run.summary.maps);
 }
 
 fs::path EurocList() {
@@ -119,7 +132,8 @@ fs::path EurocList() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     const auto comma = line.find(',');
-    list << fmt::format("{:.6f} {}\n", std::stod(line.substr(0, comma)) * 1e-9, (cam / "data" / line.substr(comma + 1)).string());
+    list << fmt::format("{:.6f} {}\n", std::stod(line.substr(0, comma)) * 1e-9,
+                        (cam / "data" / line.substr(comma + 1)).string());
   }
   intrinsics << "width 752 height 480 fx 458.654 fy 457.296 cx 367.215 cy 248.375\n"
                 "k1 -0.28340811 k2 0.07395907 p1 0.00019359 p2 1.76187114e-05\n";
@@ -128,13 +142,18 @@ fs::path EurocList() {
 
 void Euroc(const Settings& settings) {
   const fs::path dir = EurocList();
-  const SlamRun run = RunSlamOnImages(dir / "rgb.txt", settings, LoadCameraFile(dir / "intrinsics.txt"), {});
+  const SlamRun run =
+      RunSlamOnImages(dir / "rgb.txt", settings, LoadCameraFile(dir / "intrinsics.txt"), {});
   double spread_m = 0;
   for (const StampedPose& p : run.frames)
-    spread_m = std::max(spread_m, (p.world_from_cam.translation() - run.frames.front().world_from_cam.translation()).norm());
-  std::printf("slam_euroc_stationary frames=%lld initialised=%s tracked=%lld movement_m=%.4f (target: no map, or under 5 mm)\n",
-              static_cast<long long>(run.summary.frames), run.summary.initialised_frame >= 0 ? "yes" : "no",
-              static_cast<long long>(run.summary.tracked), spread_m);
+    spread_m = std::max(
+        spread_m,
+        (p.world_from_cam.translation() - run.frames.front().world_from_cam.translation()).norm());
+  std::printf(
+      "slam_euroc_stationary frames=%lld initialised=%s tracked=%lld movement_m=%.4f (target: no "
+      "map, or under 5 mm)\n",
+      static_cast<long long>(run.summary.frames), run.summary.initialised_frame >= 0 ? "yes" : "no",
+      static_cast<long long>(run.summary.tracked), spread_m);
 }
 
 void Kitti(Settings settings) {
@@ -145,23 +164,33 @@ void Kitti(Settings settings) {
   for (int i = 0; i < 5; ++i) {
     std::vector<double> tracking;
     SlamRunOptions options;
-    options.on_frame = [&](const Frame&, const slam::TrackResult& r, const slam::Slam&) { tracking.push_back(r.tracking_ms); };
-    const SlamRun run = RunSlamOnImages(kitti / "rgb.txt", settings, LoadCameraFile(kitti / "intrinsics.txt"), options);
-    const double kf = EvaluateTrajectory(truth, run.keyframes, Alignment::kSim3, 0.01, 0, {}).ate_m.rmse;
-    const double all = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.01, 0, {}).ate_m.rmse;
+    options.on_frame = [&](const Frame&, const slam::TrackResult& r, const slam::Slam&) {
+      tracking.push_back(r.tracking_ms);
+    };
+    const SlamRun run = RunSlamOnImages(kitti / "rgb.txt", settings,
+                                        LoadCameraFile(kitti / "intrinsics.txt"), options);
+    const double kf =
+        EvaluateTrajectory(truth, run.keyframes, Alignment::kSim3, 0.01, 0, {}).ate_m.rmse;
+    const double all =
+        EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.01, 0, {}).ate_m.rmse;
     std::sort(tracking.begin(), tracking.end());
-    std::printf("slam_kitti07 run=%d initialised_frame=%lld tracked=%lld/%lld keyframes=%zu ate_kf_m=%.3f ate_all_m=%.3f tracking_median_ms=%.1f\n",
-                i + 1, static_cast<long long>(run.summary.initialised_frame), static_cast<long long>(run.summary.tracked),
-                static_cast<long long>(run.summary.frames - run.summary.before_initialisation), run.keyframes.size(), kf, all,
-                tracking[tracking.size() / 2]);
+    std::printf(
+        "slam_kitti07 run=%d initialised_frame=%lld tracked=%lld/%lld keyframes=%zu ate_kf_m=%.3f "
+        "ate_all_m=%.3f tracking_median_ms=%.1f\n",
+        i + 1, static_cast<long long>(run.summary.initialised_frame),
+        static_cast<long long>(run.summary.tracked),
+        static_cast<long long>(run.summary.frames - run.summary.before_initialisation),
+        run.keyframes.size(), kf, all, tracking[tracking.size() / 2]);
     std::fflush(stdout);
     keyframe_ate.push_back(kf);
     frame_ate.push_back(all);
     tracking_median.push_back(tracking[tracking.size() / 2]);
   }
   for (auto* v : {&keyframe_ate, &frame_ate, &tracking_median}) std::sort(v->begin(), v->end());
-  std::printf("slam_kitti07 median_of_5 ate_kf_m=%.3f (range %.3f-%.3f) ate_all_m=%.3f tracking_median_ms=%.1f (target <= 0.35 m; ORB-SLAM2 0.285 m)\n",
-              keyframe_ate[2], keyframe_ate.front(), keyframe_ate.back(), frame_ate[2], tracking_median[2]);
+  std::printf(
+      "slam_kitti07 median_of_5 ate_kf_m=%.3f (range %.3f-%.3f) ate_all_m=%.3f "
+      "tracking_median_ms=%.1f (target <= 0.35 m; ORB-SLAM2 0.285 m)\n",
+      keyframe_ate[2], keyframe_ate.front(), keyframe_ate.back(), frame_ate[2], tracking_median[2]);
 }
 
 }  // namespace

@@ -18,20 +18,24 @@ namespace {
 using namespace amaius;
 
 std::filesystem::path RenderOnce(const std::string& scene_name, uint64_t seed, double duration_s) {
-  const auto dir = std::filesystem::temp_directory_path() / "amaius-bench" / fmt::format("{}_{}_{:.0f}s", scene_name, seed, duration_s);
+  const auto dir = std::filesystem::temp_directory_path() / "amaius-bench" /
+                   fmt::format("{}_{}_{:.0f}s", scene_name, seed, duration_s);
   if (std::filesystem::exists(dir / "meta.yaml")) return dir;
-  const Scene scene = LoadScene(std::filesystem::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
+  const Scene scene =
+      LoadScene(std::filesystem::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
   SurveyRenderOptions options;
   options.seed = seed;
   options.duration_s = duration_s;
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())), options, dir);
+  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())),
+               options, dir);
   return dir;
 }
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+  return v[std::min(v.size() - 1,
+                    static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
 }
 
 }  // namespace
@@ -45,15 +49,20 @@ int main() {
   std::vector<double> tracking_ms;
   SlamRunOptions offline;
   offline.on_frame = [&](const Frame&, const slam::TrackResult& result, const slam::Slam&) {
-    if (result.state != slam::TrackingState::kNotInitialised) tracking_ms.push_back(result.tracking_ms);
+    if (result.state != slam::TrackingState::kNotInitialised)
+      tracking_ms.push_back(result.tracking_ms);
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, offline);
-  std::printf("slam_tracking_960x720_%dfeatures frames=%zu median_ms=%.2f p95_ms=%.2f (target median <= 20 ms)\n",
-              settings.slam.features, tracking_ms.size(), Percentile(tracking_ms, 0.5), Percentile(tracking_ms, 0.95));
+  std::printf(
+      "slam_tracking_960x720_%dfeatures frames=%zu median_ms=%.2f p95_ms=%.2f (target median <= 20 "
+      "ms)\n",
+      settings.slam.features, tracking_ms.size(), Percentile(tracking_ms, 0.5),
+      Percentile(tracking_ms, 0.95));
   const auto& mapping = run.summary.mapping;
-  std::printf("slam_local_mapping keyframes=%zu per_keyframe_median_ms=%.1f p95_ms=%.1f max_ms=%.1f\n",
-              mapping.keyframe_ms.size(), Percentile(mapping.keyframe_ms, 0.5), Percentile(mapping.keyframe_ms, 0.95),
-              Percentile(mapping.keyframe_ms, 1.0));
+  std::printf(
+      "slam_local_mapping keyframes=%zu per_keyframe_median_ms=%.1f p95_ms=%.1f max_ms=%.1f\n",
+      mapping.keyframe_ms.size(), Percentile(mapping.keyframe_ms, 0.5),
+      Percentile(mapping.keyframe_ms, 0.95), Percentile(mapping.keyframe_ms, 1.0));
 
   // 2. Live pace: frames at 30 fps, the mapper on its thread; the queue must stay short.
   std::vector<double> queue;
@@ -67,12 +76,16 @@ int main() {
     queue_max = std::max(queue_max, q);
     queue_sum += q;
   }
-  const double after_init = static_cast<double>(paced.summary.frames - paced.summary.before_initialisation);
-  std::printf("slam_realtime_30fps keyframes=%zu queue_mean=%.2f queue_max=%d per_keyframe_median_ms=%.1f "
-              "tracked_after_init=%.3f\n",
-              paced_mapping.keyframe_ms.size(),
-              paced_mapping.queue_length.empty() ? 0.0 : queue_sum / static_cast<double>(paced_mapping.queue_length.size()),
-              queue_max, Percentile(paced_mapping.keyframe_ms, 0.5),
-              after_init > 0 ? static_cast<double>(paced.summary.tracked) / after_init : 0.0);
+  const double after_init =
+      static_cast<double>(paced.summary.frames - paced.summary.before_initialisation);
+  std::printf(
+      "slam_realtime_30fps keyframes=%zu queue_mean=%.2f queue_max=%d per_keyframe_median_ms=%.1f "
+      "tracked_after_init=%.3f\n",
+      paced_mapping.keyframe_ms.size(),
+      paced_mapping.queue_length.empty()
+          ? 0.0
+          : queue_sum / static_cast<double>(paced_mapping.queue_length.size()),
+      queue_max, Percentile(paced_mapping.keyframe_ms, 0.5),
+      after_init > 0 ? static_cast<double>(paced.summary.tracked) / after_init : 0.0);
   return 0;
 }

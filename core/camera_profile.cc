@@ -35,8 +35,8 @@ CameraProfile LoadCameraProfile(const std::filesystem::path& file) {
   reader.Section("body_from_cam", [&](ConfigReader& r) {
     r.Read("rotation", rotation, 9);
     r.Read("translation_m", translation_m, 3);
-    const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-        rotation.data());
+    const Eigen::Matrix3d R =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
     if (!(R * R.transpose()).isIdentity(1e-6) || R.determinant() < 0) {
       r.Fail("rotation", "a row-major rotation matrix (orthonormal, determinant +1)");
     }
@@ -63,7 +63,8 @@ CameraProfile LoadCameraFile(const std::filesystem::path& file) {
     line = line.substr(0, line.find('#'));
     std::istringstream words(line);
     std::string key, value;
-    static const std::set<std::string> known{"width", "height", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+    static const std::set<std::string> known{"width", "height", "fx", "fy", "cx", "cy",
+                                             "k1",    "k2",     "p1", "p2", "k3"};
     while (words >> key) {
       if (!known.count(key)) continue;  // other words (fps, notes) are not the camera's
       const std::string where = file.string() + ":" + std::to_string(line_number) + ": " + key;
@@ -79,7 +80,8 @@ CameraProfile LoadCameraFile(const std::filesystem::path& file) {
   camera.name = file.stem().string();
   auto required = [&](const char* key) {
     auto it = values.find(key);
-    if (it == values.end() || !(it->second > 0)) throw ConfigError(file.string() + ": " + key + ": expected a positive number");
+    if (it == values.end() || !(it->second > 0))
+      throw ConfigError(file.string() + ": " + key + ": expected a positive number");
     return it->second;
   };
   camera.width_px = static_cast<int>(required("width"));
@@ -90,7 +92,8 @@ CameraProfile LoadCameraFile(const std::filesystem::path& file) {
   camera.cy = required("cy");
   const char* distortion_keys[] = {"k1", "k2", "p1", "p2", "k3"};
   for (size_t i = 0; i < 5; ++i)
-    if (auto it = values.find(distortion_keys[i]); it != values.end()) camera.distortion[i] = it->second;
+    if (auto it = values.find(distortion_keys[i]); it != values.end())
+      camera.distortion[i] = it->second;
   return camera;
 }
 

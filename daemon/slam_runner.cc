@@ -27,8 +27,9 @@ class Feeder {
   void Track(const Frame& frame) {
     if (Done()) return;
     if (frame.gray.cols != camera_.width_px || frame.gray.rows != camera_.height_px)
-      throw std::runtime_error(fmt::format("frame {} is {}x{}, the camera {}x{}", frame.index, frame.gray.cols,
-                                           frame.gray.rows, camera_.width_px, camera_.height_px));
+      throw std::runtime_error(fmt::format("frame {} is {}x{}, the camera {}x{}", frame.index,
+                                           frame.gray.cols, frame.gray.rows, camera_.width_px,
+                                           camera_.height_px));
     const slam::TrackResult result = slam_.Track(frame);
     ++frames_;
     if (options_.on_frame) options_.on_frame(frame, result, slam_);
@@ -74,8 +75,8 @@ CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& 
   return LoadCameraProfile(ResolveCameraProfilePath(profile, config_dir));
 }
 
-SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings, const CameraProfile& camera,
-                           const SlamRunOptions& options) {
+SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings,
+                           const CameraProfile& camera, const SlamRunOptions& options) {
   const Recording recording = ReadRecording(dir);
   Feeder feeder(ForMode(settings, options), camera, options);
   VideoDecoderOptions decoder_options = VideoDecoderOptions::From(settings.video);
@@ -97,8 +98,8 @@ SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& set
   return run;
 }
 
-SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings, const CameraProfile& camera,
-                        const SlamRunOptions& options) {
+SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings,
+                        const CameraProfile& camera, const SlamRunOptions& options) {
   std::ifstream in(list);
   if (!in) throw std::runtime_error("cannot read " + list.string());
   Feeder feeder(ForMode(settings, options), camera, options);
@@ -109,12 +110,14 @@ SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& setti
     std::istringstream words(line);
     double t_s = 0;
     std::string path;
-    if (!(words >> t_s >> path)) throw std::runtime_error(fmt::format("{}:{}: expected 'time path'", list.string(), n));
+    if (!(words >> t_s >> path))
+      throw std::runtime_error(fmt::format("{}:{}: expected 'time path'", list.string(), n));
     Frame frame;
     frame.index = index++;
     frame.t = FromSeconds(t_s);
     frame.gray = cv::imread((list.parent_path() / path).string(), cv::IMREAD_GRAYSCALE);
-    if (frame.gray.empty()) throw std::runtime_error(fmt::format("{}:{}: cannot read image {}", list.string(), n, path));
+    if (frame.gray.empty())
+      throw std::runtime_error(fmt::format("{}:{}: cannot read image {}", list.string(), n, path));
     feeder.Track(frame);
   }
   if (index == 0) throw std::runtime_error(list.string() + ": no images listed");

@@ -15,8 +15,8 @@
 namespace amaius {
 
 struct SlamRunOptions {
-  bool realtime = false;     // feed at the recorded pace instead of as fast as possible
-  int64_t max_frames = -1;   // -1: all
+  bool realtime = false;    // feed at the recorded pace instead of as fast as possible
+  int64_t max_frames = -1;  // -1: all
   // Called after each tracked frame (for progress lines and logs).
   std::function<void(const Frame&, const slam::TrackResult&, const slam::Slam&)> on_frame;
 };
@@ -34,10 +34,10 @@ CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& 
                               const std::filesystem::path& config_dir);
 
 // Throws std::runtime_error on unreadable input or a frame of the wrong size.
-SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings, const CameraProfile& camera,
-                           const SlamRunOptions& options);
-SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings, const CameraProfile& camera,
-                        const SlamRunOptions& options);
+SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings,
+                           const CameraProfile& camera, const SlamRunOptions& options);
+SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings,
+                        const CameraProfile& camera, const SlamRunOptions& options);
 
 // trajectory_kf.txt, trajectory.txt, map.ply, scale.csv, summary.yaml. Throws std::runtime_error.
 void WriteSlamOutputs(const SlamRun& run, const std::filesystem::path& out);

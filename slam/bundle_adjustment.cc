@@ -1,7 +1,5 @@
 #include "slam/bundle_adjustment.h"
 
-#include "slam/two_view_geometry.h"
-
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
@@ -10,14 +8,21 @@
 #include <set>
 #include <unordered_map>
 
+#include "slam/two_view_geometry.h"
+
 namespace amaius::slam {
 namespace {
 
 // Reprojection residual of a world point through cam_from_world (q, t), over sigma.
 struct ReprojectionError {
   ReprojectionError(const Pinhole& camera, const Eigen::Vector2d& observed_px, double sigma)
-      : fx(camera.fx), fy(camera.fy), cx(camera.cx), cy(camera.cy), u(observed_px.x()),
-        v(observed_px.y()), inverse_sigma(1.0 / sigma) {}
+      : fx(camera.fx),
+        fy(camera.fy),
+        cx(camera.cx),
+        cy(camera.cy),
+        u(observed_px.x()),
+        v(observed_px.y()),
+        inverse_sigma(1.0 / sigma) {}
 
   template <typename T>
   bool operator()(const T* q_xyzw, const T* t, const T* point_world, T* residual) const {
@@ -34,8 +39,10 @@ struct ReprojectionError {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Pinhole& camera, const Eigen::Vector2d& px, double sigma) {
-    return new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3, 3>(new ReprojectionError(camera, px, sigma));
+  static ceres::CostFunction* Create(const Pinhole& camera, const Eigen::Vector2d& px,
+                                     double sigma) {
+    return new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3, 3>(
+        new ReprojectionError(camera, px, sigma));
   }
 
   double fx, fy, cx, cy, u, v, inverse_sigma;
@@ -43,27 +50,33 @@ struct ReprojectionError {
 
 // Camera centres C = -R^T t of two poses against a measured displacement, over its sigma.
 struct DisplacementError {
-  DisplacementError(const MeasuredDisplacement& m) : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
+  DisplacementError(const MeasuredDisplacement& m)
+      : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
 
   template <typename T>
   bool operator()(const T* q1_xyzw, const T* t1, const T* q2_xyzw, const T* t2, T* residual) const {
     const Eigen::Quaternion<T> q1(q1_xyzw[3], q1_xyzw[0], q1_xyzw[1], q1_xyzw[2]);
     const Eigen::Quaternion<T> q2(q2_xyzw[3], q2_xyzw[0], q2_xyzw[1], q2_xyzw[2]);
-    const Eigen::Matrix<T, 3, 1> c1 = -(q1.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t1));
-    const Eigen::Matrix<T, 3, 1> c2 = -(q2.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t2));
-    for (int k = 0; k < 3; ++k) residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
+    const Eigen::Matrix<T, 3, 1> c1 =
+        -(q1.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t1));
+    const Eigen::Matrix<T, 3, 1> c2 =
+        -(q2.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t2));
+    for (int k = 0; k < 3; ++k)
+      residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
     return true;
   }
 
   static ceres::CostFunction* Create(const MeasuredDisplacement& m) {
-    return new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 3, 4, 3>(new DisplacementError(m));
+    return new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 3, 4, 3>(
+        new DisplacementError(m));
   }
 
   Eigen::Vector3d measured, inverse_sigma;
 };
 
-double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world, const Eigen::Vector3d& p_world,
-            const Eigen::Vector2d& px, double sigma2, bool* behind = nullptr) {
+double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world,
+            const Eigen::Vector3d& p_world, const Eigen::Vector2d& px, double sigma2,
+            bool* behind = nullptr) {
   const Eigen::Vector3d p = cam_from_world * p_world;
   if (behind != nullptr) *behind = p.z() <= 0;
   if (p.z() <= 0) return 1e9;
@@ -76,7 +89,8 @@ struct PoseBlock {
   explicit PoseBlock(const Eigen::Isometry3d& cam_from_world = Eigen::Isometry3d::Identity()) {
     const Eigen::Quaterniond quaternion(cam_from_world.linear());
     q = {quaternion.x(), quaternion.y(), quaternion.z(), quaternion.w()};
-    t = {cam_from_world.translation().x(), cam_from_world.translation().y(), cam_from_world.translation().z()};
+    t = {cam_from_world.translation().x(), cam_from_world.translation().y(),
+         cam_from_world.translation().z()};
   }
   Eigen::Isometry3d Pose() const {
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
@@ -120,8 +134,9 @@ struct Problem {
 };
 
 // Collects poses, points and observations of the given keyframes; `fixed` ones hold still.
-Problem Collect(const std::vector<KeyFrame*>& free_keyframes, const std::vector<KeyFrame*>& fixed_keyframes,
-                const std::vector<MapPoint*>& points, const OrbExtractor& orb) {
+Problem Collect(const std::vector<KeyFrame*>& free_keyframes,
+                const std::vector<KeyFrame*>& fixed_keyframes, const std::vector<MapPoint*>& points,
+                const OrbExtractor& orb) {
   Problem problem;
   std::unordered_map<const KeyFrame*, size_t> pose_index;
   auto add_pose = [&](KeyFrame* kf, bool fixed) {
@@ -160,9 +175,10 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
                                    problem.poses[o.pose].t.data(), problem.points[o.point].data());
   }
   for (Displacement& d : problem.displacements) {
-    ceres_problem.AddResidualBlock(DisplacementError::Create(d.measured), new ceres::HuberLoss(3.0),
-                                   problem.poses[d.from_pose].q.data(), problem.poses[d.from_pose].t.data(),
-                                   problem.poses[d.to_pose].q.data(), problem.poses[d.to_pose].t.data());
+    ceres_problem.AddResidualBlock(
+        DisplacementError::Create(d.measured), new ceres::HuberLoss(3.0),
+        problem.poses[d.from_pose].q.data(), problem.poses[d.from_pose].t.data(),
+        problem.poses[d.to_pose].q.data(), problem.poses[d.to_pose].t.data());
   }
   for (size_t i = 0; i < problem.poses.size(); ++i) {
     double* q = problem.poses[i].q.data();
@@ -180,7 +196,8 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
     const std::atomic<bool>* abort;
     explicit AbortCallback(const std::atomic<bool>* a) : abort(a) {}
     ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-      return abort != nullptr && abort->load() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+      return abort != nullptr && abort->load() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                                               : ceres::SOLVER_CONTINUE;
     }
   } callback(abort);
   options.callbacks.push_back(&callback);
@@ -198,7 +215,8 @@ int Apply(Problem& problem, Map& map, const Pinhole& camera, const OrbExtractor&
   for (const Observation& o : problem.observations) {
     if (o.map_point->bad || o.keyframe->bad) continue;
     bool behind = false;
-    const double chi2 = Chi2(camera, o.keyframe->cam_from_world, o.map_point->position_world, o.px, o.sigma2, &behind);
+    const double chi2 = Chi2(camera, o.keyframe->cam_from_world, o.map_point->position_world, o.px,
+                             o.sigma2, &behind);
     if (chi2 > kChi2Mono || behind) {
       map.EraseObservation(o.map_point, o.keyframe);
       ++removed;
@@ -238,8 +256,8 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
         const double chi = std::sqrt(error.squaredNorm() * information);
         const double weight = information * (robust && chi > huber ? huber / chi : 1.0);
         Eigen::Matrix<double, 2, 3> projection;
-        projection << camera.fx * inverse_z, 0, -camera.fx * p.x() * inverse_z * inverse_z, 0, camera.fy * inverse_z,
-            -camera.fy * p.y() * inverse_z * inverse_z;
+        projection << camera.fx * inverse_z, 0, -camera.fx * p.x() * inverse_z * inverse_z, 0,
+            camera.fy * inverse_z, -camera.fy * p.y() * inverse_z * inverse_z;
         Eigen::Matrix<double, 3, 6> point_jacobian;
         point_jacobian << Skew(-p), Eigen::Matrix3d::Identity();
         const Eigen::Matrix<double, 2, 6> J = projection * point_jacobian;
@@ -252,7 +270,8 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
       if (!step.allFinite()) break;
       Eigen::Isometry3d update = Eigen::Isometry3d::Identity();
       const double angle = step.head<3>().norm();
-      if (angle > 1e-12) update.linear() = Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix();
+      if (angle > 1e-12)
+        update.linear() = Eigen::AngleAxisd(angle, step.head<3>() / angle).toRotationMatrix();
       update.translation() = step.tail<3>();
       pose = update * pose;
       if (step.squaredNorm() < 1e-12) break;
@@ -260,8 +279,8 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
     // Reclassify every match, so an early outlier can come back.
     inliers = 0;
     for (size_t i : matched) {
-      const double chi2 = Chi2(camera, pose, frame.points[i]->position_world, frame.features.points_px[i],
-                               orb.sigma2(frame.features.levels[i]));
+      const double chi2 = Chi2(camera, pose, frame.points[i]->position_world,
+                               frame.features.points_px[i], orb.sigma2(frame.features.levels[i]));
       frame.outlier[i] = chi2 > kChi2Mono ? 1 : 0;
       inliers += frame.outlier[i] ? 0 : 1;
     }
@@ -275,7 +294,8 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
 
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
-                               const std::atomic<bool>* abort, const DisplacementSource& displacements) {
+                               const std::atomic<bool>* abort,
+                               const DisplacementSource& displacements) {
   BaReport report;
   Problem problem;
   uint64_t generation = 0;
@@ -299,12 +319,15 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     // The map's first keyframe anchors the gauge whenever it takes part.
     std::vector<KeyFrame*> free_keyframes, fixed(fixed_set.begin(), fixed_set.end());
     for (KeyFrame* kf : local) {
-      if (kf == map.keyframe_origin()) fixed.push_back(kf);
-      else free_keyframes.push_back(kf);
+      if (kf == map.keyframe_origin())
+        fixed.push_back(kf);
+      else
+        free_keyframes.push_back(kf);
     }
     // With nothing fixed (a young map), hold the oldest two so scale and pose stay put.
     if (fixed.empty() && free_keyframes.size() > 2) {
-      std::sort(free_keyframes.begin(), free_keyframes.end(), [](KeyFrame* a, KeyFrame* b) { return a->id < b->id; });
+      std::sort(free_keyframes.begin(), free_keyframes.end(),
+                [](KeyFrame* a, KeyFrame* b) { return a->id < b->id; });
       fixed.assign(free_keyframes.begin(), free_keyframes.begin() + 1);
       free_keyframes.erase(free_keyframes.begin());
     }
@@ -321,8 +344,9 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     // Consecutive keyframes of the window in time, at least one of each pair free.
     std::vector<size_t> order(problem.poses.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return problem.keyframes[a]->t_s < problem.keyframes[b]->t_s; });
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return problem.keyframes[a]->t_s < problem.keyframes[b]->t_s;
+    });
     for (size_t k = 0; k + 1 < order.size(); ++k) {
       const size_t a = order[k], b = order[k + 1];
       if (problem.pose_fixed[a] && problem.pose_fixed[b]) continue;
@@ -339,7 +363,8 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
   return report;
 }
 
-BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb, int iterations) {
+BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,
+                                int iterations) {
   BaReport report;
   std::vector<KeyFrame*> keyframes = map.KeyFrames();
   if (keyframes.empty()) return report;

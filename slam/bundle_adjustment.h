@@ -33,12 +33,13 @@ struct MeasuredDisplacement {
   Eigen::Vector3d displacement_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();
 };
-using DisplacementSource = std::function<std::optional<MeasuredDisplacement>(double from_t_s, double to_t_s)>;
+using DisplacementSource =
+    std::function<std::optional<MeasuredDisplacement>(double from_t_s, double to_t_s)>;
 
 struct BaReport {
   int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0, outliers_removed = 0;
   int displacements = 0;  // telemetry terms between consecutive keyframes
-  bool applied = false;  // false when the map moved underneath (a scale correction)
+  bool applied = false;   // false when the map moved underneath (a scale correction)
 };
 
 // Adjusts the keyframe, its covisible neighbours and the points they see; keyframes that see
@@ -48,7 +49,8 @@ struct BaReport {
 // telemetry measured, so the scale cannot drift inside the map.
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
-                               const std::atomic<bool>* abort, const DisplacementSource& displacements = {});
+                               const std::atomic<bool>* abort,
+                               const DisplacementSource& displacements = {});
 
 // Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex.
 BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,

@@ -46,8 +46,9 @@ TEST(OptimizePose, RecoversAPerturbedPoseAndFlagsOutliers) {
     MapPoint* point = map.AddPoint(world_from_cam * p_cam, nullptr);
     frame.points.push_back(point);
     const bool outlier = frame.points.size() % 10 == 0;  // 10 % wrong matches
-    frame.features.points_px.push_back(outlier ? Eigen::Vector2d(u(rng) * 100 + 320, u(rng) * 100 + 240)
-                                               : Eigen::Vector2d(px + Eigen::Vector2d(noise(rng), noise(rng))));
+    frame.features.points_px.push_back(
+        outlier ? Eigen::Vector2d(u(rng) * 100 + 320, u(rng) * 100 + 240)
+                : Eigen::Vector2d(px + Eigen::Vector2d(noise(rng), noise(rng))));
     frame.features.levels.push_back(0);
     frame.outlier.push_back(0);
   }
@@ -66,7 +67,8 @@ TEST(OptimizePose, RecoversAPerturbedPoseAndFlagsOutliers) {
 TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
   const OrbExtractor orb(OrbSettings{}, Profile());
   Map map;
-  const Eigen::Isometry3d pose1 = Eigen::Isometry3d::Identity(), pose2 = Pose(0.05, {0, 1, 0}, {-0.5, 0, 0});
+  const Eigen::Isometry3d pose1 = Eigen::Isometry3d::Identity(),
+                          pose2 = Pose(0.05, {0, 1, 0}, {-0.5, 0, 0});
   std::vector<KeyFrame*> keyframes;
   for (const Eigen::Isometry3d& pose : {pose1, pose2}) {
     auto kf = std::make_unique<KeyFrame>();
@@ -79,17 +81,20 @@ TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
   std::vector<Eigen::Vector3d> truth;
   while (truth.size() < 150) {
     const Eigen::Vector3d p(u(rng), u(rng), depth(rng));
-    if (!kCamera.InImage(kCamera.Project(p)) || !kCamera.InImage(kCamera.Project(pose2 * p))) continue;
+    if (!kCamera.InImage(kCamera.Project(p)) || !kCamera.InImage(kCamera.Project(pose2 * p)))
+      continue;
     truth.push_back(p);
   }
   for (KeyFrame* kf : keyframes) {
     kf->features.descriptors = cv::Mat::zeros(static_cast<int>(truth.size()), 32, CV_8U);
     kf->features.levels.assign(truth.size(), 0);
     kf->points.assign(truth.size(), nullptr);
-    for (const Eigen::Vector3d& p : truth) kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
+    for (const Eigen::Vector3d& p : truth)
+      kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
   }
   for (size_t i = 0; i < truth.size(); ++i) {
-    MapPoint* point = map.AddPoint(truth[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), keyframes[0]);
+    MapPoint* point =
+        map.AddPoint(truth[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), keyframes[0]);
     map.AddObservation(point, keyframes[0], static_cast<int>(i));
     map.AddObservation(point, keyframes[1], static_cast<int>(i));
   }
@@ -99,7 +104,9 @@ TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
     int n = 0;
     for (KeyFrame* kf : keyframes)
       for (size_t i = 0; i < kf->points.size(); ++i) {
-        sum += (kCamera.Project(kf->cam_from_world * kf->points[i]->position_world) - kf->features.points_px[i]).squaredNorm();
+        sum += (kCamera.Project(kf->cam_from_world * kf->points[i]->position_world) -
+                kf->features.points_px[i])
+                   .squaredNorm();
         ++n;
       }
     return std::sqrt(sum / n);

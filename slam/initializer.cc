@@ -15,7 +15,7 @@ constexpr double kChi2OneDof = 3.841;  // 95 % for the point-to-line distance of
 constexpr double kChi2TwoDof = 5.991;  // 95 % for the transfer error of H, and the score cap
 
 struct Model {
-  cv::Mat matrix;          // 3x3 double
+  cv::Mat matrix;  // 3x3 double
   std::vector<char> inlier;
   double score = 0;
 };
@@ -23,7 +23,8 @@ struct Model {
 std::vector<cv::Point2f> ToCv(const std::vector<Eigen::Vector2d>& points) {
   std::vector<cv::Point2f> out;
   out.reserve(points.size());
-  for (const auto& p : points) out.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  for (const auto& p : points)
+    out.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
   return out;
 }
 
@@ -76,8 +77,8 @@ struct Hypothesis {
 // Triangulates the inliers under one motion and counts the points that are in front of both
 // cameras, reproject within 2 px (chi2 4 at sigma 1), with parallax.
 Hypothesis CheckMotion(const Pinhole& camera, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                       const std::vector<Eigen::Vector2d>& px1, const std::vector<Eigen::Vector2d>& px2,
-                       const std::vector<char>& inlier) {
+                       const std::vector<Eigen::Vector2d>& px1,
+                       const std::vector<Eigen::Vector2d>& px2, const std::vector<char>& inlier) {
   Hypothesis h;
   h.cam2_from_cam1.linear() = R;
   h.cam2_from_cam1.translation() = t.normalized();
@@ -108,19 +109,20 @@ Hypothesis CheckMotion(const Pinhole& camera, const Eigen::Matrix3d& R, const Ei
   return h;
 }
 
-InitialisationOutcome Choose(std::vector<Hypothesis> hypotheses, int inliers, const InitialiserSettings& settings,
-                             bool from_homography) {
+InitialisationOutcome Choose(std::vector<Hypothesis> hypotheses, int inliers,
+                             const InitialiserSettings& settings, bool from_homography) {
   // ORB-SLAM's rule: nearly every inlier must triangulate well under the winning motion.
   InitialisationOutcome outcome;
-  std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.good > b.good; });
+  std::sort(hypotheses.begin(), hypotheses.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.good > b.good; });
   if (hypotheses.empty()) {
     outcome.reason = "no motion hypothesis";
     return outcome;
   }
   const Hypothesis& best = hypotheses.front();
-  const int similar = static_cast<int>(std::count_if(hypotheses.begin(), hypotheses.end(), [&](const Hypothesis& h) {
-    return h.good > 0.7 * best.good;
-  }));
+  const int similar = static_cast<int>(
+      std::count_if(hypotheses.begin(), hypotheses.end(),
+                    [&](const Hypothesis& h) { return h.good > 0.7 * best.good; }));
   const int min_good = std::max(settings.min_triangulated, static_cast<int>(0.9 * inliers));
   int triangulated = 0;
   for (const auto& p : best.points) triangulated += p ? 1 : 0;
@@ -144,7 +146,8 @@ InitialisationOutcome Choose(std::vector<Hypothesis> hypotheses, int inliers, co
 
 }  // namespace
 
-InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vector<Eigen::Vector2d>& px1,
+InitialisationOutcome ReconstructTwoViews(const Pinhole& camera,
+                                          const std::vector<Eigen::Vector2d>& px1,
                                           const std::vector<Eigen::Vector2d>& px2,
                                           const InitialiserSettings& settings) {
   InitialisationOutcome outcome;
@@ -164,8 +167,8 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
   // accurate than an eight-point F at the same noise; it is scored as F = K^-T E K^-1.
   const cv::Matx33d K(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
   cv::Mat inlier_mask;
-  cv::Mat E = cv::findEssentialMat(p1, p2, K, cv::RANSAC, 0.999, std::sqrt(kChi2OneDof), settings.ransac_iterations,
-                                   inlier_mask);
+  cv::Mat E = cv::findEssentialMat(p1, p2, K, cv::RANSAC, 0.999, std::sqrt(kChi2OneDof),
+                                   settings.ransac_iterations, inlier_mask);
   if (E.rows > 3) E = E.rowRange(0, 3).clone();
   cv::Mat F;
   if (!E.empty()) {
@@ -173,8 +176,10 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
     // points, least squares) and project back onto the essential manifold.
     std::vector<cv::Point2f> q1, q2;
     for (int i = 0; i < inlier_mask.rows; ++i)
-      if (inlier_mask.at<uint8_t>(i)) q1.push_back(p1[static_cast<size_t>(i)]), q2.push_back(p2[static_cast<size_t>(i)]);
-    const cv::Mat refit = q1.size() >= 8 ? cv::findFundamentalMat(q1, q2, cv::FM_8POINT) : cv::Mat();
+      if (inlier_mask.at<uint8_t>(i))
+        q1.push_back(p1[static_cast<size_t>(i)]), q2.push_back(p2[static_cast<size_t>(i)]);
+    const cv::Mat refit =
+        q1.size() >= 8 ? cv::findFundamentalMat(q1, q2, cv::FM_8POINT) : cv::Mat();
     if (refit.rows == 3) {
       const cv::Mat E_refit = cv::Mat(K.t()) * refit * cv::Mat(K);
       cv::SVD svd(E_refit);
@@ -209,11 +214,13 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vect
     Eigen::Vector3d te;
     cv::cv2eigen(t, te);
     for (const cv::Mat& R : {R1, R2})
-      for (double sign : {1.0, -1.0}) hypotheses.push_back(CheckMotion(camera, ToEigen(R), sign * te, px1, px2, model.inlier));
+      for (double sign : {1.0, -1.0})
+        hypotheses.push_back(CheckMotion(camera, ToEigen(R), sign * te, px1, px2, model.inlier));
   }
   InitialisationOutcome chosen = Choose(std::move(hypotheses), inliers, settings, use_homography);
   chosen.homography_score_ratio = outcome.homography_score_ratio;
-  if (!chosen.reconstruction) chosen.reason = std::string(use_homography ? "homography: " : "fundamental: ") + chosen.reason;
+  if (!chosen.reconstruction)
+    chosen.reason = std::string(use_homography ? "homography: " : "fundamental: ") + chosen.reason;
   return chosen;
 }
 

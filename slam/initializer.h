@@ -39,7 +39,8 @@ struct InitialisationOutcome {
 };
 
 // px1[i] and px2[i] are undistorted pixels of one match.
-InitialisationOutcome ReconstructTwoViews(const Pinhole& camera, const std::vector<Eigen::Vector2d>& px1,
+InitialisationOutcome ReconstructTwoViews(const Pinhole& camera,
+                                          const std::vector<Eigen::Vector2d>& px1,
                                           const std::vector<Eigen::Vector2d>& px2,
                                           const InitialiserSettings& settings);
 

@@ -10,9 +10,13 @@
 
 namespace amaius::slam {
 
-LocalMapper::LocalMapper(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
-                         AfterKeyFrame after_keyframe, DisplacementSource displacements)
-    : settings_(settings), camera_(camera), orb_(orb), after_keyframe_(std::move(after_keyframe)),
+LocalMapper::LocalMapper(const SlamSettings& settings, const Pinhole& camera,
+                         const OrbExtractor& orb, AfterKeyFrame after_keyframe,
+                         DisplacementSource displacements)
+    : settings_(settings),
+      camera_(camera),
+      orb_(orb),
+      after_keyframe_(std::move(after_keyframe)),
       displacements_(std::move(displacements)),
       log_(ModuleLogger("slam")) {}
 
@@ -30,7 +34,8 @@ void LocalMapper::Run() {
     }
     const auto start = std::chrono::steady_clock::now();
     Process(keyframe);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     {
       std::lock_guard lock(queue_mutex_);
       stats_.keyframe_ms.push_back(ms);
@@ -86,7 +91,9 @@ LocalMappingStats LocalMapper::Stats() const {
 void LocalMapper::Process(KeyFrame* keyframe) {
   abort_ba_ = false;
   using Clock = std::chrono::steady_clock;
-  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
   auto t0 = Clock::now();
   double triangulate_ms = 0, fuse_ms = 0, ba_ms = 0, cull_ms = 0;
   BaReport ba_report;
@@ -115,17 +122,21 @@ void LocalMapper::Process(KeyFrame* keyframe) {
     LocalBaSettings ba{settings_.local_ba_iterations, settings_.local_ba_max_s};
     t0 = Clock::now();
     if (map_->Counters().keyframes > 2 && ba.max_iterations > 0)
-      ba_report = LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_, displacements_);
+      ba_report =
+          LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_, displacements_);
     ba_ms = ms_since(t0);
     t0 = Clock::now();
     CullKeyFrames(keyframe);
     cull_ms = ms_since(t0);
   }
   if (after_keyframe_) after_keyframe_(*map_, keyframe);
-  log_->debug("keyframe {}: insert {:.0f} ms, triangulate {:.0f} ms, fuse {:.0f} ms, BA {:.0f} ms ({} free, {} fixed, "
-              "{} points, {} observations, {} displacements), culling {:.0f} ms",
-              keyframe->id, insert_ms, triangulate_ms, fuse_ms, ba_ms, ba_report.keyframes, ba_report.fixed_keyframes,
-              ba_report.points, ba_report.observations, ba_report.displacements, cull_ms);
+  log_->debug(
+      "keyframe {}: insert {:.0f} ms, triangulate {:.0f} ms, fuse {:.0f} ms, BA {:.0f} ms ({} "
+      "free, {} fixed, "
+      "{} points, {} observations, {} displacements), culling {:.0f} ms",
+      keyframe->id, insert_ms, triangulate_ms, fuse_ms, ba_ms, ba_report.keyframes,
+      ba_report.fixed_keyframes, ba_report.points, ba_report.observations, ba_report.displacements,
+      cull_ms);
 }
 
 void LocalMapper::CullRecentPoints(KeyFrame* keyframe) {
@@ -181,7 +192,9 @@ void LocalMapper::CreateNewPoints(KeyFrame* keyframe) {
       const double d1 = (*point - c1).norm(), d2 = (*point - c2).norm();
       if (d1 <= 0 || d2 <= 0) continue;
       const double ratio_distance = d2 / d1, ratio_octave = orb_.scale(l1) / orb_.scale(l2);
-      if (ratio_distance * ratio_factor < ratio_octave || ratio_distance > ratio_octave * ratio_factor) continue;
+      if (ratio_distance * ratio_factor < ratio_octave ||
+          ratio_distance > ratio_octave * ratio_factor)
+        continue;
       MapPoint* created = map_->AddPoint(*point, keyframe);
       map_->AddObservation(created, keyframe, i1);
       map_->AddObservation(created, neighbour, i2);

@@ -4,6 +4,8 @@
 // caller's hook (the metric scale and gravity alignment).
 #pragma once
 
+#include <spdlog/spdlog.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -11,8 +13,6 @@
 #include <list>
 #include <mutex>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "core/settings.h"
 #include "slam/bundle_adjustment.h"
@@ -22,8 +22,8 @@
 namespace amaius::slam {
 
 struct LocalMappingStats {
-  std::vector<double> keyframe_ms;     // processing time per keyframe
-  std::vector<int> queue_length;       // the queue when each keyframe was taken
+  std::vector<double> keyframe_ms;  // processing time per keyframe
+  std::vector<int> queue_length;    // the queue when each keyframe was taken
   int points_created = 0, points_culled = 0, keyframes_culled = 0, points_fused = 0;
 };
 

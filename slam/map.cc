@@ -25,7 +25,8 @@ std::vector<KeyFrame*> KeyFrame::BestCovisible(size_t n) const {
 int KeyFrame::TrackedPoints(int min_observations) const {
   int count = 0;
   for (const MapPoint* p : points)
-    if (p != nullptr && !p->bad && static_cast<int>(p->observations.size()) >= min_observations) ++count;
+    if (p != nullptr && !p->bad && static_cast<int>(p->observations.size()) >= min_observations)
+      ++count;
   return count;
 }
 
@@ -34,7 +35,8 @@ double KeyFrame::MedianDepth() const {
   for (const MapPoint* p : points)
     if (p != nullptr && !p->bad) depths.push_back((cam_from_world * p->position_world).z());
   if (depths.empty()) return 1;
-  std::nth_element(depths.begin(), depths.begin() + static_cast<long>(depths.size() / 2), depths.end());
+  std::nth_element(depths.begin(), depths.begin() + static_cast<long>(depths.size() / 2),
+                   depths.end());
   return depths[depths.size() / 2];
 }
 
@@ -75,7 +77,8 @@ void Map::EraseObservation(MapPoint* point, KeyFrame* keyframe) {
 void Map::ErasePoint(MapPoint* point) {
   if (point->bad) return;
   point->bad = true;
-  for (auto& [keyframe, index] : point->observations) keyframe->points[static_cast<size_t>(index)] = nullptr;
+  for (auto& [keyframe, index] : point->observations)
+    keyframe->points[static_cast<size_t>(index)] = nullptr;
   point->observations.clear();
 }
 
@@ -107,8 +110,9 @@ void Map::EraseKeyFrame(KeyFrame* keyframe) {
     if (MapPoint* p = keyframe->points[i]; p != nullptr) EraseObservation(p, keyframe);
   // The strongest neighbour adopts it, and its children follow.
   KeyFrame* parent = keyframe->parent;
-  if (parent == nullptr || parent->bad) parent = keyframe->covisible_by_weight.empty() ? origin_
-                                                                                      : keyframe->covisible_by_weight.front();
+  if (parent == nullptr || parent->bad)
+    parent =
+        keyframe->covisible_by_weight.empty() ? origin_ : keyframe->covisible_by_weight.front();
   // Good children move to the new parent; culled ones keep theirs, since their pose is
   // stored relative to it (and it stays resolvable through its own parent).
   for (auto& [id, other] : keyframes_)
@@ -201,7 +205,8 @@ Eigen::Isometry3d TransformCamFromWorld(const Eigen::Isometry3d& cam_from_world_
                                         const Similarity3& world_new_from_old) {
   // x_cam = R x_old + t and x_old = (R_s^T (x_new - t_s)) / s, so the camera's rotation
   // becomes R R_s^T and its translation s t - R R_s^T t_s (metric in the new frame).
-  const Eigen::Matrix3d rotation = cam_from_world_old.linear() * world_new_from_old.rotation.transpose();
+  const Eigen::Matrix3d rotation =
+      cam_from_world_old.linear() * world_new_from_old.rotation.transpose();
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = rotation;
   out.translation() = world_new_from_old.scale * cam_from_world_old.translation() -
@@ -210,7 +215,8 @@ Eigen::Isometry3d TransformCamFromWorld(const Eigen::Isometry3d& cam_from_world_
 }
 
 void Map::Transform(const Similarity3& world_new_from_old) {
-  for (auto& [id, point] : points_) point->position_world = world_new_from_old * point->position_world;
+  for (auto& [id, point] : points_)
+    point->position_world = world_new_from_old * point->position_world;
   for (auto& [id, point] : points_) {
     point->min_distance_m *= world_new_from_old.scale;
     point->max_distance_m *= world_new_from_old.scale;

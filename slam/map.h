@@ -21,11 +21,11 @@ struct KeyFrame;
 struct MapPoint {
   uint64_t id = 0;
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
-  cv::Mat descriptor;                          // 1 x 32, the most central of its observations
+  cv::Mat descriptor;  // 1 x 32, the most central of its observations
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
   double min_distance_m = 0, max_distance_m = 0;      // where the ORB scale can see it
-  std::map<KeyFrame*, int> observations;       // keyframe → keypoint index
-  KeyFrame* reference = nullptr;               // the keyframe that made it
+  std::map<KeyFrame*, int> observations;              // keyframe → keypoint index
+  KeyFrame* reference = nullptr;                      // the keyframe that made it
   uint64_t first_keyframe_id = 0;
   int visible = 1;  // frames whose frustum held it
   int found = 1;    // frames that matched it
@@ -84,8 +84,8 @@ class Map {
   uint64_t generation() const { return generation_; }
   const std::vector<Similarity3>& transforms() const { return transforms_; }
 
-  std::vector<KeyFrame*> KeyFrames() const;   // good ones, by id
-  std::vector<MapPoint*> Points() const;      // good ones, by id
+  std::vector<KeyFrame*> KeyFrames() const;  // good ones, by id
+  std::vector<MapPoint*> Points() const;     // good ones, by id
   MapCounters Counters() const;
   KeyFrame* keyframe_origin() const { return origin_; }
   // Set once the telemetry made the map metric and gravity-aligned (frame T of the

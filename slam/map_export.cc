@@ -28,7 +28,8 @@ void WritePly(const MapSnapshot& snapshot, const std::filesystem::path& path) {
   out << "ply\nformat ascii 1.0\ncomment amaius SLAM map " << snapshot.map_index
       << (snapshot.metric ? " (metric, z up)" : " (arbitrary scale)") << "\nelement vertex "
       << snapshot.points.size()
-      << "\nproperty float x\nproperty float y\nproperty float z\nproperty int id\nproperty int observations\nend_header\n";
+      << "\nproperty float x\nproperty float y\nproperty float z\nproperty int id\nproperty int "
+         "observations\nend_header\n";
   for (const auto& p : snapshot.points)
     out << fmt::format("{:.4f} {:.4f} {:.4f} {} {}\n", p.position_world.x(), p.position_world.y(),
                        p.position_world.z(), p.id, p.observations);
@@ -46,7 +47,8 @@ void WriteScaleHistory(const SlamSummary& summary, const std::filesystem::path& 
 
 std::string FormatSummary(const SlamSummary& s, bool metric) {
   const int64_t after_init = s.frames - s.before_initialisation;
-  const double tracked_share = after_init > 0 ? static_cast<double>(s.tracked) / static_cast<double>(after_init) : 0;
+  const double tracked_share =
+      after_init > 0 ? static_cast<double>(s.tracked) / static_cast<double>(after_init) : 0;
   std::string out;
   out += fmt::format("frames: {}\n", s.frames);
   out += fmt::format("initialised_frame: {}\n", s.initialised_frame);
@@ -73,9 +75,10 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   int max_queue = 0;
   for (int q : s.mapping.queue_length) max_queue = std::max(max_queue, q);
   out += fmt::format("keyframe_queue_max: {}\n", max_queue);
-  out += fmt::format("points_created: {}\npoints_culled: {}\npoints_fused: {}\nkeyframes_culled: {}\n",
-                     s.mapping.points_created, s.mapping.points_culled, s.mapping.points_fused,
-                     s.mapping.keyframes_culled);
+  out +=
+      fmt::format("points_created: {}\npoints_culled: {}\npoints_fused: {}\nkeyframes_culled: {}\n",
+                  s.mapping.points_created, s.mapping.points_culled, s.mapping.points_fused,
+                  s.mapping.keyframes_culled);
   return out;
 }
 

@@ -73,10 +73,12 @@ int SearchForInitialisation(const MatchContext& context, const Features& first,
   for (size_t i = 0; i < first.size(); ++i) {
     const int level = first.levels[i];
     candidates.clear();
-    second.grid.Query(second.points_px, second.levels, predicted_px[i], window_px * context.orb.scale(level),
-                      level, level, candidates);
+    second.grid.Query(second.points_px, second.levels, predicted_px[i],
+                      window_px * context.orb.scale(level), level, level, candidates);
     Best best;
-    for (int j : candidates) best.Offer(DescriptorDistance(first.descriptors, static_cast<int>(i), second.descriptors, j), j, level);
+    for (int j : candidates)
+      best.Offer(DescriptorDistance(first.descriptors, static_cast<int>(i), second.descriptors, j),
+                 j, level);
     if (best.distance > kHammingLow || best.distance >= 0.9 * best.second) continue;
     const auto j = static_cast<size_t>(best.index);
     if (match_of_second[j] >= 0) {  // keep the closer of two claims on one keypoint
@@ -104,8 +106,8 @@ int SearchForInitialisation(const MatchContext& context, const Features& first,
   return count;
 }
 
-int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
-                       const TrackingFrame& last, double radius_px) {
+int SearchByProjection(const MatchContext& context, TrackingFrame& frame, const TrackingFrame& last,
+                       double radius_px) {
   RotationHistogram histogram;
   std::vector<int> candidates;
   int count = 0;
@@ -119,8 +121,8 @@ int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
     const int level = last.features.levels[i];
     candidates.clear();
     frame.features.grid.Query(frame.features.points_px, frame.features.levels, px,
-                              radius_px * context.orb.scale(level), std::max(0, level - 1), level + 1,
-                              candidates);
+                              radius_px * context.orb.scale(level), std::max(0, level - 1),
+                              level + 1, candidates);
     Best best;
     for (int j : candidates) {
       MapPoint* existing = frame.points[static_cast<size_t>(j)];
@@ -184,10 +186,12 @@ int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
 int SearchByDescriptors(const KeyFrame& keyframe, TrackingFrame& frame, double ratio) {
   std::vector<int> rows;
   for (size_t i = 0; i < keyframe.points.size(); ++i)
-    if (keyframe.points[i] != nullptr && !keyframe.points[i]->bad) rows.push_back(static_cast<int>(i));
+    if (keyframe.points[i] != nullptr && !keyframe.points[i]->bad)
+      rows.push_back(static_cast<int>(i));
   if (rows.empty() || frame.features.size() < 2) return 0;
   cv::Mat query(static_cast<int>(rows.size()), 32, CV_8U);
-  for (size_t r = 0; r < rows.size(); ++r) keyframe.features.descriptors.row(rows[r]).copyTo(query.row(static_cast<int>(r)));
+  for (size_t r = 0; r < rows.size(); ++r)
+    keyframe.features.descriptors.row(rows[r]).copyTo(query.row(static_cast<int>(r)));
   cv::BFMatcher matcher(cv::NORM_HAMMING);
   std::vector<std::vector<cv::DMatch>> knn;
   matcher.knnMatch(query, frame.features.descriptors, knn, 2);
@@ -195,7 +199,9 @@ int SearchByDescriptors(const KeyFrame& keyframe, TrackingFrame& frame, double r
   std::vector<int> best_distance(frame.features.size(), 256);
   int count = 0;
   for (const auto& pair : knn) {
-    if (pair.size() < 2 || pair[0].distance > kHammingLow || pair[0].distance > ratio * pair[1].distance) continue;
+    if (pair.size() < 2 || pair[0].distance > kHammingLow ||
+        pair[0].distance > ratio * pair[1].distance)
+      continue;
     const auto j = static_cast<size_t>(pair[0].trainIdx);
     const auto i = static_cast<size_t>(rows[static_cast<size_t>(pair[0].queryIdx)]);
     if (frame.points[j] != nullptr && best_distance[j] <= pair[0].distance) continue;
@@ -203,7 +209,8 @@ int SearchByDescriptors(const KeyFrame& keyframe, TrackingFrame& frame, double r
     frame.points[j] = keyframe.points[i];
     frame.outlier[j] = 0;
     best_distance[j] = static_cast<int>(pair[0].distance);
-    histogram.Add(static_cast<int>(j), keyframe.features.keypoints[i].angle, frame.features.keypoints[j].angle);
+    histogram.Add(static_cast<int>(j), keyframe.features.keypoints[i].angle,
+                  frame.features.keypoints[j].angle);
   }
   for (int j : histogram.Rejected()) {
     if (frame.points[static_cast<size_t>(j)] == nullptr) continue;
@@ -230,13 +237,16 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
   if (free1.empty() || free2.empty()) return {};
   auto gather = [](const cv::Mat& descriptors, const std::vector<int>& rows) {
     cv::Mat out(static_cast<int>(rows.size()), descriptors.cols, CV_8U);
-    for (size_t r = 0; r < rows.size(); ++r) descriptors.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
+    for (size_t r = 0; r < rows.size(); ++r)
+      descriptors.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
     return out;
   };
   cv::Mat distances;
-  cv::batchDistance(gather(kf1.features.descriptors, free1), gather(kf2.features.descriptors, free2), distances,
-                    CV_32S, cv::noArray(), cv::NORM_HAMMING);
-  std::vector<int> best_of_second(kf2.points.size(), -1), best_distance_of_second(kf2.points.size(), 256);
+  cv::batchDistance(gather(kf1.features.descriptors, free1),
+                    gather(kf2.features.descriptors, free2), distances, CV_32S, cv::noArray(),
+                    cv::NORM_HAMMING);
+  std::vector<int> best_of_second(kf2.points.size(), -1),
+      best_distance_of_second(kf2.points.size(), 256);
   std::vector<int> match_of_first(kf1.points.size(), -1);
   for (size_t r = 0; r < free1.size(); ++r) {
     const auto i = static_cast<size_t>(free1[r]);
@@ -253,7 +263,8 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
       const double num = line.dot(x2.homogeneous());
       const int level2 = kf2.features.levels[uj];
       if (num * num / line_norm2 > 3.84 * context.orb.sigma2(level2)) continue;
-      if (epipole_valid && (x2 - epipole).squaredNorm() < 100 * context.orb.sigma2(level2)) continue;
+      if (epipole_valid && (x2 - epipole).squaredNorm() < 100 * context.orb.sigma2(level2))
+        continue;
       best_d = row[c];
       best = free2[c];
     }
@@ -297,8 +308,8 @@ int Fuse(const MatchContext& context, Map& map, KeyFrame& keyframe,
     const int level = point->PredictLevel(distance, context.orb);
     candidates.clear();
     keyframe.features.grid.Query(keyframe.features.points_px, keyframe.features.levels, px,
-                                 radius_factor * context.orb.scale(level), std::max(0, level - 1), level + 1,
-                                 candidates);
+                                 radius_factor * context.orb.scale(level), std::max(0, level - 1),
+                                 level + 1, candidates);
     int best = -1, best_d = kHammingLow + 1;
     for (int j : candidates) {
       const auto uj = static_cast<size_t>(j);
@@ -313,8 +324,10 @@ int Fuse(const MatchContext& context, Map& map, KeyFrame& keyframe,
     if (best < 0) continue;
     MapPoint* there = keyframe.points[static_cast<size_t>(best)];
     if (there != nullptr && !there->bad) {
-      if (there->observations.size() > point->observations.size()) map.Replace(point, there);
-      else map.Replace(there, point);
+      if (there->observations.size() > point->observations.size())
+        map.Replace(point, there);
+      else
+        map.Replace(there, point);
     } else {
       map.AddObservation(point, &keyframe, best);
     }

@@ -30,8 +30,8 @@ int SearchForInitialisation(const MatchContext& context, const Features& first,
 
 // Projects the points matched in `last` into `frame` (at frame.cam_from_world) and matches
 // them within radius_px scaled by the keypoint level.
-int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
-                       const TrackingFrame& last, double radius_px);
+int SearchByProjection(const MatchContext& context, TrackingFrame& frame, const TrackingFrame& last,
+                       double radius_px);
 
 // Projects map points not yet matched in `frame` and matches them; radius_factor scales the
 // search radius. Points are skipped when outside the frustum or their scale range.

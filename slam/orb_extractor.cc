@@ -12,8 +12,8 @@
 namespace amaius::slam {
 namespace {
 
-constexpr int kPatchRadius = 15;   // intensity-centroid patch, as for rBRIEF's 31 px patch
-constexpr int kBorderPx = 19;      // ORB's edge threshold: room for the rotated patch
+constexpr int kPatchRadius = 15;  // intensity-centroid patch, as for rBRIEF's 31 px patch
+constexpr int kBorderPx = 19;     // ORB's edge threshold: room for the rotated patch
 
 // Orientation by intensity centroid (Rosin; ORB Eq. 2-3), in degrees as cv::KeyPoint wants.
 float CentroidAngleDeg(const cv::Mat& image, cv::Point2f pt, const std::vector<int>& half_width) {
@@ -86,17 +86,23 @@ void FeatureGrid::Query(const std::vector<Eigen::Vector2d>& points_px,
                         double radius_px, int min_level, int max_level,
                         std::vector<int>& out) const {
   if (cells_.empty()) return;
-  const int c0 = std::max(0, static_cast<int>(std::floor((centre_px.x() - radius_px - min_.x()) / cell_px_)));
-  const int c1 = std::min(columns_ - 1, static_cast<int>(std::floor((centre_px.x() + radius_px - min_.x()) / cell_px_)));
-  const int r0 = std::max(0, static_cast<int>(std::floor((centre_px.y() - radius_px - min_.y()) / cell_px_)));
-  const int r1 = std::min(rows_ - 1, static_cast<int>(std::floor((centre_px.y() + radius_px - min_.y()) / cell_px_)));
+  const int c0 =
+      std::max(0, static_cast<int>(std::floor((centre_px.x() - radius_px - min_.x()) / cell_px_)));
+  const int c1 =
+      std::min(columns_ - 1,
+               static_cast<int>(std::floor((centre_px.x() + radius_px - min_.x()) / cell_px_)));
+  const int r0 =
+      std::max(0, static_cast<int>(std::floor((centre_px.y() - radius_px - min_.y()) / cell_px_)));
+  const int r1 = std::min(
+      rows_ - 1, static_cast<int>(std::floor((centre_px.y() + radius_px - min_.y()) / cell_px_)));
   const double radius2 = radius_px * radius_px;
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
       for (int i : cells_[static_cast<size_t>(r * columns_ + c)]) {
         const int level = levels[static_cast<size_t>(i)];
         if (level < min_level || (max_level >= 0 && level > max_level)) continue;
-        if ((points_px[static_cast<size_t>(i)] - centre_px).squaredNorm() <= radius2) out.push_back(i);
+        if ((points_px[static_cast<size_t>(i)] - centre_px).squaredNorm() <= radius2)
+          out.push_back(i);
       }
     }
   }
@@ -119,15 +125,18 @@ Undistorter::Undistorter(const CameraProfile& camera) : camera_(camera) {
   }
 }
 
-std::vector<Eigen::Vector2d> Undistorter::Undistort(const std::vector<cv::Point2f>& distorted_px) const {
+std::vector<Eigen::Vector2d> Undistorter::Undistort(
+    const std::vector<cv::Point2f>& distorted_px) const {
   std::vector<Eigen::Vector2d> out(distorted_px.size());
   if (!distorted_ || distorted_px.empty()) {
-    for (size_t i = 0; i < distorted_px.size(); ++i) out[i] = {distorted_px[i].x, distorted_px[i].y};
+    for (size_t i = 0; i < distorted_px.size(); ++i)
+      out[i] = {distorted_px[i].x, distorted_px[i].y};
     return out;
   }
   std::vector<cv::Point2f> undistorted;
   const cv::Matx33d K = camera_.K();
-  cv::undistortPoints(distorted_px, undistorted, K, camera_.DistortionCoefficients(), cv::noArray(), K);
+  cv::undistortPoints(distorted_px, undistorted, K, camera_.DistortionCoefficients(), cv::noArray(),
+                      K);
   for (size_t i = 0; i < undistorted.size(); ++i) out[i] = {undistorted[i].x, undistorted[i].y};
   return out;
 }
@@ -135,7 +144,8 @@ std::vector<Eigen::Vector2d> Undistorter::Undistort(const std::vector<cv::Point2
 OrbExtractor::OrbExtractor(const OrbSettings& settings, const CameraProfile& camera)
     : settings_(settings), undistorter_(camera) {
   scales_.resize(static_cast<size_t>(settings.levels));
-  for (int l = 0; l < settings.levels; ++l) scales_[static_cast<size_t>(l)] = std::pow(settings.scale_factor, l);
+  for (int l = 0; l < settings.levels; ++l)
+    scales_[static_cast<size_t>(l)] = std::pow(settings.scale_factor, l);
   // Features per level fall with the level's area (ORB-SLAM's geometric share).
   const double f = 1.0 / settings.scale_factor;
   double share = settings.features * (1 - f) / (1 - std::pow(f, settings.levels));
@@ -159,11 +169,13 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
     if (level > 0) {
       const double s = scales_[static_cast<size_t>(level)];
       cv::resize(gray, level_image,
-                 cv::Size(static_cast<int>(std::lround(gray.cols / s)), static_cast<int>(std::lround(gray.rows / s))),
+                 cv::Size(static_cast<int>(std::lround(gray.cols / s)),
+                          static_cast<int>(std::lround(gray.rows / s))),
                  0, 0, cv::INTER_LINEAR);
     }
     if (level_image.cols <= 2 * kBorderPx + 1 || level_image.rows <= 2 * kBorderPx + 1) break;
-    const cv::Rect inner(kBorderPx, kBorderPx, level_image.cols - 2 * kBorderPx, level_image.rows - 2 * kBorderPx);
+    const cv::Rect inner(kBorderPx, kBorderPx, level_image.cols - 2 * kBorderPx,
+                         level_image.rows - 2 * kBorderPx);
     std::vector<cv::KeyPoint> corners;
     cv::FAST(level_image(inner), corners, settings_.fast_min_threshold, true);
     // In each cell keep the corners at the first threshold; a cell without any keeps the
@@ -172,7 +184,8 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
     const int columns = (inner.width + cell - 1) / cell, rows = (inner.height + cell - 1) / cell;
     std::vector<char> strong(static_cast<size_t>(columns * rows), 0);
     auto cell_of = [&](const cv::KeyPoint& kp) {
-      return static_cast<size_t>(static_cast<int>(kp.pt.y) / cell * columns + static_cast<int>(kp.pt.x) / cell);
+      return static_cast<size_t>(static_cast<int>(kp.pt.y) / cell * columns +
+                                 static_cast<int>(kp.pt.x) / cell);
     };
     for (const cv::KeyPoint& kp : corners)
       if (kp.response >= settings_.fast_threshold) strong[cell_of(kp)] = 1;
@@ -197,8 +210,10 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
   // rBRIEF descriptors from OpenCV on its own blurred pyramid; the keypoints come sorted by
   // level with the orientation set, so it keeps them all in order.
   static thread_local cv::Ptr<cv::ORB> orb;
-  if (!orb || orb->getNLevels() != settings_.levels || orb->getScaleFactor() != settings_.scale_factor)
-    orb = cv::ORB::create(settings_.features, static_cast<float>(settings_.scale_factor), settings_.levels, kBorderPx);
+  if (!orb || orb->getNLevels() != settings_.levels ||
+      orb->getScaleFactor() != settings_.scale_factor)
+    orb = cv::ORB::create(settings_.features, static_cast<float>(settings_.scale_factor),
+                          settings_.levels, kBorderPx);
   orb->compute(gray, features.keypoints, features.descriptors);
   std::vector<cv::Point2f> distorted(features.keypoints.size());
   features.levels.resize(features.keypoints.size());

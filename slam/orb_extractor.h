@@ -15,9 +15,9 @@ struct OrbSettings {
   int features = 1500;
   int levels = 8;
   double scale_factor = 1.2;
-  int fast_threshold = 20;      // first choice in each cell
-  int fast_min_threshold = 7;   // taken where a cell has nothing at fast_threshold
-  int cell_px = 30;             // FAST cells
+  int fast_threshold = 20;     // first choice in each cell
+  int fast_min_threshold = 7;  // taken where a cell has nothing at fast_threshold
+  int cell_px = 30;            // FAST cells
   bool operator==(const OrbSettings&) const = default;
 };
 
@@ -45,10 +45,10 @@ class FeatureGrid {
 };
 
 struct Features {
-  std::vector<cv::KeyPoint> keypoints;    // distorted pixels at level 0, octave = level
-  std::vector<Eigen::Vector2d> points_px; // undistorted pixel coordinates
+  std::vector<cv::KeyPoint> keypoints;     // distorted pixels at level 0, octave = level
+  std::vector<Eigen::Vector2d> points_px;  // undistorted pixel coordinates
   std::vector<int> levels;
-  cv::Mat descriptors;                    // N x 32 bytes
+  cv::Mat descriptors;  // N x 32 bytes
   FeatureGrid grid;
   size_t size() const { return keypoints.size(); }
 };
@@ -76,8 +76,9 @@ class OrbExtractor {
   int levels() const { return settings_.levels; }
   double scale(int level) const { return scales_[static_cast<size_t>(level)]; }
   // Variance of a keypoint's position at a level, in level-0 pixels squared.
-  double sigma2(int level) const { return scales_[static_cast<size_t>(level)] *
-                                          scales_[static_cast<size_t>(level)]; }
+  double sigma2(int level) const {
+    return scales_[static_cast<size_t>(level)] * scales_[static_cast<size_t>(level)];
+  }
   double scale_factor() const { return settings_.scale_factor; }
   const Undistorter& undistorter() const { return undistorter_; }
 

@@ -19,7 +19,8 @@ CameraProfile PlainCamera(int width, int height) {
 }
 
 cv::Mat Graffiti() {
-  cv::Mat image = cv::imread(std::string(AMAIUS_DATA_DIR) + "/geometry/homography/graf1.png", cv::IMREAD_GRAYSCALE);
+  cv::Mat image = cv::imread(std::string(AMAIUS_DATA_DIR) + "/geometry/homography/graf1.png",
+                             cv::IMREAD_GRAYSCALE);
   EXPECT_FALSE(image.empty());
   return image;
 }
@@ -36,7 +37,8 @@ TEST(OrbExtractor, ExtractsAboutTheRequestedNumberOnEveryLevel) {
   EXPECT_EQ(features.descriptors.cols, 32);
   std::vector<int> per_level(8, 0);
   for (int level : features.levels) ++per_level[static_cast<size_t>(level)];
-  for (int level = 0; level < 8; ++level) EXPECT_GT(per_level[static_cast<size_t>(level)], 0) << level;
+  for (int level = 0; level < 8; ++level)
+    EXPECT_GT(per_level[static_cast<size_t>(level)], 0) << level;
   EXPECT_GT(per_level[0], per_level[7]);
 }
 
@@ -47,7 +49,8 @@ TEST(OrbExtractor, SpreadsFeaturesOverTheImage) {
   // Every cell of a 4x4 grid holds some features: no clumping on the strongest corners.
   int cells[4][4] = {};
   for (const cv::KeyPoint& kp : features.keypoints)
-    ++cells[std::min(3, static_cast<int>(kp.pt.y * 4 / image.rows))][std::min(3, static_cast<int>(kp.pt.x * 4 / image.cols))];
+    ++cells[std::min(3, static_cast<int>(kp.pt.y * 4 / image.rows))]
+           [std::min(3, static_cast<int>(kp.pt.x * 4 / image.cols))];
   for (auto& row : cells)
     for (int count : row) EXPECT_GT(count, static_cast<int>(features.size()) / 64);
 }
@@ -55,7 +58,8 @@ TEST(OrbExtractor, SpreadsFeaturesOverTheImage) {
 TEST(OrbExtractor, DescriptorsMatchUnderRotationAndScale) {
   const cv::Mat image = Graffiti();
   const OrbExtractor orb(OrbSettings{}, PlainCamera(image.cols, image.rows));
-  const cv::Mat rotation = cv::getRotationMatrix2D(cv::Point2f(image.cols / 2.0f, image.rows / 2.0f), 30, 0.8);
+  const cv::Mat rotation =
+      cv::getRotationMatrix2D(cv::Point2f(image.cols / 2.0f, image.rows / 2.0f), 30, 0.8);
   cv::Mat warped;
   cv::warpAffine(image, warped, rotation, image.size());
   const Features a = orb.Extract(image), b = orb.Extract(warped);
@@ -64,14 +68,18 @@ TEST(OrbExtractor, DescriptorsMatchUnderRotationAndScale) {
   for (size_t i = 0; i < a.size(); ++i) {
     int best = -1, best_d = 256;
     for (size_t j = 0; j < b.size(); ++j) {
-      const int d = DescriptorDistance(a.descriptors, static_cast<int>(i), b.descriptors, static_cast<int>(j));
+      const int d = DescriptorDistance(a.descriptors, static_cast<int>(i), b.descriptors,
+                                       static_cast<int>(j));
       if (d < best_d) best_d = d, best = static_cast<int>(j);
     }
     if (best_d > 40) continue;
     ++tried;
     const cv::Point2f p = a.keypoints[i].pt;
-    const cv::Point2f expected(static_cast<float>(rotation.at<double>(0, 0) * p.x + rotation.at<double>(0, 1) * p.y + rotation.at<double>(0, 2)),
-                               static_cast<float>(rotation.at<double>(1, 0) * p.x + rotation.at<double>(1, 1) * p.y + rotation.at<double>(1, 2)));
+    const cv::Point2f expected(
+        static_cast<float>(rotation.at<double>(0, 0) * p.x + rotation.at<double>(0, 1) * p.y +
+                           rotation.at<double>(0, 2)),
+        static_cast<float>(rotation.at<double>(1, 0) * p.x + rotation.at<double>(1, 1) * p.y +
+                           rotation.at<double>(1, 2)));
     if (cv::norm(b.keypoints[static_cast<size_t>(best)].pt - expected) < 5) ++good;
   }
   EXPECT_GT(tried, 100);
@@ -85,7 +93,7 @@ TEST(OrbExtractor, UndistortsKeypoints) {
   const auto points = undistorter.Undistort({{320, 240}, {600, 450}});
   EXPECT_NEAR(points[0].x(), 320, 1e-6);  // the centre stays
   EXPECT_NEAR(points[0].y(), 240, 1e-6);
-  EXPECT_GT(points[1].x(), 600);          // barrel distortion pulled corners in
+  EXPECT_GT(points[1].x(), 600);  // barrel distortion pulled corners in
   EXPECT_GT(points[1].y(), 450);
   EXPECT_LT(undistorter.min_px().x(), 0);
 }

@@ -24,7 +24,8 @@ struct Pinhole {
     return {(px.x() - cx) / fx, (px.y() - cy) / fy, 1};
   }
   bool InImage(const Eigen::Vector2d& px) const {
-    return px.x() >= min_px.x() && px.y() >= min_px.y() && px.x() < max_px.x() && px.y() < max_px.y();
+    return px.x() >= min_px.x() && px.y() >= min_px.y() && px.x() < max_px.x() &&
+           px.y() < max_px.y();
   }
   double focal() const { return 0.5 * (fx + fy); }
 };

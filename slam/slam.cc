@@ -7,7 +7,8 @@ namespace amaius::slam {
 namespace {
 
 OrbSettings ToOrb(const SlamSettings& s) {
-  return {s.features, s.pyramid_levels, s.pyramid_scale, s.fast_threshold, s.fast_min_threshold, 30};
+  return {s.features,       s.pyramid_levels,     s.pyramid_scale,
+          s.fast_threshold, s.fast_min_threshold, 30};
 }
 
 // Corrections smaller than these are not worth moving the map for.
@@ -23,9 +24,13 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
     : settings_(settings),
       camera_profile_(camera),
       orb_(ToOrb(settings), camera),
-      camera_(Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
-      mapper_(settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
-              [this](double from_t_s, double to_t_s) { return MeasuredDisplacementBetween(from_t_s, to_t_s); }),
+      camera_(
+          Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
+      mapper_(
+          settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
+          [this](double from_t_s, double to_t_s) {
+            return MeasuredDisplacementBetween(from_t_s, to_t_s);
+          }),
       tracker_(settings, camera_, orb_, mapper_) {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
@@ -83,7 +88,8 @@ TrackResult Slam::Track(const Frame& frame) {
     mapper_.SetMap(maps_.back().get());
   }
   // Tracking time ends here: waiting for the mapper (offline mode) is not tracking.
-  result.tracking_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.tracking_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (settings_.wait_for_mapping && outcome.keyframe) mapper_.WaitIdle();
 
   Map& map = *maps_.back();
@@ -96,7 +102,8 @@ TrackResult Slam::Track(const Frame& frame) {
     std::lock_guard lock(map.mutex);
     // The mapper may have moved the map (a scale correction) since the tracker let go of it.
     for (uint64_t g = tracker_.seen_generation(); g < map.generation(); ++g)
-      tracking.cam_from_world = TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
+      tracking.cam_from_world =
+          TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
     // The frame's pose as tracked now; its trajectory entry follows its reference keyframe.
     result.has_pose = true;
     result.world_from_cam = tracking.cam_from_world.inverse();
@@ -110,7 +117,8 @@ TrackResult Slam::Track(const Frame& frame) {
     KeyFrame* reference = tracker_.reference();
     if (reference != nullptr)
       frames_.push_back({result.t_s, maps_.size() - 1, reference,
-                         tracking.cam_from_world * reference->CamFromWorld().inverse(), map.generation()});
+                         tracking.cam_from_world * reference->CamFromWorld().inverse(),
+                         map.generation()});
   }
 
   std::lock_guard lock(summary_mutex_);
@@ -122,13 +130,17 @@ TrackResult Slam::Track(const Frame& frame) {
     summary_.initialised_frame = frame.index;
     summary_.initialised_t_s = result.t_s;
   }
-  if (outcome.state == TrackingState::kOk) ++summary_.tracked;
-  else if (outcome.state == TrackingState::kLost || before != TrackingState::kNotInitialised) ++summary_.lost;
-  else ++summary_.before_initialisation;
+  if (outcome.state == TrackingState::kOk)
+    ++summary_.tracked;
+  else if (outcome.state == TrackingState::kLost || before != TrackingState::kNotInitialised)
+    ++summary_.lost;
+  else
+    ++summary_.before_initialisation;
   return result;
 }
 
-std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s, double to_t_s) const {
+std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s,
+                                                                      double to_t_s) const {
   if (!settings_.telemetry_in_bundle_adjustment) return std::nullopt;
   std::lock_guard lock(telemetry_mutex_);
   const auto from = telemetry_.PositionAt(from_t_s), to = telemetry_.PositionAt(to_t_s);
@@ -176,13 +188,15 @@ void Slam::AlignWithTelemetry(Map& map) {
   if (!estimate) return;
   const Similarity3& s = estimate->world_T_from_slam;
   const double relative_sigma = estimate->scale_sigma / s.scale;
-  const bool confident = settings_.scale == "initialisation" || relative_sigma <= kMaxRelativeScaleSigma;
+  const bool confident =
+      settings_.scale == "initialisation" || relative_sigma <= kMaxRelativeScaleSigma;
   const double rotation_change_deg = Eigen::AngleAxisd(s.rotation).angle() * 180 / M_PI;
   const bool worth_it = !metric || std::abs(s.scale - 1) > kMinScaleChange ||
                         rotation_change_deg > kMinRotationChangeDeg || s.translation.norm() > 0.01;
   // A metric map drifts slowly; a window that asks for a large jump holds a bad track or bad
   // telemetry, and the map is left as it is.
-  const bool plausible = !metric || (std::abs(s.scale - 1) <= kMaxScaleJump && rotation_change_deg <= kMaxRotationJumpDeg);
+  const bool plausible = !metric || (std::abs(s.scale - 1) <= kMaxScaleJump &&
+                                     rotation_change_deg <= kMaxRotationJumpDeg);
   const bool apply = confident && worth_it && plausible;
   if (apply) {
     std::lock_guard lock(map.mutex);
@@ -196,8 +210,9 @@ void Slam::AlignWithTelemetry(Map& map) {
   }
   std::lock_guard lock(summary_mutex_);
   if (confident && !plausible) ++summary_.scale_corrections_refused;
-  summary_.scale.push_back({poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale, relative_sigma,
-                            estimate->rotation_spread_deg, estimate->keyframes, apply});
+  summary_.scale.push_back(
+      {poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale,
+       relative_sigma, estimate->rotation_spread_deg, estimate->keyframes, apply});
 }
 
 std::vector<size_t> Slam::ExportedMaps() const {
@@ -218,9 +233,11 @@ MapSnapshot Slam::map_snapshot() const {
     const Map& map = *maps_[index];
     std::lock_guard lock(map.mutex);
     snapshot.metric = snapshot.metric && map.metric;
-    for (const KeyFrame* kf : map.KeyFrames()) snapshot.keyframes.push_back({kf->t_s, kf->cam_from_world.inverse()});
+    for (const KeyFrame* kf : map.KeyFrames())
+      snapshot.keyframes.push_back({kf->t_s, kf->cam_from_world.inverse()});
     for (const MapPoint* p : map.Points())
-      snapshot.points.push_back({p->id, p->position_world, static_cast<int>(p->observations.size())});
+      snapshot.points.push_back(
+          {p->id, p->position_world, static_cast<int>(p->observations.size())});
   }
   std::sort(snapshot.keyframes.begin(), snapshot.keyframes.end(),
             [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
@@ -242,7 +259,8 @@ Trajectory Slam::FrameTrajectory() const {
       out.push_back({r.t_s, (cam_from_reference * r.reference->CamFromWorld()).inverse()});
     }
   }
-  std::sort(out.begin(), out.end(), [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
+  std::sort(out.begin(), out.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.t_s < b.t_s; });
   return out;
 }
 

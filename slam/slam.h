@@ -36,7 +36,7 @@ struct TrackResult {
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   std::vector<VisiblePoint> points;  // the map points matched in this frame
   bool keyframe = false, relocalised = false, initialised = false, new_map = false;
-  bool metric = false;               // the map has a metric, gravity-aligned frame
+  bool metric = false;  // the map has a metric, gravity-aligned frame
   int map_index = 0;
   double tracking_ms = 0;
 };
@@ -65,7 +65,7 @@ struct MapSnapshot {
 struct SlamSummary {
   int64_t frames = 0, tracked = 0, lost = 0, before_initialisation = 0, relocalisations = 0;
   int maps = 1;
-  int relocalisations_refused = 0;  // fits that disagreed with the attitude
+  int relocalisations_refused = 0;    // fits that disagreed with the attitude
   int scale_corrections_refused = 0;  // window estimates too far from the metric map
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
@@ -98,7 +98,8 @@ class Slam {
 
  private:
   void AlignWithTelemetry(Map& map);  // on the mapping thread
-  std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s, double to_t_s) const;
+  std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s,
+                                                                  double to_t_s) const;
   void StartNewMap();
 
   SlamSettings settings_;

@@ -8,7 +8,8 @@ namespace amaius::slam {
 namespace {
 
 Eigen::Matrix3d Attitude(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -38,9 +39,11 @@ std::optional<Rotations> MeanRotation(const std::vector<Eigen::Matrix3d>& sample
       if (used[i]) sum += samples[i];
     out.mean = ProjectToRotation(sum);
     std::vector<double> angles;
-    for (size_t i = 0; i < samples.size(); ++i) angles.push_back(AngleDeg(out.mean.transpose() * samples[i]));
+    for (size_t i = 0; i < samples.size(); ++i)
+      angles.push_back(AngleDeg(out.mean.transpose() * samples[i]));
     std::vector<double> sorted = angles;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
+                     sorted.end());
     const double limit = std::max(1.0, 3 * sorted[sorted.size() / 2]);
     double sum2 = 0;
     int n = 0;
@@ -61,10 +64,17 @@ std::optional<Rotations> MeanRotation(const std::vector<Eigen::Matrix3d>& sample
 
 void TelemetryTrack::Add(const TelemetrySample& sample) {
   const double t = ToSeconds(sample.t);
-  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(sample.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d velocity = yaw * Eigen::Vector3d(sample.velocity_forward_m_s, sample.velocity_left_m_s,
-                                                         sample.velocity_up_m_s);
-  Sample s{t, Eigen::Vector3d(0, 0, sample.height_m), velocity, sample.roll_rad, sample.pitch_rad, sample.yaw_rad};
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(sample.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d velocity =
+      yaw * Eigen::Vector3d(sample.velocity_forward_m_s, sample.velocity_left_m_s,
+                            sample.velocity_up_m_s);
+  Sample s{t,
+           Eigen::Vector3d(0, 0, sample.height_m),
+           velocity,
+           sample.roll_rad,
+           sample.pitch_rad,
+           sample.yaw_rad};
   if (!samples_.empty()) {
     const Sample& last = samples_.back();
     if (t <= last.t_s) return;
@@ -76,7 +86,8 @@ void TelemetryTrack::Add(const TelemetrySample& sample) {
 }
 
 std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s) const {
-  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s) return std::nullopt;
+  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s)
+    return std::nullopt;
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
                              [](const Sample& s, double t) { return s.t_s < t; });
   if (it == samples_.begin()) return it->position_T;
@@ -87,14 +98,16 @@ std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s) const {
 }
 
 std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
-  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s) return std::nullopt;
+  if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s)
+    return std::nullopt;
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
                              [](const Sample& s, double t) { return s.t_s < t; });
   if (it == samples_.begin()) return Attitude(it->roll, it->pitch, it->yaw);
   const Sample& b = *it;
   const Sample& a = *(it - 1);
   const double f = (t_s - a.t_s) / (b.t_s - a.t_s);
-  const Eigen::Quaterniond qa(Attitude(a.roll, a.pitch, a.yaw)), qb(Attitude(b.roll, b.pitch, b.yaw));
+  const Eigen::Quaterniond qa(Attitude(a.roll, a.pitch, a.yaw)),
+      qb(Attitude(b.roll, b.pitch, b.yaw));
   return qa.slerp(f, qb).toRotationMatrix();
 }
 
@@ -137,7 +150,9 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
     for (size_t j = i + 1; j < used.size(); ++j) {
       const double dt = used[j].t_s - used[i].t_s;
       if (dt < settings.min_pair_s) continue;
-      pairs.push_back({q[j] - q[i], R * (used[j].world_from_cam.translation() - used[i].world_from_cam.translation()), dt});
+      pairs.push_back(
+          {q[j] - q[i],
+           R * (used[j].world_from_cam.translation() - used[i].world_from_cam.translation()), dt});
       break;
     }
   }
@@ -163,14 +178,17 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
     information = A;
     std::vector<double> residuals;
     for (const Pair& p : pairs) {
-      const Eigen::Vector3d predicted(x(0) * p.a.x() + x(1) * p.dt, x(0) * p.a.y() + x(2) * p.dt, x(0) * p.a.z());
+      const Eigen::Vector3d predicted(x(0) * p.a.x() + x(1) * p.dt, x(0) * p.a.y() + x(2) * p.dt,
+                                      x(0) * p.a.z());
       residuals.push_back((p.dq - predicted).norm());
     }
     std::vector<double> sorted = residuals;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
+                     sorted.end());
     sigma_residual = std::max(1e-3, 1.4826 * sorted[sorted.size() / 2]);
     const double huber = 1.345 * sigma_residual;
-    for (size_t k = 0; k < pairs.size(); ++k) weight[k] = residuals[k] <= huber ? 1.0 : huber / residuals[k];
+    for (size_t k = 0; k < pairs.size(); ++k)
+      weight[k] = residuals[k] <= huber ? 1.0 : huber / residuals[k];
   }
   if (!(x(0) > 0) || !std::isfinite(x(0))) return std::nullopt;
 
@@ -182,33 +200,39 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   estimate.scale_sigma = std::sqrt(std::max(0.0, covariance(0, 0)));
   estimate.velocity_bias_m_s = x.tail<2>();
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < used.size(); ++i) offset += q[i] - x(0) * (R * used[i].world_from_cam.translation());
+  for (size_t i = 0; i < used.size(); ++i)
+    offset += q[i] - x(0) * (R * used[i].world_from_cam.translation());
   estimate.world_T_from_slam.translation = offset / static_cast<double>(used.size());
   estimate.rotation_spread_deg = rotations->spread_deg;
   estimate.keyframes = static_cast<int>(used.size());
   estimate.pairs = static_cast<int>(pairs.size());
-  estimate.outlier_pairs = static_cast<int>(std::count_if(weight.begin(), weight.end(), [](double w) { return w < 0.5; }));
+  estimate.outlier_pairs = static_cast<int>(
+      std::count_if(weight.begin(), weight.end(), [](double w) { return w < 0.5; }));
   estimate.path_m = path;
   return estimate;
 }
 
-std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first, const KeyframePose& second,
+std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first,
+                                                          const KeyframePose& second,
                                                           const TelemetryTrack& track,
                                                           const Eigen::Matrix3d& body_from_cam) {
   const auto q1 = track.PositionAt(first.t_s), q2 = track.PositionAt(second.t_s);
   const auto r1 = track.RotationAt(first.t_s), r2 = track.RotationAt(second.t_s);
   if (!q1 || !q2 || !r1 || !r2) return std::nullopt;
-  const double slam_distance = (second.world_from_cam.translation() - first.world_from_cam.translation()).norm();
+  const double slam_distance =
+      (second.world_from_cam.translation() - first.world_from_cam.translation()).norm();
   if (slam_distance <= 0) return std::nullopt;
-  const auto rotations = MeanRotation({*r1 * body_from_cam * first.world_from_cam.linear().transpose(),
-                                       *r2 * body_from_cam * second.world_from_cam.linear().transpose()});
+  const auto rotations =
+      MeanRotation({*r1 * body_from_cam * first.world_from_cam.linear().transpose(),
+                    *r2 * body_from_cam * second.world_from_cam.linear().transpose()});
   if (!rotations) return std::nullopt;
   AlignmentEstimate estimate;
   estimate.world_T_from_slam.scale = (*q2 - *q1).norm() / slam_distance;
   if (!(estimate.world_T_from_slam.scale > 0)) return std::nullopt;
   estimate.world_T_from_slam.rotation = rotations->mean;
   estimate.world_T_from_slam.translation =
-      *q1 - estimate.world_T_from_slam.scale * (rotations->mean * first.world_from_cam.translation());
+      *q1 -
+      estimate.world_T_from_slam.scale * (rotations->mean * first.world_from_cam.translation());
   estimate.rotation_spread_deg = rotations->spread_deg;
   estimate.keyframes = 2;
   estimate.pairs = 1;

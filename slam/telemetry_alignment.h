@@ -57,10 +57,10 @@ struct KeyframePose {
 
 struct AlignmentEstimate {
   Similarity3 world_T_from_slam;
-  double scale_sigma = 0;      // standard deviation of the scale
+  double scale_sigma = 0;          // standard deviation of the scale
   double rotation_spread_deg = 0;  // RMS of the per-keyframe rotations about their mean
   int keyframes = 0, pairs = 0, outlier_pairs = 0;
-  double path_m = 0;           // telemetry travel over the window
+  double path_m = 0;  // telemetry travel over the window
   Eigen::Vector2d velocity_bias_m_s = Eigen::Vector2d::Zero();
 };
 
@@ -76,7 +76,8 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
                                                          const AlignmentSettings& settings);
 
 // The paper's estimate between two keyframes (with the rotation from the attitude).
-std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first, const KeyframePose& second,
+std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first,
+                                                          const KeyframePose& second,
                                                           const TelemetryTrack& track,
                                                           const Eigen::Matrix3d& body_from_cam);
 

@@ -21,8 +21,8 @@ struct Flight {
 
 // A drone flying a loop at 0.3 m/s with yaw following the path; the SLAM sees it at 1/scale
 // in a frame turned by slam_from_world.
-Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world, const Eigen::Vector2d& bias_m_s,
-                  double noise_m_s) {
+Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
+                  const Eigen::Vector2d& bias_m_s, double noise_m_s) {
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0, noise_m_s);
   Flight flight;
@@ -32,19 +32,23 @@ Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world, const Ei
     const double yaw = angle;  // heading along the path
     TelemetrySample s;
     s.t = FromSeconds(t);
-    s.velocity_forward_m_s = speed + bias_m_s.x() * std::cos(yaw) + bias_m_s.y() * std::sin(yaw) + noise(rng);
+    s.velocity_forward_m_s =
+        speed + bias_m_s.x() * std::cos(yaw) + bias_m_s.y() * std::sin(yaw) + noise(rng);
     s.velocity_left_m_s = -bias_m_s.x() * std::sin(yaw) + bias_m_s.y() * std::cos(yaw) + noise(rng);
     s.velocity_up_m_s = 0.1 * std::cos(t);
     s.height_m = 1.2 + 0.1 * std::sin(t);
     s.yaw_rad = yaw;
     flight.telemetry.push_back(s);
     if (std::fmod(t + 1e-9, 0.5) < 0.1) {
-      const Eigen::Vector3d position(radius * std::sin(angle), radius * (1 - std::cos(angle)), 1.2 + 0.1 * std::sin(t));
-      const Eigen::Matrix3d world_from_cam = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * BodyFromCam();
+      const Eigen::Vector3d position(radius * std::sin(angle), radius * (1 - std::cos(angle)),
+                                     1.2 + 0.1 * std::sin(t));
+      const Eigen::Matrix3d world_from_cam =
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * BodyFromCam();
       KeyframePose kf;
       kf.t_s = t;
       kf.world_from_cam.linear() = slam_from_world * world_from_cam;
-      kf.world_from_cam.translation() = slam_from_world * (position - Eigen::Vector3d(0, 0, 1.2)) / scale;
+      kf.world_from_cam.translation() =
+          slam_from_world * (position - Eigen::Vector3d(0, 0, 1.2)) / scale;
       flight.keyframes.push_back(kf);
     }
   }
@@ -63,7 +67,8 @@ TEST(TelemetryAlignment, RecoversScaleAndGravityOverAWindow) {
   EXPECT_LT(estimate->scale_sigma, 0.04);
   EXPECT_GT(estimate->scale_sigma, 0);
   // The map's z lands on the vertical.
-  const Eigen::Vector3d up = estimate->world_T_from_slam.rotation * slam_from_world * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up =
+      estimate->world_T_from_slam.rotation * slam_from_world * Eigen::Vector3d::UnitZ();
   EXPECT_LT(std::acos(std::min(1.0, up.z())) * 180 / M_PI, 0.5);
   EXPECT_NEAR(estimate->velocity_bias_m_s.x(), 0.02, 0.01);
   EXPECT_NEAR(estimate->velocity_bias_m_s.y(), -0.01, 0.01);
@@ -84,7 +89,8 @@ TEST(TelemetryAlignment, PaperModeUsesTwoKeyframes) {
   const Flight flight = MakeFlight(3.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
   TelemetryTrack track;
   for (const auto& s : flight.telemetry) track.Add(s);
-  const auto estimate = EstimateFromTwoKeyframes(flight.keyframes[2], flight.keyframes[8], track, BodyFromCam());
+  const auto estimate =
+      EstimateFromTwoKeyframes(flight.keyframes[2], flight.keyframes[8], track, BodyFromCam());
   ASSERT_TRUE(estimate);
   EXPECT_NEAR(estimate->world_T_from_slam.scale, 3.0, 0.1);
 }

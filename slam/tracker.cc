@@ -16,13 +16,15 @@ constexpr double kMotionSearchRadiusPx = 15;  // ORB-SLAM's monocular window
 constexpr double kInitWindowPx = 100;
 
 MapPoint* Current(MapPoint* point) {
-  while (point != nullptr && point->bad && point->replaced_by != nullptr) point = point->replaced_by;
+  while (point != nullptr && point->bad && point->replaced_by != nullptr)
+    point = point->replaced_by;
   return point != nullptr && point->bad ? nullptr : point;
 }
 
 }  // namespace
 
-Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb, LocalMapper& mapper)
+Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
+                 LocalMapper& mapper)
     : settings_(settings), camera_(camera), orb_(orb), mapper_(mapper) {
   init_settings_.min_matches = settings.init_min_matches;
   init_settings_.min_triangulated = settings.init_min_points;
@@ -239,7 +241,8 @@ bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
       local_keyframes_.push_back(neighbour);
       break;
     }
-    if (kf->parent != nullptr && !kf->parent->bad && local.insert(kf->parent).second) local_keyframes_.push_back(kf->parent);
+    if (kf->parent != nullptr && !kf->parent->bad && local.insert(kf->parent).second)
+      local_keyframes_.push_back(kf->parent);
   }
   std::set<MapPoint*> matched;
   for (MapPoint* p : frame.points)
@@ -251,8 +254,10 @@ bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
   std::vector<MapPoint*> candidates;
   for (KeyFrame* kf : local_keyframes_)
     for (MapPoint* p : kf->points)
-      if (p != nullptr && !p->bad && !matched.count(p) && seen.insert(p).second) candidates.push_back(p);
-  const bool just_relocalised = frame.t_s - relocalised_t_s_ < 2 * settings_.keyframe_max_interval_s;
+      if (p != nullptr && !p->bad && !matched.count(p) && seen.insert(p).second)
+        candidates.push_back(p);
+  const bool just_relocalised =
+      frame.t_s - relocalised_t_s_ < 2 * settings_.keyframe_max_interval_s;
   const MatchContext context{camera_, orb_};
   SearchByProjection(context, frame, candidates, just_relocalised ? 3.0 : 1.0);
   OptimizePose(camera_, orb_, frame);
@@ -264,7 +269,8 @@ bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
     if (!p->observations.empty()) ++inliers;
   }
   (void)map;
-  const int needed = just_relocalised ? std::max(50, settings_.min_tracked_points) : settings_.min_tracked_points;
+  const int needed =
+      just_relocalised ? std::max(50, settings_.min_tracked_points) : settings_.min_tracked_points;
   return inliers >= needed;
 }
 
@@ -312,8 +318,8 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
     }
     cv::Mat rvec, tvec;
     std::vector<int> inliers;
-    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99, inliers,
-                            cv::SOLVEPNP_EPNP) ||
+    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99,
+                            inliers, cv::SOLVEPNP_EPNP) ||
         inliers.size() < 15)
       continue;
     cv::Mat R;
@@ -337,7 +343,8 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
     SearchByProjection(context, frame, more, 3.0);
     if (OptimizePose(camera_, orb_, frame) >= 50) {
       if (predicted_world_from_cam) {
-        const Eigen::Matrix3d difference = frame.cam_from_world.linear() * *predicted_world_from_cam;
+        const Eigen::Matrix3d difference =
+            frame.cam_from_world.linear() * *predicted_world_from_cam;
         if (Eigen::AngleAxisd(difference).angle() * 180 / M_PI > kMaxRotationDisagreementDeg) {
           ++relocalisations_refused_;
           continue;
@@ -361,11 +368,14 @@ bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
   const int reference_points = reference_->TrackedPoints(keyframes <= 2 ? 2 : 3);
   int tracked = 0;
   for (size_t i = 0; i < frame.points.size(); ++i)
-    if (frame.points[i] != nullptr && !frame.outlier[i] && !frame.points[i]->observations.empty()) ++tracked;
+    if (frame.points[i] != nullptr && !frame.outlier[i] && !frame.points[i]->observations.empty())
+      ++tracked;
   // A camera that has neither moved nor turned since the last keyframe gives it nothing to
   // triangulate: hovering must not fill the map with copies (and cull its points by them).
-  if (last_keyframe_ != nullptr && !last_keyframe_->bad && tracked > 2 * settings_.min_tracked_points) {
-    const Eigen::Isometry3d kf_from_frame = last_keyframe_->cam_from_world * frame.cam_from_world.inverse();
+  if (last_keyframe_ != nullptr && !last_keyframe_->bad &&
+      tracked > 2 * settings_.min_tracked_points) {
+    const Eigen::Isometry3d kf_from_frame =
+        last_keyframe_->cam_from_world * frame.cam_from_world.inverse();
     const double baseline = kf_from_frame.translation().norm();
     const double turned_deg = Eigen::AngleAxisd(kf_from_frame.linear()).angle() * 180 / M_PI;
     if (baseline < 0.02 * last_keyframe_->MedianDepth() && turned_deg < 5) return false;

@@ -29,7 +29,8 @@ struct TrackingOutcome {
 
 class Tracker {
  public:
-  Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb, LocalMapper& mapper);
+  Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
+          LocalMapper& mapper);
 
   // world_T_from_cam at a time from the drone's attitude, when known: relocalisation must
   // agree with it.

@@ -30,7 +30,8 @@ std::optional<Eigen::Vector3d> Triangulate(const Pinhole& camera, const Eigen::V
   return Eigen::Vector3d(X.head<3>() / X.w());
 }
 
-Eigen::Matrix3d FundamentalFromPoses(const Pinhole& camera, const Eigen::Isometry3d& cam1_from_world,
+Eigen::Matrix3d FundamentalFromPoses(const Pinhole& camera,
+                                     const Eigen::Isometry3d& cam1_from_world,
                                      const Eigen::Isometry3d& cam2_from_world) {
   const Eigen::Isometry3d cam2_from_cam1 = cam2_from_world * cam1_from_world.inverse();
   const Eigen::Matrix3d E = Skew(cam2_from_cam1.translation()) * cam2_from_cam1.linear();

@@ -17,7 +17,8 @@ std::optional<Eigen::Vector3d> Triangulate(const Pinhole& camera, const Eigen::V
                                            const Eigen::Isometry3d& cam2_from_world);
 
 // F with x2^T F x1 = 0 for pixels x1 in camera 1 and x2 in camera 2 (H&Z 9.2.2).
-Eigen::Matrix3d FundamentalFromPoses(const Pinhole& camera, const Eigen::Isometry3d& cam1_from_world,
+Eigen::Matrix3d FundamentalFromPoses(const Pinhole& camera,
+                                     const Eigen::Isometry3d& cam1_from_world,
                                      const Eigen::Isometry3d& cam2_from_world);
 
 // Squared distance of px2 from the epipolar line of px1.

@@ -43,7 +43,8 @@ Scene MakeScene(const Eigen::Isometry3d& cam2_from_cam1, double noise_px, bool p
 TEST(Triangulate, RecoversAPoint) {
   const Eigen::Isometry3d cam1 = Eigen::Isometry3d::Identity(), cam2 = Pose(0.1, {-0.5, 0, 0});
   const Eigen::Vector3d point(0.3, -0.2, 4);
-  const auto found = Triangulate(kCamera, kCamera.Project(point), kCamera.Project(cam2 * point), cam1, cam2);
+  const auto found =
+      Triangulate(kCamera, kCamera.Project(point), kCamera.Project(cam2 * point), cam1, cam2);
   ASSERT_TRUE(found);
   EXPECT_LT((*found - point).norm(), 1e-6);
 }
@@ -52,7 +53,8 @@ TEST(FundamentalFromPoses, TrueMatchesLieOnTheirEpipolarLines) {
   const Eigen::Isometry3d cam2 = Pose(0.05, {-0.3, 0.1, 0.05});
   const Eigen::Matrix3d F = FundamentalFromPoses(kCamera, Eigen::Isometry3d::Identity(), cam2);
   const Scene scene = MakeScene(cam2, 0, false);
-  for (size_t i = 0; i < 20; ++i) EXPECT_LT(EpipolarDistance2(F, scene.px1[i], scene.px2[i]), 1e-12);
+  for (size_t i = 0; i < 20; ++i)
+    EXPECT_LT(EpipolarDistance2(F, scene.px1[i], scene.px2[i]), 1e-12);
   EXPECT_GT(EpipolarDistance2(F, scene.px1[0], scene.px2[0] + Eigen::Vector2d(0, 5)), 1);
 }
 
@@ -70,14 +72,17 @@ TEST(Initialiser, RecoversMotionFromAGeneralScene) {
   const double scale = truth.translation().norm();
   int close = 0;
   for (size_t i = 0; i < scene.points.size(); ++i)
-    if (const auto& p = outcome.reconstruction->points_cam1[i]; p && (*p * scale - scene.points[i]).norm() < 0.1 * scene.points[i].z()) ++close;
+    if (const auto& p = outcome.reconstruction->points_cam1[i];
+        p && (*p * scale - scene.points[i]).norm() < 0.1 * scene.points[i].z())
+      ++close;
   EXPECT_GT(close, 200);
 }
 
 // A plane has two motions that explain it equally well; the homography is chosen, and the
 // initialiser either finds the true one or refuses, never the other.
 TEST(Initialiser, ChoosesTheHomographyForAPlaneAndNeverAWrongMotion) {
-  for (const Eigen::Isometry3d& truth : {Pose(0.05, {-0.5, 0.0, 0.1}), Pose(-0.1, {0.6, 0.1, -0.2}), Pose(0.02, {0.1, -0.5, 0.1})}) {
+  for (const Eigen::Isometry3d& truth :
+       {Pose(0.05, {-0.5, 0.0, 0.1}), Pose(-0.1, {0.6, 0.1, -0.2}), Pose(0.02, {0.1, -0.5, 0.1})}) {
     const Scene scene = MakeScene(truth, 0.5, true);
     const InitialisationOutcome outcome = ReconstructTwoViews(kCamera, scene.px1, scene.px2, {});
     EXPECT_GT(outcome.homography_score_ratio, 0.45);
@@ -86,7 +91,9 @@ TEST(Initialiser, ChoosesTheHomographyForAPlaneAndNeverAWrongMotion) {
       continue;
     }
     EXPECT_TRUE(outcome.reconstruction->from_homography);
-    EXPECT_GT(outcome.reconstruction->cam2_from_cam1.translation().normalized().dot(truth.translation().normalized()), 0.98);
+    EXPECT_GT(outcome.reconstruction->cam2_from_cam1.translation().normalized().dot(
+                  truth.translation().normalized()),
+              0.98);
   }
 }
 
