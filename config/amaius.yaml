@@ -80,4 +80,4 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   scale: window               # window (sliding-window alignment with telemetry), initialisation (once, the paper's way) or none
   scale_window_keyframes: 300 # keyframes in the sliding window (a 60 s flight fits whole)
   scale_min_path_m: 0.3       # travel by telemetry before the first scale estimate
-  telemetry_in_bundle_adjustment: true  # once metric, local BA also fits the keyframes' displacements to the telemetry's
+  telemetry_in_bundle_adjustment: false # experimental: once metric, local BA also fits keyframe displacements to the telemetry's (broke the narrow passage's scale)

@@ -106,7 +106,7 @@ struct SlamSettings {
   std::string scale = "window";    // metric scale and gravity: window, initialisation or none
   int scale_window_keyframes = 300;  // keyframes of the sliding window (a 60 s flight fits)
   double scale_min_path_m = 0.3;   // travel (by telemetry) before the first estimate
-  bool telemetry_in_bundle_adjustment = true;  // metric maps: displacements from telemetry in local BA
+  bool telemetry_in_bundle_adjustment = false;  // metric maps: displacements from telemetry in local BA (experimental)
   bool operator==(const SlamSettings&) const = default;
 };
 
