@@ -11,32 +11,18 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bench/sim_flights.h"
 #include "core/tum_trajectory.h"
 #include "daemon/slam_runner.h"
 #include "drivers/recording/recording.h"
-#include "sim/scene.h"
-#include "sim/survey_render.h"
 #include "sim/trajectory_metrics.h"
 
 namespace {
 
 using namespace amaius;
+using bench::BenchDir;
+using bench::RenderOnce;
 namespace fs = std::filesystem;
-
-fs::path BenchDir() { return fs::temp_directory_path() / "amaius-bench"; }
-
-fs::path RenderOnce(const std::string& scene_name, uint64_t seed, double duration_s) {
-  const auto dir = BenchDir() / fmt::format("{}_{}_{:.0f}s", scene_name, seed, duration_s);
-  if (fs::exists(dir / "meta.yaml")) return dir;
-  const Scene scene =
-      LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
-  SurveyRenderOptions options;
-  options.seed = seed;
-  options.duration_s = duration_s;
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())),
-               options, dir);
-  return dir;
-}
 
 // When the drone first moves 5 cm or turns 3 degrees.
 double MotionStart(const Trajectory& truth) {

@@ -8,28 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench/sim_flights.h"
 #include "core/settings.h"
 #include "daemon/slam_runner.h"
-#include "sim/scene.h"
-#include "sim/survey_render.h"
 
 namespace {
 
 using namespace amaius;
-
-std::filesystem::path RenderOnce(const std::string& scene_name, uint64_t seed, double duration_s) {
-  const auto dir = std::filesystem::temp_directory_path() / "amaius-bench" /
-                   fmt::format("{}_{}_{:.0f}s", scene_name, seed, duration_s);
-  if (std::filesystem::exists(dir / "meta.yaml")) return dir;
-  const Scene scene =
-      LoadScene(std::filesystem::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
-  SurveyRenderOptions options;
-  options.seed = seed;
-  options.duration_s = duration_s;
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())),
-               options, dir);
-  return dir;
-}
+using bench::BenchDir;
+using bench::RenderOnce;
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;

@@ -100,10 +100,10 @@ struct PoseBlock {
   }
 };
 
-ceres::Solver::Options SolverOptions(int iterations, bool schur) {
+ceres::Solver::Options SolverOptions(int iterations) {
   ceres::Solver::Options options;
   options.max_num_iterations = iterations;
-  options.linear_solver_type = schur ? ceres::SPARSE_SCHUR : ceres::DENSE_QR;
+  options.linear_solver_type = ceres::SPARSE_SCHUR;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
@@ -190,7 +190,7 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
       ceres_problem.SetParameterBlockConstant(t);
     }
   }
-  ceres::Solver::Options options = SolverOptions(iterations, true);
+  ceres::Solver::Options options = SolverOptions(iterations);
   options.max_solver_time_in_seconds = max_seconds;
   struct AbortCallback : ceres::IterationCallback {
     const std::atomic<bool>* abort;

@@ -59,7 +59,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     outcome.relocalised = ok;
     if (ok) relocalised_t_s_ = frame.t_s;
   }
-  if (ok) ok = TrackLocalMap(map, frame);
+  if (ok) ok = TrackLocalMap(frame);
   if (!ok) {
     if (state_ == TrackingState::kOk) lost_since_s_ = frame.t_s;
     state_ = TrackingState::kLost;
@@ -214,7 +214,7 @@ bool Tracker::TrackReferenceKeyFrame(TrackingFrame& frame) {
   return DiscardOutliers(frame) >= 10;
 }
 
-bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
+bool Tracker::TrackLocalMap(TrackingFrame& frame) {
   // Local keyframes: those that see the frame's points, and their best neighbours.
   std::map<KeyFrame*, int> sharing;
   for (MapPoint* p : frame.points) {
@@ -268,7 +268,6 @@ bool Tracker::TrackLocalMap(Map& map, TrackingFrame& frame) {
     ++p->found;
     if (!p->observations.empty()) ++inliers;
   }
-  (void)map;
   const int needed =
       just_relocalised ? std::max(50, settings_.min_tracked_points) : settings_.min_tracked_points;
   return inliers >= needed;

@@ -54,7 +54,7 @@ class Tracker {
   TrackingOutcome Initialise(Map& map, TrackingFrame& frame);
   bool TrackWithMotionModel(TrackingFrame& frame);
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
-  bool TrackLocalMap(Map& map, TrackingFrame& frame);
+  bool TrackLocalMap(TrackingFrame& frame);
   bool Relocalise(Map& map, TrackingFrame& frame);
   // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
   std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
