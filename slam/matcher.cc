@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
+#include <optional>
 
 namespace amaius::slam {
 namespace {
@@ -56,6 +57,30 @@ struct Best {
     }
   }
 };
+
+// Where a camera would see a map point: in front, inside the image, within the point's scale
+// range and no more than 60 deg off its mean viewing direction.
+struct PointView {
+  Eigen::Vector2d px;
+  double view_cos;
+  int level;  // predicted pyramid level
+};
+
+std::optional<PointView> ViewOf(const MatchContext& context, const MapPoint& point,
+                                const Eigen::Isometry3d& cam_from_world,
+                                const Eigen::Vector3d& centre_world) {
+  const Eigen::Vector3d p_cam = cam_from_world * point.position_world;
+  if (p_cam.z() <= 0) return std::nullopt;
+  const Eigen::Vector2d px = context.camera.Project(p_cam);
+  if (!context.camera.InImage(px)) return std::nullopt;
+  const Eigen::Vector3d ray = point.position_world - centre_world;
+  const double distance = ray.norm();
+  if (distance < 0.8 * point.min_distance_m || distance > 1.2 * point.max_distance_m)
+    return std::nullopt;
+  const double view_cos = ray.dot(point.normal) / distance;
+  if (view_cos < 0.5) return std::nullopt;
+  return PointView{px, view_cos, point.PredictLevel(distance, context.orb)};
+}
 
 // The radius factor ORB-SLAM gives by viewing angle: wider for oblique views.
 double ViewRadius(double view_cos) { return view_cos > 0.998 ? 2.5 : 4.0; }
@@ -145,28 +170,19 @@ int SearchByProjection(const MatchContext& context, TrackingFrame& frame, const 
 
 int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
                        const std::vector<MapPoint*>& points, double radius_factor) {
-  const Eigen::Isometry3d world_from_cam = frame.cam_from_world.inverse();
-  const Eigen::Vector3d centre = world_from_cam.translation();
-  std::vector<char> already(0);
+  const Eigen::Vector3d centre = frame.cam_from_world.inverse().translation();
   std::vector<int> candidates;
   int count = 0;
   for (MapPoint* point : points) {
     if (point->bad) continue;
-    const Eigen::Vector3d p_cam = frame.cam_from_world * point->position_world;
-    if (p_cam.z() <= 0) continue;
-    const Eigen::Vector2d px = context.camera.Project(p_cam);
-    if (!context.camera.InImage(px)) continue;
-    const Eigen::Vector3d ray = point->position_world - centre;
-    const double distance = ray.norm();
-    if (distance < 0.8 * point->min_distance_m || distance > 1.2 * point->max_distance_m) continue;
-    const double view_cos = ray.dot(point->normal) / distance;
-    if (view_cos < 0.5) continue;
+    const auto view = ViewOf(context, *point, frame.cam_from_world, centre);
+    if (!view) continue;
     ++point->visible;
-    const int level = point->PredictLevel(distance, context.orb);
     candidates.clear();
-    frame.features.grid.Query(frame.features.points_px, frame.features.levels, px,
-                              radius_factor * ViewRadius(view_cos) * context.orb.scale(level),
-                              std::max(0, level - 1), level, candidates);
+    frame.features.grid.Query(
+        frame.features.points_px, frame.features.levels, view->px,
+        radius_factor * ViewRadius(view->view_cos) * context.orb.scale(view->level),
+        std::max(0, view->level - 1), view->level, candidates);
     Best best;
     for (int j : candidates) {
       MapPoint* existing = frame.points[static_cast<size_t>(j)];
@@ -297,19 +313,13 @@ int Fuse(const MatchContext& context, Map& map, KeyFrame& keyframe,
   int fused = 0;
   for (MapPoint* point : points) {
     if (point == nullptr || point->bad || point->observations.count(&keyframe)) continue;
-    const Eigen::Vector3d p_cam = keyframe.cam_from_world * point->position_world;
-    if (p_cam.z() <= 0) continue;
-    const Eigen::Vector2d px = context.camera.Project(p_cam);
-    if (!context.camera.InImage(px)) continue;
-    const Eigen::Vector3d ray = point->position_world - centre;
-    const double distance = ray.norm();
-    if (distance < 0.8 * point->min_distance_m || distance > 1.2 * point->max_distance_m) continue;
-    if (ray.dot(point->normal) < 0.5 * distance) continue;
-    const int level = point->PredictLevel(distance, context.orb);
+    const auto view = ViewOf(context, *point, keyframe.cam_from_world, centre);
+    if (!view) continue;
+    const Eigen::Vector2d& px = view->px;
     candidates.clear();
     keyframe.features.grid.Query(keyframe.features.points_px, keyframe.features.levels, px,
-                                 radius_factor * context.orb.scale(level), std::max(0, level - 1),
-                                 level + 1, candidates);
+                                 radius_factor * context.orb.scale(view->level),
+                                 std::max(0, view->level - 1), view->level + 1, candidates);
     int best = -1, best_d = kHammingLow + 1;
     for (int j : candidates) {
       const auto uj = static_cast<size_t>(j);
