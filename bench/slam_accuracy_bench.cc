@@ -108,28 +108,10 @@ void Blackout(const Settings& settings) {
       static_cast<long long>(run.summary.relocalisations), run.summary.maps);
 }
 
-fs::path EurocList() {
-  const fs::path cam = fs::path(AMAIUS_DATA_DIR) / "euroc_v101_excerpt/mav0/cam0";
-  const fs::path dir = BenchDir() / "euroc";
-  fs::create_directories(dir);
-  std::ifstream in(cam / "data.csv");
-  std::ofstream list(dir / "rgb.txt"), intrinsics(dir / "intrinsics.txt");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const auto comma = line.find(',');
-    list << fmt::format("{:.6f} {}\n", std::stod(line.substr(0, comma)) * 1e-9,
-                        (cam / "data" / line.substr(comma + 1)).string());
-  }
-  intrinsics << "width 752 height 480 fx 458.654 fy 457.296 cx 367.215 cy 248.375\n"
-                "k1 -0.28340811 k2 0.07395907 p1 0.00019359 p2 1.76187114e-05\n";
-  return dir;
-}
-
 void Euroc(const Settings& settings) {
-  const fs::path dir = EurocList();
-  const SlamRun run =
-      RunSlamOnImages(dir / "rgb.txt", settings, LoadCameraFile(dir / "intrinsics.txt"), {});
+  const fs::path cam = fs::path(AMAIUS_DATA_DIR) / "euroc_v101_excerpt/mav0/cam0";
+  const SlamRun run = RunSlamOnImages(WriteEurocImageList(cam, BenchDir() / "euroc"), settings,
+                                      LoadEurocCamera(cam), {});
   double spread_m = 0;
   for (const StampedPose& p : run.frames)
     spread_m = std::max(

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <opencv2/core/persistence.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -122,6 +123,49 @@ SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& setti
   }
   if (index == 0) throw std::runtime_error(list.string() + ": no images listed");
   return feeder.Finish();
+}
+
+std::filesystem::path WriteEurocImageList(const std::filesystem::path& cam_dir,
+                                          const std::filesystem::path& out_dir) {
+  std::ifstream in(cam_dir / "data.csv");
+  if (!in) throw std::runtime_error("cannot read " + (cam_dir / "data.csv").string());
+  std::filesystem::create_directories(out_dir);
+  const std::filesystem::path list_path = out_dir / "rgb.txt";
+  std::ofstream list(list_path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto comma = line.find(',');
+    if (comma == std::string::npos)
+      throw std::runtime_error((cam_dir / "data.csv").string() + ": expected 'ns,file'");
+    list << fmt::format("{:.6f} {}\n", std::stod(line.substr(0, comma)) * 1e-9,
+                        (cam_dir / "data" / line.substr(comma + 1)).string());
+  }
+  return list_path;
+}
+
+CameraProfile LoadEurocCamera(const std::filesystem::path& cam_dir) {
+  const cv::FileStorage sensor((cam_dir / "sensor.yaml").string(), cv::FileStorage::READ);
+  if (!sensor.isOpened())
+    throw std::runtime_error("cannot read " + (cam_dir / "sensor.yaml").string());
+  std::vector<double> intrinsics, distortion;
+  std::vector<int> resolution;
+  sensor["intrinsics"] >> intrinsics;
+  sensor["distortion_coefficients"] >> distortion;
+  sensor["resolution"] >> resolution;
+  if (intrinsics.size() != 4 || resolution.size() != 2 || distortion.size() < 4)
+    throw std::runtime_error((cam_dir / "sensor.yaml").string() +
+                             ": expected intrinsics, resolution and distortion");
+  CameraProfile camera;
+  camera.name = "euroc";
+  camera.width_px = resolution[0];
+  camera.height_px = resolution[1];
+  camera.fx = intrinsics[0];
+  camera.fy = intrinsics[1];
+  camera.cx = intrinsics[2];
+  camera.cy = intrinsics[3];
+  for (size_t i = 0; i < 4; ++i) camera.distortion[i] = distortion[i];
+  return camera;
 }
 
 void WriteSlamOutputs(const SlamRun& run, const std::filesystem::path& out) {

@@ -39,6 +39,12 @@ SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& set
 SlamRun RunSlamOnImages(const std::filesystem::path& list, const Settings& settings,
                         const CameraProfile& camera, const SlamRunOptions& options);
 
+// A EuRoC camera folder (mav0/cam0: data.csv, data/*.png, sensor.yaml) as an image list
+// written into out_dir (returned) and its camera. Throws std::runtime_error.
+std::filesystem::path WriteEurocImageList(const std::filesystem::path& cam_dir,
+                                          const std::filesystem::path& out_dir);
+CameraProfile LoadEurocCamera(const std::filesystem::path& cam_dir);
+
 // trajectory_kf.txt, trajectory.txt, map.ply, scale.csv, summary.yaml. Throws std::runtime_error.
 void WriteSlamOutputs(const SlamRun& run, const std::filesystem::path& out);
 

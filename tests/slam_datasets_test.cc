@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "core/tum_trajectory.h"
 #include "daemon/slam_runner.h"
@@ -49,21 +48,8 @@ TEST(SlamOnKitti, InitialisesEarlyTracksEveryFrameAndStaysAccurate) {
 TEST(SlamOnEuroc, MakesNoMapFromACameraThatDoesNotMove) {
   const fs::path cam = kData / "euroc_v101_excerpt/mav0/cam0";
   const fs::path dir = TempDir("euroc");
-  {
-    std::ifstream in(cam / "data.csv");
-    std::ofstream list(dir / "rgb.txt"), intrinsics(dir / "intrinsics.txt");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      const auto comma = line.find(',');
-      list << fmt::format("{:.6f} {}\n", std::stod(line.substr(0, comma)) * 1e-9,
-                          (cam / "data" / line.substr(comma + 1)).string());
-    }
-    intrinsics << "width 752 height 480 fx 458.654 fy 457.296 cx 367.215 cy 248.375\n"
-                  "k1 -0.28340811 k2 0.07395907 p1 0.00019359 p2 1.76187114e-05\n";
-  }
   const SlamRun run =
-      RunSlamOnImages(dir / "rgb.txt", Defaults(), LoadCameraFile(dir / "intrinsics.txt"), {});
+      RunSlamOnImages(WriteEurocImageList(cam, dir), Defaults(), LoadEurocCamera(cam), {});
   EXPECT_EQ(run.summary.frames, 95);
   if (run.summary.initialised_frame >= 0) {
     // A map from noise alone must not pretend the camera moved.
