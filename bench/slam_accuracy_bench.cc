@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "bench/sim_flights.h"
 #include "core/tum_trajectory.h"
