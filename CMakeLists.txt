@@ -39,6 +39,7 @@ add_subdirectory(drivers)
 # The fuzz build (clang) needs only the parsers of outside bytes.
 if(NOT AMAIUS_FUZZ)
   add_subdirectory(slam)
+  add_subdirectory(mapping)
   add_subdirectory(detect)
   add_subdirectory(sim)
   add_subdirectory(daemon)

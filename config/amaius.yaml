@@ -81,3 +81,48 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   scale_window_keyframes: 300 # keyframes in the sliding window (a 60 s flight fits whole)
   scale_min_path_m: 0.3       # travel by telemetry before the first scale estimate
   telemetry_in_bundle_adjustment: false # experimental: once metric, local BA also fits keyframe displacements to the telemetry's (broke the narrow passage's scale)
+
+mapping:
+  refine: amaius              # amaius (incremental, robust merging) or paper (Algorithm 1 of the seed paper)
+  front_depth: percentile     # front face of a volume: percentile of the box's point depths, or closest (the paper)
+  front_depth_percentile: 0.1
+  rear_depth: paper           # paper (front + mean of metric width and height) or spread (the points' depths)
+  box_margin: 0.1             # share of a box ignored at each edge when picking its map points
+  min_points_in_box: 3        # fewer points: no volume (counted)
+  min_volume_m3: 0.005        # plausible volume for classes not in size_limits (the paper's ValidObject)
+  max_volume_m3: 8.0
+  size_limits:
+    - {class: chair, min_volume_m3: 0.02, max_volume_m3: 1.5}
+    - {class: couch, min_volume_m3: 0.2, max_volume_m3: 6.0}
+    - {class: bench, min_volume_m3: 0.05, max_volume_m3: 4.0}
+    - {class: dining table, min_volume_m3: 0.1, max_volume_m3: 5.0}
+    - {class: bed, min_volume_m3: 0.5, max_volume_m3: 8.0}
+    - {class: potted plant, min_volume_m3: 0.005, max_volume_m3: 2.0}
+    - {class: tv, min_volume_m3: 0.005, max_volume_m3: 1.0}
+    - {class: refrigerator, min_volume_m3: 0.2, max_volume_m3: 4.0}
+  paper_contain_margin_m: 0.15  # paper mode: VolumeContains tolerance
+  paper_max_volume_ratio: 8.0   # paper mode: bigger over smaller volume that may still merge
+  paper_min_appearances: 5      # paper mode: app_min
+  merge_min_iou: 0.15           # amaius mode: 3D overlap that merges a volume into an object
+  merge_min_shared_points: 0.3  # amaius mode: or this share of its map points already in the object
+  min_observations: 5           # amaius mode: objects seen fewer times are not reported
+  min_confidence: 0.3           # amaius mode: nor objects below this confidence
+  cell_m: 0.05                  # occupancy grid cell
+  floor_clearance_m: 0.05       # map points this far above the floor are obstacles
+  headroom_m: 2.03              # up to this height (ADA 307.4)
+  min_points_per_cell: 2        # map points that make a cell occupied
+  passage_max_width_m: 1.8      # free space narrower than this is a passage
+  passage_min_length_m: 0.3
+  turning_diameter_m: 1.525     # ADA 304.3 turning space
+  protrusion_min_height_m: 0.685  # ADA 307.2: objects with their underside above this...
+  protrusion_limit_m: 0.1         # ...may stick out this far into a path
+  profiles:                     # verdicts per passage: pass >= pass_width_m; pinch down to pinch_width_m over at most pinch_max_length_m
+    - {name: ada, pass_width_m: 0.915, pinch_width_m: 0.815, pinch_max_length_m: 0.61}
+    - {name: manual wheelchair, pass_width_m: 0.915, pinch_width_m: 0.815, pinch_max_length_m: 0.61}
+    - {name: powered wheelchair, pass_width_m: 1.0, pinch_width_m: 0.9, pinch_max_length_m: 0.61}
+    - {name: scooter, pass_width_m: 1.1, pinch_width_m: 0.95, pinch_max_length_m: 0.61}
+    - {name: walker, pass_width_m: 0.8, pinch_width_m: 0.7, pinch_max_length_m: 0.61}
+  georeference: false           # true: map.geojson in WGS84 from the origin and rotation below
+  origin_latitude_deg: 0.0
+  origin_longitude_deg: 0.0
+  rotation_deg: 0.0             # the map's x axis, clockwise from east

@@ -52,6 +52,11 @@ class ConfigReader {
   // A list of [x, y] pairs with at least min_count entries.
   void Read(std::string_view key, std::vector<Eigen::Vector2d>& points, size_t min_count);
 
+  // Whether key is present (lists replace their defaults only then).
+  bool Has(std::string_view key) {
+    const YAML::Node node = Get(key);
+    return node.IsDefined() && !node.IsNull();
+  }
   // Reads a list of maps, item i with bind(ConfigReader&, size_t i); keys name items "key[i]".
   template <typename Bind>
   void List(std::string_view key, Bind&& bind) {

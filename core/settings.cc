@@ -101,6 +101,52 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("telemetry_in_bundle_adjustment", slam.telemetry_in_bundle_adjustment);
 }
 
+void Bind(ConfigReader& reader, MappingSettings& m) {
+  reader.ReadChoice("refine", m.refine, {"amaius", "paper"});
+  reader.ReadChoice("front_depth", m.front_depth, {"percentile", "closest"});
+  reader.Read("front_depth_percentile", m.front_depth_percentile, 0.0, 1.0);
+  reader.ReadChoice("rear_depth", m.rear_depth, {"paper", "spread"});
+  reader.Read("box_margin", m.box_margin, 0.0, 0.45);
+  reader.Read("min_points_in_box", m.min_points_in_box, 1, 100000);
+  reader.Read("min_volume_m3", m.min_volume_m3, 0.0, 1000.0);
+  reader.Read("max_volume_m3", m.max_volume_m3, 0.0, 1000.0);
+  if (reader.Has("size_limits")) m.size_limits.clear();
+  reader.List("size_limits", [&](ConfigReader& r, size_t) {
+    ObjectSizeLimit& limit = m.size_limits.emplace_back();
+    r.Read("class", limit.class_name);
+    r.Read("min_volume_m3", limit.min_volume_m3, 0.0, 1000.0);
+    r.Read("max_volume_m3", limit.max_volume_m3, 0.0, 1000.0);
+  });
+  reader.Read("paper_contain_margin_m", m.paper_contain_margin_m, 0.0, 10.0);
+  reader.Read("paper_max_volume_ratio", m.paper_max_volume_ratio, 1.0, 1e6);
+  reader.Read("paper_min_appearances", m.paper_min_appearances, 1, 1000000);
+  reader.Read("merge_min_iou", m.merge_min_iou, 0.0, 1.0);
+  reader.Read("merge_min_shared_points", m.merge_min_shared_points, 0.0, 1.0);
+  reader.Read("min_observations", m.min_observations, 1, 1000000);
+  reader.Read("min_confidence", m.min_confidence, 0.0, 1.0);
+  reader.Read("cell_m", m.cell_m, 0.005, 1.0);
+  reader.Read("floor_clearance_m", m.floor_clearance_m, 0.0, 1.0);
+  reader.Read("headroom_m", m.headroom_m, 0.5, 10.0);
+  reader.Read("min_points_per_cell", m.min_points_per_cell, 1, 10000);
+  reader.Read("passage_max_width_m", m.passage_max_width_m, 0.1, 20.0);
+  reader.Read("passage_min_length_m", m.passage_min_length_m, 0.0, 100.0);
+  reader.Read("turning_diameter_m", m.turning_diameter_m, 0.1, 10.0);
+  reader.Read("protrusion_min_height_m", m.protrusion_min_height_m, 0.0, 10.0);
+  reader.Read("protrusion_limit_m", m.protrusion_limit_m, 0.0, 10.0);
+  if (reader.Has("profiles")) m.profiles.clear();
+  reader.List("profiles", [&](ConfigReader& r, size_t) {
+    MobilityProfile& profile = m.profiles.emplace_back();
+    r.Read("name", profile.name);
+    r.Read("pass_width_m", profile.pass_width_m, 0.1, 10.0);
+    r.Read("pinch_width_m", profile.pinch_width_m, 0.1, 10.0);
+    r.Read("pinch_max_length_m", profile.pinch_max_length_m, 0.0, 100.0);
+  });
+  reader.Read("georeference", m.georeference);
+  reader.Read("origin_latitude_deg", m.origin_latitude_deg, -90.0, 90.0);
+  reader.Read("origin_longitude_deg", m.origin_longitude_deg, -180.0, 180.0);
+  reader.Read("rotation_deg", m.rotation_deg, -360.0, 360.0);
+}
+
 }  // namespace
 
 std::filesystem::path DefaultConfigDir() { return AMAIUS_CONFIG_DIR; }
@@ -122,6 +168,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Section("slam", [&](ConfigReader& r) { Bind(r, settings.slam); });
+  reader.Section("mapping", [&](ConfigReader& r) { Bind(r, settings.mapping); });
   reader.Finish();
   return settings;
 }

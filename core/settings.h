@@ -110,6 +110,63 @@ struct SlamSettings {
   bool operator==(const SlamSettings&) const = default;
 };
 
+// A class's plausible volume (the paper's ValidObject), in cubic metres.
+struct ObjectSizeLimit {
+  std::string class_name;
+  double min_volume_m3 = 0;
+  double max_volume_m3 = 0;
+  bool operator==(const ObjectSizeLimit&) const = default;
+};
+
+// What one kind of user needs from a passage (ADA 403.5.1 by default).
+struct MobilityProfile {
+  std::string name;
+  double pass_width_m = 0.915;       // continuous clear width that passes
+  double pinch_width_m = 0.815;      // narrower than pass but at least this: a pinch point
+  double pinch_max_length_m = 0.61;  // a pinch longer than this fails
+  bool operator==(const MobilityProfile&) const = default;
+};
+
+// Obstacle volumes and the accessibility map (mapping/).
+struct MappingSettings {
+  std::string refine = "amaius";        // amaius (incremental, robust) or paper (Algorithm 1)
+  std::string front_depth = "percentile";  // percentile of the box's point depths, or closest (the paper)
+  double front_depth_percentile = 0.1;
+  std::string rear_depth = "paper";     // paper (front + mean of metric width and height) or spread
+  double box_margin = 0.1;              // share of the box ignored at each edge when picking points
+  int min_points_in_box = 3;            // fewer: no volume
+  double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
+  double max_volume_m3 = 8.0;
+  std::vector<ObjectSizeLimit> size_limits = {
+      {"chair", 0.02, 1.5}, {"couch", 0.2, 6.0}, {"bench", 0.05, 4.0}, {"dining table", 0.1, 5.0},
+      {"bed", 0.5, 8.0},    {"potted plant", 0.005, 2.0}, {"tv", 0.005, 1.0}, {"refrigerator", 0.2, 4.0}};
+  double paper_contain_margin_m = 0.15;  // VolumeContains tolerance
+  double paper_max_volume_ratio = 8.0;   // of the bigger to the smaller volume
+  int paper_min_appearances = 5;         // app_min
+  double merge_min_iou = 0.15;           // amaius mode: 3D overlap that merges a volume into an object
+  double merge_min_shared_points = 0.3;  // or this share of its points already in the object
+  int min_observations = 5;              // objects seen fewer times are not reported
+  double min_confidence = 0.3;
+  double cell_m = 0.05;                  // occupancy grid
+  double floor_clearance_m = 0.05;       // map points this far above the floor count as obstacles
+  double headroom_m = 2.03;              // up to this height (ADA 307.4)
+  int min_points_per_cell = 2;
+  double passage_max_width_m = 1.8;      // free space narrower than this is a passage
+  double passage_min_length_m = 0.3;
+  double turning_diameter_m = 1.525;     // ADA 304.3
+  double protrusion_min_height_m = 0.685;  // ADA 307.2
+  double protrusion_limit_m = 0.1;
+  std::vector<MobilityProfile> profiles = {{"ada", 0.915, 0.815, 0.61},
+                                           {"manual wheelchair", 0.915, 0.815, 0.61},
+                                           {"powered wheelchair", 1.0, 0.9, 0.61},
+                                           {"scooter", 1.1, 0.95, 0.61},
+                                           {"walker", 0.8, 0.7, 0.61}};
+  bool georeference = false;  // map.geojson in WGS84 from this origin and rotation
+  double origin_latitude_deg = 0, origin_longitude_deg = 0;
+  double rotation_deg = 0;  // of the map's x axis, clockwise from east
+  bool operator==(const MappingSettings&) const = default;
+};
+
 struct Settings {
   LogSettings log;
   CameraSettings camera;
@@ -119,6 +176,7 @@ struct Settings {
   TelloSettings tello;
   SimSettings sim;
   SlamSettings slam;
+  MappingSettings mapping;
   bool operator==(const Settings&) const = default;
 };
 

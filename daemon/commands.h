@@ -13,5 +13,6 @@ int EvalCommand(const std::vector<std::string>& args);
 int RecordCommand(const std::vector<std::string>& args);
 int ReplayCommand(const std::vector<std::string>& args);
 int SlamCommand(const std::vector<std::string>& args);
+int MapCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

@@ -17,23 +17,6 @@ constexpr double kMatchM = 1.0;
 
 double Distance(const MapObject& a, const MapObject& b) { return (a.centre_m - b.centre_m).norm(); }
 
-cv::RotatedRect Footprint(const MapObject& o) {
-  return {cv::Point2f(static_cast<float>(o.centre_m.x()), static_cast<float>(o.centre_m.y())),
-          cv::Size2f(static_cast<float>(o.size_m.x()), static_cast<float>(o.size_m.y())),
-          static_cast<float>(o.yaw_rad * 180.0 / M_PI)};
-}
-
-double FootprintIntersection(const MapObject& a, const MapObject& b) {
-  std::vector<cv::Point2f> polygon;
-  if (cv::rotatedRectangleIntersection(Footprint(a), Footprint(b), polygon) == cv::INTERSECT_NONE ||
-      polygon.size() < 3) {
-    return 0;
-  }
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(polygon, hull);
-  return cv::contourArea(hull);
-}
-
 // Matches estimates to truths of one class; pairs farther than limit_m do not match.
 std::vector<std::pair<size_t, size_t>> Match(const std::vector<const MapObject*>& truth,
                                              const std::vector<const MapObject*>& estimate,
@@ -70,19 +53,11 @@ void Score(ObjectClassMetrics& m, const std::vector<int>& true_positives) {
 
 }  // namespace
 
-double FootprintIoU(const MapObject& a, const MapObject& b) {
-  const double overlap = FootprintIntersection(a, b);
-  const double together = a.size_m.x() * a.size_m.y() + b.size_m.x() * b.size_m.y() - overlap;
-  return together > 0 ? overlap / together : 0;
-}
+OrientedBox BoxOf(const MapObject& object) { return {object.centre_m, object.size_m, object.yaw_rad}; }
 
-double BoxIoU3d(const MapObject& a, const MapObject& b) {
-  const double z_overlap = std::max(0.0, std::min(a.centre_m.z() + a.size_m.z() / 2, b.centre_m.z() + b.size_m.z() / 2) -
-                                             std::max(a.centre_m.z() - a.size_m.z() / 2, b.centre_m.z() - b.size_m.z() / 2));
-  const double overlap = FootprintIntersection(a, b) * z_overlap;
-  const double together = a.size_m.prod() + b.size_m.prod() - overlap;
-  return together > 0 ? overlap / together : 0;
-}
+double FootprintIoU(const MapObject& a, const MapObject& b) { return FootprintIoU(BoxOf(a), BoxOf(b)); }
+
+double BoxIoU3d(const MapObject& a, const MapObject& b) { return BoxIoU3d(BoxOf(a), BoxOf(b)); }
 
 ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate) {
   std::set<std::string> classes;
@@ -150,15 +125,6 @@ Verdict WidthVerdict(double clear_width_m) {
   if (clear_width_m >= 0.915) return Verdict::kPass;
   if (clear_width_m >= 0.815) return Verdict::kPinch;
   return Verdict::kFail;
-}
-
-const char* VerdictName(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::kPass: return "pass";
-    case Verdict::kPinch: return "pinch";
-    case Verdict::kFail: return "fail";
-  }
-  return "?";
 }
 
 namespace {

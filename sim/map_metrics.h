@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "mapping/oriented_box.h"
+#include "mapping/verdict.h"
 #include "sim/map_file.h"
 
 namespace amaius {
@@ -45,10 +47,9 @@ ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate);
 // Top-down intersection over union of two yawed footprints, and in 3D with the z extents.
 double FootprintIoU(const MapObject& a, const MapObject& b);
 double BoxIoU3d(const MapObject& a, const MapObject& b);
+OrientedBox BoxOf(const MapObject& object);
 
-enum class Verdict { kPass, kPinch, kFail };
 Verdict WidthVerdict(double clear_width_m);  // >= 0.915 pass, >= 0.815 pinch, else fail
-const char* VerdictName(Verdict verdict);
 
 struct PassageMatch {
   std::string name;

@@ -1,0 +1,186 @@
+#include "daemon/map_runner.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <map>
+#include <unordered_map>
+
+#include "core/detections_csv.h"
+#include "core/tum_trajectory.h"
+#include "core/umeyama.h"
+#include "daemon/slam_runner.h"
+#include "sim/map_file.h"
+#include "sim/scene.h"
+#include "sim/surface_points.h"
+
+namespace amaius {
+namespace {
+
+constexpr double kSurfaceSpacingM = 0.05;
+constexpr size_t kTruePointsPerFrame = 2000;
+
+std::map<int64_t, std::vector<Detection>> ReadDetections(const std::filesystem::path& dir,
+                                                         const MapRunOptions& options,
+                                                         std::vector<std::string>& warnings) {
+  const std::filesystem::path file = options.detections == "oracle"
+                                         ? dir / "oracle_detections.csv"
+                                         : std::filesystem::path(options.detections);
+  DetectionsCsv csv = ReadDetectionsCsv(file);
+  warnings.insert(warnings.end(), csv.errors.begin(), csv.errors.end());
+  std::map<int64_t, std::vector<Detection>> by_frame;
+  for (Detection& d : csv.detections) by_frame[d.frame_index].push_back(std::move(d));
+  return by_frame;
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::filesystem::path SceneFile(const std::filesystem::path& dir) {
+  try {
+    const YAML::Node meta = YAML::LoadFile((dir / "meta.yaml").string());
+    if (meta["scene_file"]) return meta["scene_file"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error((dir / "meta.yaml").string() + ": " + e.what());
+  }
+  throw std::runtime_error((dir / "meta.yaml").string() +
+                           ": no scene_file: ground-truth poses need a simulator folder");
+}
+
+SurveyMap MapWithGroundTruth(const std::filesystem::path& dir, const Settings& settings,
+                             const CameraProfile& camera, const MapRunOptions& options,
+                             const std::map<int64_t, std::vector<Detection>>& detections) {
+  const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+  const Scene scene = LoadScene(SceneFile(dir));
+  const SurfacePoints surfaces(scene, kSurfaceSpacingM);
+  SurveyMapper mapper(camera, settings.mapping);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    MapObservation observation;
+    observation.frame_index = static_cast<int64_t>(i);
+    observation.t_s = truth[i].t_s;
+    observation.world_from_cam = truth[i].world_from_cam;
+    observation.points = surfaces.Visible(camera, truth[i].world_from_cam, kTruePointsPerFrame);
+    if (const auto found = detections.find(observation.frame_index); found != detections.end()) {
+      observation.detections = found->second;
+    }
+    mapper.Add(observation);
+    if (options.progress) options.progress(observation.frame_index + 1);
+  }
+  std::vector<Eigen::Vector3d> seen;
+  for (size_t id = 0; id < surfaces.points().size(); ++id) {
+    if (mapper.seen_points().count(id)) seen.push_back(surfaces.points()[id]);
+  }
+  return mapper.Finish(seen, options.routes);
+}
+
+struct TrackedFrame {
+  int64_t index;
+  double t_s;
+  std::vector<std::pair<uint64_t, Eigen::Vector2d>> points;  // id, pixel
+};
+
+SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings,
+                      const CameraProfile& camera, const MapRunOptions& options,
+                      const std::map<int64_t, std::vector<Detection>>& detections,
+                      std::vector<std::string>& warnings) {
+  std::vector<TrackedFrame> tracked;
+  SlamRunOptions slam_options;
+  slam_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
+                              const slam::Slam&) {
+    if (options.progress) options.progress(frame.index + 1);
+    if (!result.has_pose || result.state != slam::TrackingState::kOk) return;
+    TrackedFrame f{frame.index, result.t_s, {}};
+    for (const slam::VisiblePoint& p : result.points) f.points.emplace_back(p.id, p.pixel);
+    tracked.push_back(std::move(f));
+  };
+  const SlamRun run = RunSlamOnRecording(dir, settings, camera, slam_options);
+  warnings.insert(warnings.end(), run.input_errors.begin(), run.input_errors.end());
+  // Everything in the final map's frame: poses that followed every later correction, points
+  // where the last bundle adjustment left them.
+  std::unordered_map<uint64_t, Eigen::Vector3d> position;
+  for (const auto& p : run.snapshot.points) position[p.id] = p.position_world;
+  std::map<double, Eigen::Isometry3d> pose;
+  for (const StampedPose& p : run.frames) pose[p.t_s] = p.world_from_cam;
+
+  Eigen::Isometry3d to_truth = Eigen::Isometry3d::Identity();
+  if (options.in_groundtruth_frame) {
+    const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+    std::vector<Eigen::Vector3d> source, target;
+    for (const StampedPose& t : truth) {
+      const auto found = pose.lower_bound(t.t_s - 0.005);
+      if (found == pose.end() || std::abs(found->first - t.t_s) > 0.005) continue;
+      source.push_back(found->second.translation());
+      target.push_back(t.world_from_cam.translation());
+    }
+    const auto fit = AlignUmeyama(source, target, false);
+    if (!fit)
+      throw std::runtime_error("cannot align the SLAM trajectory with " +
+                               (dir / "groundtruth.txt").string());
+    to_truth.linear() = fit->rotation;
+    to_truth.translation() = fit->translation;
+  }
+  SurveyMapper mapper(camera, settings.mapping);
+  int64_t skipped = 0;
+  for (const TrackedFrame& f : tracked) {
+    const auto found = pose.find(f.t_s);
+    if (found == pose.end()) {
+      ++skipped;
+      continue;
+    }
+    MapObservation observation;
+    observation.frame_index = f.index;
+    observation.t_s = f.t_s;
+    observation.world_from_cam = to_truth * found->second;
+    for (const auto& [id, pixel] : f.points) {
+      if (const auto p = position.find(id); p != position.end())
+        observation.points.push_back({id, to_truth * p->second, pixel});
+    }
+    if (observation.points.size() * 2 < f.points.size()) {  // a frame of another map
+      ++skipped;
+      continue;
+    }
+    if (const auto d = detections.find(f.index); d != detections.end())
+      observation.detections = d->second;
+    mapper.Add(observation);
+  }
+  if (skipped > 0)
+    warnings.push_back(fmt::format("{} tracked frames not in the exported map", skipped));
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& p : run.snapshot.points) points.push_back(to_truth * p.position_world);
+  return mapper.Finish(points, options.routes);
+}
+
+}  // namespace
+
+std::vector<Route> ReadRoutes(const std::filesystem::path& file) {
+  std::vector<Route> routes;
+  for (const MapPassage& p : ReadMapFile(file).passages)
+    routes.push_back({p.name, p.from_m, p.to_m});
+  return routes;
+}
+
+MapRun RunMapping(const std::filesystem::path& dir, const Settings& settings,
+                  const CameraProfile& camera, const MapRunOptions& options) {
+  if (options.poses != "groundtruth" && options.poses != "slam") {
+    throw std::invalid_argument("poses: expected groundtruth or slam, got '" + options.poses + "'");
+  }
+  MapRun run;
+  const auto detections = ReadDetections(dir, options, run.warnings);
+  run.map = options.poses == "groundtruth"
+                ? MapWithGroundTruth(dir, settings, camera, options, detections)
+                : MapWithSlam(dir, settings, camera, options, detections, run.warnings);
+  run.meta.source = dir.string();
+  run.meta.poses = options.poses;
+  run.meta.detections = options.detections;
+  run.meta.created_utc = NowUtc();
+  return run;
+}
+
+}  // namespace amaius

@@ -1,0 +1,43 @@
+// Runs mapping over a recording or simulator folder: poses and map points from the ground
+// truth (a simulator folder: groundtruth.txt and the scene's surfaces) or from the SLAM;
+// detections from the oracle (oracle_detections.csv) or a detections CSV. Shared by
+// `amaius map`, the benchmarks and the tests.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/camera_profile.h"
+#include "core/settings.h"
+#include "mapping/accessibility.h"
+#include "mapping/map_exports.h"
+#include "mapping/survey_mapper.h"
+
+namespace amaius {
+
+struct MapRunOptions {
+  std::string poses = "groundtruth";  // groundtruth or slam
+  std::string detections = "oracle";  // oracle or a detections CSV
+  std::vector<Route> routes;          // passages to measure besides the discovered ones
+  // SLAM poses: express the map in the ground truth's frame (rigid fit of the trajectory to
+  // groundtruth.txt), so that it can be scored against objects.json.
+  bool in_groundtruth_frame = false;
+  std::function<void(int64_t frames)> progress;
+};
+
+struct MapRun {
+  SurveyMap map;
+  SurveyMetadata meta;
+  std::vector<std::string> warnings;  // rejected input lines, frames without a pose
+};
+
+// Throws std::runtime_error naming the input that cannot be read.
+MapRun RunMapping(const std::filesystem::path& dir, const Settings& settings,
+                  const CameraProfile& camera, const MapRunOptions& options);
+
+// The passages of a map file (objects.json or report.json) as routes to measure.
+std::vector<Route> ReadRoutes(const std::filesystem::path& file);
+
+}  // namespace amaius

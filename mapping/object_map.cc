@@ -1,0 +1,270 @@
+#include "mapping/object_map.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace amaius {
+namespace {
+
+constexpr double kGridCellM = 0.5;
+constexpr double kSearchMarginM = 0.3;
+constexpr double kStrongIoU = 0.5;      // merges across classes
+constexpr double kDepthMarginM = 0.25;  // a point this far behind the far side is seen through
+constexpr int kSeenThroughMin = 8;
+constexpr double kGoodViewMaxM = 5.0;
+constexpr int kRecomputeEvery = 16;
+constexpr double kCarveQuantile = 0.25;  // of the far sides; 1 - it of the near sides
+
+double Quantile(std::vector<double>& values, double q) {
+  const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
+
+// The angle of b relative to a, folded into [-45, 45) deg: boxes look the same turned by 90 deg.
+double FoldedYaw(double a_rad, double b_rad, bool& swapped) {
+  double d = std::remainder(b_rad - a_rad, M_PI);  // [-90, 90]
+  swapped = std::abs(d) > M_PI / 4;
+  if (swapped) d -= std::copysign(M_PI / 2, d);
+  return d;
+}
+
+double SharedPoints(const ObjectVolume& volume, const std::unordered_map<uint64_t, int>& counts) {
+  if (volume.point_ids.empty()) return 0;
+  int shared = 0;
+  for (uint64_t id : volume.point_ids) shared += counts.count(id) ? 1 : 0;
+  return static_cast<double>(shared) / static_cast<double>(volume.point_ids.size());
+}
+
+void Bounds(const OrientedBox& box, Eigen::Vector2d& low, Eigen::Vector2d& high) {
+  low = Eigen::Vector2d::Constant(1e300);
+  high = -low;
+  for (const Eigen::Vector2d& c : box.FootprintCorners()) {
+    low = low.cwiseMin(c);
+    high = high.cwiseMax(c);
+  }
+}
+
+}  // namespace
+
+ObjectMap::ObjectMap(const CameraProfile& camera, const MappingSettings& settings)
+    : camera_(camera), settings_(settings), grid_(kGridCellM) {}
+
+void ObjectMap::File(int index) {
+  Tracked& object = objects_[static_cast<size_t>(index)];
+  if (object.observations.size() > 1) grid_.Remove(index, object.low_m, object.high_m);
+  Bounds(object.estimate.box, object.low_m, object.high_m);
+  grid_.Insert(index, object.low_m, object.high_m);
+}
+
+void ObjectMap::Add(const ObjectVolume& volume) {
+  ++raw_;
+  if (!ValidObject(volume, settings_)) return;
+  ++valid_;
+  Eigen::Vector2d low, high;
+  Bounds(volume.box, low, high);
+  grid_.Query(low.array() - kSearchMarginM, high.array() + kSearchMarginM, candidates_, seen_);
+  int best = -1;
+  double best_score = 0;
+  for (int index : candidates_) {
+    const Tracked& object = objects_[static_cast<size_t>(index)];
+    const double iou = BoxIoU3d(object.estimate.box, volume.box);
+    const double shared = SharedPoints(volume, object.point_counts);
+    const bool same_class = object.class_votes.count(volume.class_name) > 0;
+    if (!same_class && iou < kStrongIoU) continue;
+    if (iou < settings_.merge_min_iou && shared < settings_.merge_min_shared_points) continue;
+    const double score = iou + shared;
+    if (score > best_score) {
+      best_score = score;
+      best = index;
+    }
+  }
+  if (best < 0) {
+    Tracked object;
+    object.estimate = volume;
+    object.estimate.id = static_cast<int>(objects_.size());
+    objects_.push_back(std::move(object));
+    best = static_cast<int>(objects_.size()) - 1;
+  }
+  Absorb(objects_[static_cast<size_t>(best)], volume);
+  File(best);
+}
+
+void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
+  object.class_votes[volume.class_name] += volume.confidence;
+  object.confidence_sum += volume.confidence;
+  object.observations.push_back(volume.box);
+  object.cut_sides.push_back(volume.cut_sides);
+  for (uint64_t id : volume.point_ids) ++object.point_counts[id];
+  object.last_frame = volume.frame_index;
+  object.estimate.appearances = static_cast<int>(object.observations.size());
+  object.estimate.first_seen_s = std::min(object.estimate.first_seen_s, volume.first_seen_s);
+  object.estimate.last_seen_s = std::max(object.estimate.last_seen_s, volume.last_seen_s);
+  if (object.observations.size() <= kRecomputeEvery || ++object.stale >= kRecomputeEvery)
+    Recompute(object);
+}
+
+void ObjectMap::Recompute(Tracked& object) const {
+  object.stale = 0;
+  const auto& boxes = object.observations;
+  const double reference_yaw = boxes.front().yaw_rad;
+  std::vector<double> x, y, z, yaw;
+  for (const OrientedBox& box : boxes) {
+    bool swapped = false;
+    yaw.push_back(FoldedYaw(reference_yaw, box.yaw_rad, swapped));
+    x.push_back(box.centre_m.x());
+    y.push_back(box.centre_m.y());
+    z.push_back(box.centre_m.z());
+  }
+  OrientedBox& estimate = object.estimate.box;
+  estimate.yaw_rad = std::remainder(reference_yaw + Median(yaw), M_PI);
+  estimate.centre_m = {Median(x), Median(y), Median(z)};
+  // The object lies inside every view's prism: carve the extent per axis, robustly (most
+  // views' near sides below it, most far sides above it), in the object's own frame.
+  std::array<std::vector<double>, 3> low, high;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const Eigen::Vector3d& corner : boxes[i].Corners()) {
+      const Eigen::Vector3d local = estimate.ToLocal(corner);
+      lo = lo.cwiseMin(local);
+      hi = hi.cwiseMax(local);
+    }
+    const uint8_t cut = object.cut_sides[i];
+    if (!(cut & (ObjectVolume::kLeft | ObjectVolume::kRight))) {
+      for (size_t axis = 0; axis < 2; ++axis) {
+        low[axis].push_back(lo[static_cast<int>(axis)]);
+        high[axis].push_back(hi[static_cast<int>(axis)]);
+      }
+    }
+    if (!(cut & ObjectVolume::kBottom)) low[2].push_back(lo.z());
+    if (!(cut & ObjectVolume::kTop)) high[2].push_back(hi.z());
+  }
+  Eigen::Vector3d lo, hi;
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto a = static_cast<size_t>(axis);
+    const Eigen::Vector3d floor_local = estimate.ToLocal(Eigen::Vector3d::Zero());
+    lo[axis] = !low[a].empty() ? Quantile(low[a], 1 - kCarveQuantile)
+               : axis == 2     ? floor_local.z()
+                               : -estimate.size_m[axis] / 2;
+    hi[axis] = !high[a].empty() ? Quantile(high[a], kCarveQuantile) : estimate.size_m[axis] / 2;
+    if (lo[axis] >= hi[axis]) {  // views that disagree: keep the previous extent
+      lo[axis] = -estimate.size_m[axis] / 2;
+      hi[axis] = estimate.size_m[axis] / 2;
+    }
+  }
+  const Eigen::Vector3d middle = (lo + hi) / 2;
+  const Eigen::Vector2d shift = Eigen::Rotation2Dd(estimate.yaw_rad) * middle.head<2>();
+  estimate.centre_m += Eigen::Vector3d(shift.x(), shift.y(), middle.z());
+  estimate.size_m = hi - lo;
+  object.estimate.class_name =
+      std::max_element(object.class_votes.begin(), object.class_votes.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; })
+          ->first;
+}
+
+void ObjectMap::Observe(const MapObservation& observation) {
+  const Eigen::Isometry3d cam_from_world = observation.world_from_cam.inverse();
+  const Eigen::Vector3d centre = observation.world_from_cam.translation();
+  std::vector<cv::Point3f> corners_cam(8);
+  std::vector<cv::Point2f> corners_px;
+  for (Tracked& object : objects_) {
+    if (object.last_frame == observation.frame_index || object.observations.empty()) continue;
+    const OrientedBox& box = object.estimate.box;
+    if ((box.centre_m - centre).norm() > kGoodViewMaxM) continue;
+    // A good view: the whole box in front of the camera and inside the image.
+    double near = 1e300, far = 0;
+    bool in_front = true;
+    const auto corners = box.Corners();
+    for (size_t i = 0; i < 8; ++i) {
+      const Eigen::Vector3d c = cam_from_world * corners[i];
+      in_front = in_front && c.z() > 0.3;
+      near = std::min(near, c.z());
+      far = std::max(far, c.z());
+      corners_cam[i] = cv::Point3f(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                   static_cast<float>(c.z()));
+    }
+    if (!in_front) continue;
+    cv::projectPoints(corners_cam, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_.K(),
+                      camera_.DistortionCoefficients(), corners_px);
+    const cv::Rect2f area = cv::boundingRect(corners_px);
+    if (area.x < 0 || area.y < 0 || area.br().x > static_cast<float>(camera_.width_px) ||
+        area.br().y > static_cast<float>(camera_.height_px)) {
+      continue;
+    }
+    int behind = 0, other = 0;
+    for (const ObservedPoint& p : observation.points) {
+      if (!area.contains(
+              cv::Point2f(static_cast<float>(p.pixel.x()), static_cast<float>(p.pixel.y()))))
+        continue;
+      const double depth = (cam_from_world * p.position_world).z();
+      (depth > far + kDepthMarginM ? behind : other)++;
+    }
+    if (behind >= kSeenThroughMin && behind > 2 * other) ++object.contradictions;
+  }
+}
+
+double ObjectMap::Confidence(const Tracked& object) const {
+  const double n = static_cast<double>(object.observations.size());
+  const double detector = object.confidence_sum / n;
+  const double support = n / (n + 2.0 * object.contradictions);
+  return detector * support * (1 - std::exp(-n / settings_.min_observations));
+}
+
+Refinement ObjectMap::Objects() const {
+  Refinement result;
+  result.stages.raw = raw_;
+  result.stages.valid = valid_;
+  result.stages.merged = static_cast<int64_t>(objects_.size());
+  std::vector<Tracked> kept;
+  for (const Tracked& object : objects_) {
+    Tracked copy = object;
+    Recompute(copy);
+    copy.estimate.confidence = Confidence(copy);
+    if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
+    if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
+    if (copy.estimate.confidence < settings_.min_confidence) continue;
+    kept.push_back(std::move(copy));
+  }
+  // Duplicates that grew apart and together again: the better-seen one absorbs the other.
+  std::sort(kept.begin(), kept.end(), [](const Tracked& a, const Tracked& b) {
+    return a.observations.size() > b.observations.size();
+  });
+  std::vector<char> absorbed(kept.size(), 0);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    if (absorbed[i]) continue;
+    for (size_t j = i + 1; j < kept.size(); ++j) {
+      if (absorbed[j] || kept[j].estimate.class_name != kept[i].estimate.class_name) continue;
+      const OrientedBox& a = kept[i].estimate.box;
+      const OrientedBox& b = kept[j].estimate.box;
+      if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m)) continue;
+      absorbed[j] = 1;
+      kept[i].estimate.appearances += kept[j].estimate.appearances;
+      kept[i].estimate.first_seen_s =
+          std::min(kept[i].estimate.first_seen_s, kept[j].estimate.first_seen_s);
+      kept[i].estimate.last_seen_s =
+          std::max(kept[i].estimate.last_seen_s, kept[j].estimate.last_seen_s);
+    }
+  }
+  for (size_t i = 0; i < kept.size(); ++i) {
+    if (absorbed[i]) continue;
+    ObjectVolume object = kept[i].estimate;
+    object.id = static_cast<int>(result.objects.size());
+    object.point_ids.clear();
+    for (const auto& [id, count] : kept[i].point_counts) {
+      if (8 * count >= object.appearances)
+        object.point_ids.push_back(id);  // in >= 1/8 of its views
+    }
+    std::sort(object.point_ids.begin(), object.point_ids.end());
+    result.objects.push_back(std::move(object));
+  }
+  result.stages.reported = static_cast<int64_t>(result.objects.size());
+  return result;
+}
+
+}  // namespace amaius

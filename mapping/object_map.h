@@ -1,0 +1,67 @@
+// amaius's refinement: objects built incrementally as volumes arrive. A spatial grid finds the
+// objects near a new volume; it merges into the best one when their boxes overlap (3D IoU) or
+// share map points, and the classes agree or the overlap is strong. An object keeps class
+// votes (detector confidence summed per class), its observations, and a box from their
+// medians (centre per axis, size per axis after turning each observation to the object's
+// yaw), not the biggest; a side of a view cut by the image border does not bound it (an underside
+// no view bounds is taken to be the floor, z = 0). Frames in which an object should be visible and
+// is not detected are checked against the map points: points seen clearly behind where the object
+// would be (through it) contradict it; contradicted objects are dropped.
+#pragma once
+
+#include <map>
+#include <unordered_map>
+#include <vector>
+
+#include "core/camera_profile.h"
+#include "core/settings.h"
+#include "mapping/object_volume.h"
+#include "mapping/observation.h"
+#include "mapping/refinement.h"
+#include "mapping/spatial_grid.h"
+
+namespace amaius {
+
+class ObjectMap {
+ public:
+  ObjectMap(const CameraProfile& camera, const MappingSettings& settings);
+
+  // The frame's volumes (from VolumeBuilder), then the frame itself for negative evidence.
+  void Add(const ObjectVolume& volume);
+  void Observe(const MapObservation& observation);
+
+  // The objects worth reporting (enough observations and confidence, not contradicted), after
+  // a last merge of duplicates, with the stage counts.
+  Refinement Objects() const;
+
+  // Every object held now, reported or not.
+  size_t size() const { return objects_.size(); }
+
+ private:
+  struct Tracked {
+    ObjectVolume estimate;
+    std::map<std::string, double> class_votes;
+    std::vector<OrientedBox> observations;
+    std::vector<uint8_t> cut_sides;  // of each observation
+    std::unordered_map<uint64_t, int> point_counts;
+    double confidence_sum = 0;
+    int contradictions = 0;
+    int64_t last_frame = -1;
+    int stale = 0;                  // observations added since the estimate was last recomputed
+    Eigen::Vector2d low_m, high_m;  // as filed in the grid
+  };
+  void Absorb(Tracked& object, const ObjectVolume& volume);
+  void Recompute(Tracked& object) const;
+  void File(int index);
+  double Confidence(const Tracked& object) const;
+
+  CameraProfile camera_;
+  MappingSettings settings_;
+  std::vector<Tracked> objects_;
+  SpatialGrid grid_;
+  int64_t raw_ = 0, valid_ = 0;
+  std::vector<int> candidates_;
+  std::vector<char> seen_;
+};
+
+}  // namespace amaius

@@ -1,0 +1,207 @@
+#include "mapping/occupancy_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace amaius {
+namespace {
+
+constexpr double kBorderM = 0.5;
+constexpr size_t kRaysPerView = 400;
+
+cv::Point ToPoint(const Eigen::Vector2i& c) { return {c.x(), c.y()}; }
+
+void ComputeClearance(OccupancyGrid& grid) {
+  cv::Mat1b not_occupied = grid.state != kOccupied;
+  cv::Mat distance;
+  cv::distanceTransform(not_occupied, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  grid.clearance_m = distance * grid.cell_m;
+}
+
+void IndexPoints(OccupancyGrid& grid) {
+  grid.points_in_cell.assign(static_cast<size_t>(grid.width() * grid.height()), {});
+  for (size_t i = 0; i < grid.obstacle_points.size(); ++i) {
+    const Eigen::Vector2i c = grid.CellOf(grid.obstacle_points[i].xy_m);
+    grid.points_in_cell[static_cast<size_t>(c.y() * grid.width() + c.x())].push_back(
+        static_cast<int>(i));
+  }
+}
+
+void FillFootprint(OccupancyGrid& grid, const ObjectVolume& object) {
+  std::vector<cv::Point> polygon;
+  for (const Eigen::Vector2d& c : object.box.FootprintCorners())
+    polygon.push_back(ToPoint(grid.CellOf(c)));
+  cv::Mat1b mask = cv::Mat1b::zeros(grid.state.size());
+  cv::fillConvexPoly(mask, polygon, 255);
+  grid.state.setTo(kOccupied, mask);
+  grid.object.setTo(object.id, mask);
+}
+
+// Where a ray from origin meets a footprint rectangle, or infinity.
+double RayBox(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
+              const OrientedBox& box) {
+  const Eigen::Vector3d o = box.ToLocal({origin.x(), origin.y(), box.centre_m.z()});
+  const Eigen::Vector3d d =
+      box.ToLocal({origin.x() + direction.x(), origin.y() + direction.y(), box.centre_m.z()}) - o;
+  double enter = 0, leave = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 2; ++axis) {
+    const double half = box.size_m[axis] / 2;
+    if (std::abs(d[axis]) < 1e-12) {
+      if (std::abs(o[axis]) > half) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double t0 = (-half - o[axis]) / d[axis], t1 = (half - o[axis]) / d[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    enter = std::max(enter, t0);
+    leave = std::min(leave, t1);
+  }
+  return enter <= leave ? enter : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+Eigen::Vector2i OccupancyGrid::CellOf(const Eigen::Vector2d& xy_m) const {
+  return {static_cast<int>(std::floor((xy_m.x() - origin_m.x()) / cell_m)),
+          static_cast<int>(std::floor((xy_m.y() - origin_m.y()) / cell_m))};
+}
+
+Eigen::Vector2d OccupancyGrid::CentreOf(int x, int y) const {
+  return origin_m + Eigen::Vector2d(x + 0.5, y + 0.5) * cell_m;
+}
+
+uint8_t OccupancyGrid::At(const Eigen::Vector2d& xy_m) const {
+  const Eigen::Vector2i c = CellOf(xy_m);
+  return Inside(c) ? state(c.y(), c.x()) : static_cast<uint8_t>(kUnknown);
+}
+
+OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& settings) {
+  OccupancyGrid grid;
+  grid.cell_m = settings.cell_m;
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300), high = -low;
+  for (const Eigen::Vector3d& p : input.points_world) {
+    low = low.cwiseMin(p.head<2>());
+    high = high.cwiseMax(p.head<2>());
+  }
+  for (const MapObservation& view : input.views) {
+    low = low.cwiseMin(view.world_from_cam.translation().head<2>());
+    high = high.cwiseMax(view.world_from_cam.translation().head<2>());
+  }
+  if (low.x() > high.x()) low = high = Eigen::Vector2d::Zero();
+  grid.origin_m = low.array() - kBorderM;
+  const Eigen::Vector2d extent = high - low;
+  const int width = static_cast<int>(std::ceil((extent.x() + 2 * kBorderM) / grid.cell_m));
+  const int height = static_cast<int>(std::ceil((extent.y() + 2 * kBorderM) / grid.cell_m));
+  grid.state = cv::Mat1b(height, width, static_cast<uint8_t>(kUnknown));
+  grid.object = cv::Mat1i(height, width, -1);
+
+  for (const ObjectVolume& object : input.objects) {
+    if (object.box.Bottom() - input.floor.HeightAt(object.box.centre_m.head<2>()) <
+        settings.headroom_m) {
+      grid.objects.push_back(object);
+    }
+  }
+  // Free space: the floor plan the cameras saw across.
+  cv::Mat1b seen = cv::Mat1b::zeros(height, width);
+  for (const MapObservation& view : input.views) {
+    const cv::Point from = ToPoint(grid.CellOf(view.world_from_cam.translation().head<2>()));
+    const size_t step = std::max<size_t>(1, view.points.size() / kRaysPerView);
+    for (size_t i = 0; i < view.points.size(); i += step) {
+      cv::line(seen, from, ToPoint(grid.CellOf(view.points[i].position_world.head<2>())), 1);
+    }
+  }
+  grid.state.setTo(kFree, seen);
+  // Occupied: map points in the obstacle band, then the object footprints.
+  cv::Mat1i count = cv::Mat1i::zeros(height, width);
+  for (size_t i = 0; i < input.points_world.size(); ++i) {
+    const Eigen::Vector3d& p = input.points_world[i];
+    const double above_floor = p.z() - input.floor.HeightAt(p.head<2>());
+    if (above_floor < settings.floor_clearance_m || above_floor > settings.headroom_m) continue;
+    int object = -1;
+    for (const ObjectVolume& o : grid.objects) {
+      if (o.box.Contains(p, 0.05)) object = o.id;
+    }
+    grid.obstacle_points.push_back({p.head<2>(), object});
+    const Eigen::Vector2i c = grid.CellOf(p.head<2>());
+    if (++count(c.y(), c.x()) >= settings.min_points_per_cell) {
+      grid.state(c.y(), c.x()) = kOccupied;
+      if (object >= 0) grid.object(c.y(), c.x()) = object;
+    }
+  }
+  // Single points do not make a cell occupied; drop them from the precise set too.
+  std::erase_if(grid.obstacle_points, [&](const ObstaclePoint& p) {
+    const Eigen::Vector2i c = grid.CellOf(p.xy_m);
+    return grid.state(c.y(), c.x()) != kOccupied;
+  });
+  for (const ObjectVolume& object : grid.objects) FillFootprint(grid, object);
+  IndexPoints(grid);
+  ComputeClearance(grid);
+  return grid;
+}
+
+OccupancyGrid WithoutObject(const OccupancyGrid& grid, int object) {
+  OccupancyGrid without = grid;
+  without.state = grid.state.clone();
+  without.object = grid.object.clone();
+  cv::Mat1b mask = grid.object == object;
+  without.state.setTo(kFree, mask);
+  without.object.setTo(-1, mask);
+  std::erase_if(without.obstacle_points,
+                [&](const ObstaclePoint& p) { return p.object == object; });
+  std::erase_if(without.objects, [&](const ObjectVolume& o) { return o.id == object; });
+  // Structure points that shared a cell with the object keep it occupied.
+  for (const ObstaclePoint& p : without.obstacle_points) {
+    const Eigen::Vector2i c = without.CellOf(p.xy_m);
+    without.state(c.y(), c.x()) = kOccupied;
+  }
+  IndexPoints(without);
+  ComputeClearance(without);
+  return without;
+}
+
+RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
+               const Eigen::Vector2d& direction, double max_m) {
+  RayHit hit{max_m, -1};
+  // Coarse: march to the first occupied cell.
+  const double step = grid.cell_m / 4;
+  double coarse = -1;
+  for (double s = 0; s <= max_m; s += step) {
+    const Eigen::Vector2i c = grid.CellOf(origin_m + s * direction);
+    if (!grid.Inside(c)) break;
+    if (grid.state(c.y(), c.x()) == kOccupied) {
+      coarse = s;
+      break;
+    }
+  }
+  // Fine: the obstacle points near the ray around the hit, and the footprints exactly.
+  if (coarse >= 0) {
+    hit.distance_m = coarse;
+    const Eigen::Vector2i c = grid.CellOf(origin_m + coarse * direction);
+    hit.object = grid.object(c.y(), c.x());
+    double best = std::numeric_limits<double>::infinity();
+    for (int y = c.y() - 2; y <= c.y() + 2; ++y) {
+      for (int x = c.x() - 2; x <= c.x() + 2; ++x) {
+        if (!grid.Inside({x, y})) continue;
+        for (int i : grid.points_in_cell[static_cast<size_t>(y * grid.width() + x)]) {
+          const ObstaclePoint& p = grid.obstacle_points[static_cast<size_t>(i)];
+          const Eigen::Vector2d d = p.xy_m - origin_m;
+          const double along = d.dot(direction);
+          if (along < coarse - 2 * grid.cell_m || along > coarse + grid.cell_m || along >= best)
+            continue;
+          if (std::abs(d.x() * direction.y() - d.y() * direction.x()) > grid.cell_m) continue;
+          best = along;
+          hit.object = p.object;
+        }
+      }
+    }
+    if (std::isfinite(best)) hit.distance_m = std::max(0.0, best);
+  }
+  for (const ObjectVolume& object : grid.objects) {
+    const double t = RayBox(origin_m, direction, object.box);
+    if (t < hit.distance_m) hit = {t, object.id};
+  }
+  return hit;
+}
+
+}  // namespace amaius

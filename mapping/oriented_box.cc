@@ -1,0 +1,104 @@
+#include "mapping/oriented_box.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+namespace amaius {
+
+Eigen::Vector3d OrientedBox::ToLocal(const Eigen::Vector3d& world_m) const {
+  const Eigen::Vector2d d = Eigen::Rotation2Dd(-yaw_rad) * (world_m - centre_m).head<2>();
+  return {d.x(), d.y(), world_m.z() - centre_m.z()};
+}
+
+bool OrientedBox::Contains(const Eigen::Vector3d& world_m, double margin_m) const {
+  const Eigen::Vector3d local = ToLocal(world_m).cwiseAbs();
+  return (local.array() <= (size_m / 2).array() + margin_m).all();
+}
+
+bool OrientedBox::Contains(const OrientedBox& inner, double margin_m) const {
+  for (const Eigen::Vector3d& corner : inner.Corners()) {
+    if (!Contains(corner, margin_m)) return false;
+  }
+  return true;
+}
+
+std::array<Eigen::Vector2d, 4> OrientedBox::FootprintCorners() const {
+  const Eigen::Rotation2Dd yaw(yaw_rad);
+  const Eigen::Vector2d c = centre_m.head<2>();
+  const double hx = size_m.x() / 2, hy = size_m.y() / 2;
+  return {c + yaw * Eigen::Vector2d(-hx, -hy), c + yaw * Eigen::Vector2d(hx, -hy),
+          c + yaw * Eigen::Vector2d(hx, hy), c + yaw * Eigen::Vector2d(-hx, hy)};
+}
+
+std::array<Eigen::Vector3d, 8> OrientedBox::Corners() const {
+  std::array<Eigen::Vector3d, 8> corners;
+  const auto footprint = FootprintCorners();
+  for (size_t i = 0; i < 4; ++i) {
+    corners[i] = {footprint[i].x(), footprint[i].y(), Bottom()};
+    corners[i + 4] = {footprint[i].x(), footprint[i].y(), Top()};
+  }
+  return corners;
+}
+
+namespace {
+
+cv::RotatedRect Footprint(const OrientedBox& o) {
+  return {cv::Point2f(static_cast<float>(o.centre_m.x()), static_cast<float>(o.centre_m.y())),
+          cv::Size2f(static_cast<float>(o.size_m.x()), static_cast<float>(o.size_m.y())),
+          static_cast<float>(o.yaw_rad * 180.0 / M_PI)};
+}
+
+}  // namespace
+
+double FootprintIntersection(const OrientedBox& a, const OrientedBox& b) {
+  if ((a.centre_m - b.centre_m).head<2>().norm() >
+      (a.size_m.head<2>().norm() + b.size_m.head<2>().norm()) / 2) {
+    return 0;  // too far apart to touch
+  }
+  std::vector<cv::Point2f> polygon;
+  if (cv::rotatedRectangleIntersection(Footprint(a), Footprint(b), polygon) == cv::INTERSECT_NONE ||
+      polygon.size() < 3) {
+    return 0;
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(polygon, hull);
+  return cv::contourArea(hull);
+}
+
+double FootprintIoU(const OrientedBox& a, const OrientedBox& b) {
+  const double overlap = FootprintIntersection(a, b);
+  const double together = a.size_m.x() * a.size_m.y() + b.size_m.x() * b.size_m.y() - overlap;
+  return together > 0 ? overlap / together : 0;
+}
+
+double BoxIoU3d(const OrientedBox& a, const OrientedBox& b) {
+  const double z_overlap =
+      std::max(0.0, std::min(a.Top(), b.Top()) - std::max(a.Bottom(), b.Bottom()));
+  if (z_overlap <= 0) return 0;
+  const double overlap = FootprintIntersection(a, b) * z_overlap;
+  const double together = a.Volume() + b.Volume() - overlap;
+  return together > 0 ? overlap / together : 0;
+}
+
+OrientedBox BoundingBox(const Eigen::Vector3d* points, size_t count, double yaw_rad) {
+  OrientedBox box;
+  box.yaw_rad = yaw_rad;
+  if (count == 0) return box;
+  const Eigen::Rotation2Dd to_local(-yaw_rad);
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(1e300), high = -low;
+  for (size_t i = 0; i < count; ++i) {
+    const Eigen::Vector2d xy = to_local * points[i].head<2>();
+    const Eigen::Vector3d local(xy.x(), xy.y(), points[i].z());
+    low = low.cwiseMin(local);
+    high = high.cwiseMax(local);
+  }
+  const Eigen::Vector3d middle = (low + high) / 2;
+  const Eigen::Vector2d centre_xy = Eigen::Rotation2Dd(yaw_rad) * middle.head<2>();
+  box.centre_m = {centre_xy.x(), centre_xy.y(), middle.z()};
+  box.size_m = high - low;
+  return box;
+}
+
+}  // namespace amaius

@@ -1,0 +1,56 @@
+#include "mapping/survey_mapper.h"
+
+namespace amaius {
+namespace {
+
+constexpr size_t kPointsPerView = 200;  // rays for free space
+
+}  // namespace
+
+SurveyMapper::SurveyMapper(const CameraProfile& camera, const MappingSettings& settings)
+    : settings_(settings), builder_(camera, settings), object_map_(camera, settings) {}
+
+void SurveyMapper::Add(const MapObservation& observation) {
+  ++frames_;
+  frame_volumes_.clear();
+  builder_.Build(observation, frame_volumes_);
+  for (const ObjectVolume& volume : frame_volumes_) object_map_.Add(volume);
+  object_map_.Observe(observation);
+  raw_.insert(raw_.end(), frame_volumes_.begin(), frame_volumes_.end());
+  for (const ObservedPoint& p : observation.points) seen_.insert(p.id);
+  MapObservation view;
+  view.frame_index = observation.frame_index;
+  view.t_s = observation.t_s;
+  view.world_from_cam = observation.world_from_cam;
+  const size_t step = std::max<size_t>(1, observation.points.size() / kPointsPerView);
+  for (size_t i = 0; i < observation.points.size(); i += step)
+    view.points.push_back(observation.points[i]);
+  views_.push_back(std::move(view));
+}
+
+SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
+                               const std::vector<Route>& routes) const {
+  SurveyMap map;
+  map.frames = frames_;
+  map.volumes = builder_.stats();
+  map.paper = RefinePaper(raw_, settings_);
+  map.amaius = object_map_.Objects();
+  map.paper_chosen = settings_.refine == "paper";
+  map.points_world = points_world;
+
+  GridInput input;
+  input.points_world = points_world;
+  input.views = views_;
+  input.objects = map.objects().objects;
+  input.floor = FitFloor(points_world);
+  map.access = AnalyseAccessibility(input, routes, settings_);
+  map.point_objects.assign(points_world.size(), -1);
+  for (size_t i = 0; i < points_world.size(); ++i) {
+    for (const ObjectVolume& object : map.objects().objects) {
+      if (object.box.Contains(points_world[i])) map.point_objects[i] = object.id;
+    }
+  }
+  return map;
+}
+
+}  // namespace amaius

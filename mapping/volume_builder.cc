@@ -1,0 +1,114 @@
+#include "mapping/volume_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+
+namespace amaius {
+namespace {
+
+// Boxes this close to the image border (share of its size) are taken as cut by it: detectors
+// rarely reach the last pixels.
+constexpr float kBorderShare = 0.03f;
+
+double Percentile(std::vector<double>& values, double fraction) {
+  const auto k =
+      static_cast<size_t>(std::lround(fraction * static_cast<double>(values.size() - 1)));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
+  return values[k];
+}
+
+}  // namespace
+
+VolumeBuilder::VolumeBuilder(const CameraProfile& camera, const MappingSettings& settings)
+    : camera_(camera), settings_(settings) {}
+
+void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectVolume>& volumes) {
+  stats_.detections += static_cast<int64_t>(observation.detections.size());
+  if (observation.detections.empty()) return;
+  const Eigen::Isometry3d cam_from_world = observation.world_from_cam.inverse();
+  cam_.resize(observation.points.size());
+  for (size_t i = 0; i < observation.points.size(); ++i) {
+    cam_[i] = cam_from_world * observation.points[i].position_world;
+  }
+  // Box corners undistorted to the pinhole image, all detections at once.
+  std::vector<cv::Point2f> corners_px;
+  for (const Detection& d : observation.detections) {
+    corners_px.emplace_back(d.box_px.x, d.box_px.y);
+    corners_px.emplace_back(d.box_px.x + d.box_px.width, d.box_px.y + d.box_px.height);
+  }
+  std::vector<cv::Point2f> pinhole_px;
+  cv::undistortPoints(corners_px, pinhole_px, camera_.K(), camera_.DistortionCoefficients(),
+                      cv::noArray(), camera_.K());
+  // The box's sides turn with the camera's heading: x across the view, y along it.
+  const Eigen::Vector3d axis_world = observation.world_from_cam.linear().col(2);
+  const double yaw_rad = std::atan2(axis_world.y(), axis_world.x()) - M_PI / 2;
+
+  for (size_t k = 0; k < observation.detections.size(); ++k) {
+    const Detection& detection = observation.detections[k];
+    const cv::Rect2f& box = detection.box_px;
+    const float mx = box.width * static_cast<float>(settings_.box_margin);
+    const float my = box.height * static_cast<float>(settings_.box_margin);
+    depths_.clear();
+    for (size_t i = 0; i < observation.points.size(); ++i) {
+      const Eigen::Vector2d& px = observation.points[i].pixel;
+      if (cam_[i].z() <= 0 || px.x() < box.x + mx || px.x() > box.x + box.width - mx ||
+          px.y() < box.y + my || px.y() > box.y + box.height - my) {
+        continue;
+      }
+      depths_.push_back(cam_[i].z());
+    }
+    if (static_cast<int>(depths_.size()) < settings_.min_points_in_box) {
+      ++stats_.without_points;
+      continue;
+    }
+    const double front_m = settings_.front_depth == "closest"
+                               ? *std::min_element(depths_.begin(), depths_.end())
+                               : Percentile(depths_, settings_.front_depth_percentile);
+    const cv::Point2f& a = pinhole_px[2 * k];
+    const cv::Point2f& b = pinhole_px[2 * k + 1];
+    const auto lift = [&](double u, double v, double z) {
+      return Eigen::Vector3d((u - camera_.cx) * z / camera_.fx, (v - camera_.cy) * z / camera_.fy,
+                             z);
+    };
+    const Eigen::Vector3d front_low = lift(a.x, a.y, front_m), front_high = lift(b.x, b.y, front_m);
+    const double width_m = std::abs(front_high.x() - front_low.x());
+    const double height_m = std::abs(front_high.y() - front_low.y());
+    double rear_m = front_m + (width_m + height_m) / 2;
+    if (settings_.rear_depth == "spread") {
+      rear_m = std::max(front_m + 0.05, Percentile(depths_, 1 - settings_.front_depth_percentile));
+    }
+    // A right prism: the front face pushed back along the optical axis.
+    std::array<Eigen::Vector3d, 8> corners_world;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d& xy = (c & 1) ? front_high : front_low;
+      const double y = (c & 2) ? front_high.y() : front_low.y();
+      const double z = (c & 4) ? rear_m : front_m;
+      corners_world[static_cast<size_t>(c)] =
+          observation.world_from_cam * Eigen::Vector3d(xy.x(), y, z);
+    }
+    ObjectVolume volume;
+    volume.class_name = detection.class_name;
+    volume.confidence = detection.confidence;
+    volume.box = BoundingBox(corners_world.data(), corners_world.size(), yaw_rad);
+    volume.first_seen_s = volume.last_seen_s = observation.t_s;
+    volume.frame_index = observation.frame_index;
+    const float bx = kBorderShare * static_cast<float>(camera_.width_px);
+    const float by = kBorderShare * static_cast<float>(camera_.height_px);
+    volume.cut_sides = static_cast<uint8_t>(
+        (box.x <= bx ? ObjectVolume::kLeft : 0) |
+        (box.x + box.width >= static_cast<float>(camera_.width_px) - bx ? ObjectVolume::kRight
+                                                                        : 0) |
+        (box.y <= by ? ObjectVolume::kTop : 0) |
+        (box.y + box.height >= static_cast<float>(camera_.height_px) - by ? ObjectVolume::kBottom
+                                                                          : 0));
+    for (const ObservedPoint& p : observation.points) {
+      if (volume.box.Contains(p.position_world)) volume.point_ids.push_back(p.id);
+    }
+    std::sort(volume.point_ids.begin(), volume.point_ids.end());
+    volumes.push_back(std::move(volume));
+    ++stats_.volumes;
+  }
+}
+
+}  // namespace amaius

@@ -1,0 +1,40 @@
+// Lifts each detection of a tracked frame into a bounding volume (the seed paper's §II-D): the
+// map points whose pixels fall inside the box give the front depth Z0; the box corners lifted
+// with x = (u - cx) z / fx, y = (v - cy) z / fy at Z0 give the front face; the rear depth comes
+// from the paper's rule (Z0 plus the mean of the metric width and height) or from the points'
+// depth spread. The prism goes to the world with world_from_cam and becomes a gravity-aligned
+// box turned to the camera's heading; the map points inside it are associated with it.
+#pragma once
+
+#include <vector>
+
+#include "core/camera_profile.h"
+#include "core/settings.h"
+#include "mapping/object_volume.h"
+#include "mapping/observation.h"
+
+namespace amaius {
+
+struct VolumeStats {
+  int64_t detections = 0;
+  int64_t volumes = 0;
+  int64_t without_points = 0;  // too few map points in the box: no volume
+};
+
+class VolumeBuilder {
+ public:
+  VolumeBuilder(const CameraProfile& camera, const MappingSettings& settings);
+
+  // Appends one volume per detection that has enough points; counts the rest.
+  void Build(const MapObservation& observation, std::vector<ObjectVolume>& volumes);
+  const VolumeStats& stats() const { return stats_; }
+
+ private:
+  CameraProfile camera_;
+  MappingSettings settings_;
+  VolumeStats stats_;
+  std::vector<double> depths_;        // scratch
+  std::vector<Eigen::Vector3d> cam_;  // scratch: the frame's points in the camera frame
+};
+
+}  // namespace amaius
