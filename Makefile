@@ -52,6 +52,8 @@ bench: build models
 	$(BUILD)/bench/tello_link_bench
 	$(BUILD)/bench/slam_bench
 	$(BUILD)/bench/slam_accuracy_bench
+	$(BUILD)/bench/mapping_bench
+	$(BUILD)/bench/mapping_accuracy_bench
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

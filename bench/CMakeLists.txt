@@ -23,3 +23,12 @@ foreach(name slam_bench slam_accuracy_bench)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
   target_compile_definitions(${name} PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}")
 endforeach()
+
+add_executable(mapping_bench mapping_bench.cc)
+target_link_libraries(mapping_bench PRIVATE amaius_mapping benchmark::benchmark)
+target_compile_options(mapping_bench PRIVATE ${AMAIUS_WARNINGS})
+
+add_executable(mapping_accuracy_bench mapping_accuracy_bench.cc)
+target_link_libraries(mapping_accuracy_bench PRIVATE amaius_cli amaius_sim)
+target_compile_options(mapping_accuracy_bench PRIVATE ${AMAIUS_WARNINGS})
+target_compile_definitions(mapping_accuracy_bench PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -175,10 +175,9 @@ RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
     }
   }
   // Fine: the obstacle points near the ray around the hit, and the footprints exactly.
+  // A cell occupied by a footprint alone holds no points: the footprint test below measures it.
   if (coarse >= 0) {
-    hit.distance_m = coarse;
     const Eigen::Vector2i c = grid.CellOf(origin_m + coarse * direction);
-    hit.object = grid.object(c.y(), c.x());
     double best = std::numeric_limits<double>::infinity();
     for (int y = c.y() - 2; y <= c.y() + 2; ++y) {
       for (int x = c.x() - 2; x <= c.x() + 2; ++x) {

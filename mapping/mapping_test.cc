@@ -1,0 +1,297 @@
+// Mapping's pieces on synthetic input with known answers.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "mapping/accessibility.h"
+#include "mapping/map_exports.h"
+#include "mapping/object_map.h"
+#include "mapping/refinement.h"
+#include "mapping/survey_mapper.h"
+#include "mapping/volume_builder.h"
+
+namespace amaius {
+namespace {
+
+const CameraProfile kCamera{
+    "test", 960, 720, 900, 900, 480, 360, {}, Eigen::Isometry3d::Identity()};
+
+// A camera at (0, 0, 1) looking along the world x axis (OpenCV axes: x right, y down).
+Eigen::Isometry3d LookingAlongX() {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  pose.translation() = Eigen::Vector3d(0, 0, 1);
+  return pose;
+}
+
+ObservedPoint Seen(uint64_t id, const Eigen::Vector3d& world,
+                   const Eigen::Isometry3d& world_from_cam) {
+  const Eigen::Vector3d c = world_from_cam.inverse() * world;
+  return {id,
+          world,
+          {kCamera.fx * c.x() / c.z() + kCamera.cx, kCamera.fy * c.y() / c.z() + kCamera.cy}};
+}
+
+Detection Box(const std::string& name, const cv::Rect2f& box) {
+  Detection d;
+  d.class_name = name;
+  d.confidence = 0.8f;
+  d.box_px = box;
+  return d;
+}
+
+ObjectVolume Volume(const std::string& name, const Eigen::Vector3d& centre,
+                    const Eigen::Vector3d& size, std::vector<uint64_t> points = {}) {
+  ObjectVolume v;
+  v.class_name = name;
+  v.confidence = 0.8;
+  v.box.centre_m = centre;
+  v.box.size_m = size;
+  v.point_ids = std::move(points);
+  return v;
+}
+
+TEST(VolumeBuilder, LiftsTheBoxAtTheNearPointsDepthAndCountsBoxesWithoutPoints) {
+  const Eigen::Isometry3d pose = LookingAlongX();
+  MapObservation observation;
+  observation.world_from_cam = pose;
+  // The front of a 0.6 m wide, 0.6 m high object at 3 m, and a wall behind it at 5 m.
+  uint64_t id = 0;
+  for (double y = -0.25; y <= 0.25; y += 0.05) {
+    for (double z = 0.75; z <= 1.25; z += 0.05)
+      observation.points.push_back(Seen(id++, {3.0, y, z}, pose));
+  }
+  for (double y = -0.25; y <= 0.25; y += 0.1)
+    observation.points.push_back(Seen(id++, {5.0, y, 1.0}, pose));
+  // The box of x in [-0.3, 0.3], z in [0.7, 1.3] at 3 m: pixels 480 -/+ 90, 360 -/+ 90.
+  observation.detections = {Box("chair", {390, 270, 180, 180}), Box("chair", {10, 10, 50, 50})};
+  MappingSettings settings;
+  VolumeBuilder builder(kCamera, settings);
+  std::vector<ObjectVolume> volumes;
+  builder.Build(observation, volumes);
+  ASSERT_EQ(volumes.size(), 1u);
+  EXPECT_EQ(builder.stats().without_points, 1);
+  const OrientedBox& box = volumes[0].box;
+  const double depth = (0.6 + 0.6) / 2;  // the paper's rule
+  EXPECT_NEAR(box.centre_m.x(), 3.0 + depth / 2, 0.02);
+  EXPECT_NEAR(box.size_m.x(), 0.6, 0.02);  // across the view
+  EXPECT_NEAR(box.size_m.y(), depth, 0.02);
+  EXPECT_NEAR(box.size_m.z(), 0.6, 0.02);
+  EXPECT_NEAR(box.centre_m.z(), 1.0, 0.02);
+  EXPECT_FALSE(volumes[0].point_ids.empty());
+  settings.front_depth = "closest";
+  settings.rear_depth = "spread";
+  VolumeBuilder spread(kCamera, settings);
+  volumes.clear();
+  spread.Build(observation, volumes);
+  ASSERT_EQ(volumes.size(), 1u);
+  EXPECT_NEAR(volumes[0].box.centre_m.x() - volumes[0].box.size_m.y() / 2, 3.0, 0.02);
+}
+
+TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {
+  MappingSettings settings;
+  settings.paper_min_appearances = 3;
+  std::vector<ObjectVolume> raw;
+  for (int i = 0; i < 4; ++i)
+    raw.push_back(Volume("chair", {1 + 0.02 * i, 1, 0.45}, {0.5, 0.5, 0.9}));
+  raw.push_back(Volume("couch", {1, 1, 0.45}, {0.5, 0.5, 0.9}));     // other class: kept apart
+  raw.push_back(Volume("chair", {4, 1, 0.45}, {0.5, 0.5, 0.9}));     // alone: never merged
+  raw.push_back(Volume("chair", {1, 1, 0.45}, {0.01, 0.01, 0.01}));  // too small: not valid
+  raw.push_back(Volume("chair", {1, 1, 0.45}, {0.3, 0.3, 0.3}));     // valid but 17x smaller: ratio
+  const Refinement r = RefinePaper(raw, settings);
+  EXPECT_EQ(r.stages.raw, 8);
+  EXPECT_EQ(r.stages.valid, 7);
+  EXPECT_EQ(r.stages.merged, 1);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].appearances, 4);
+  EXPECT_EQ(r.objects[0].class_name, "chair");
+}
+
+TEST(ObjectMap, MergesRepeatedViewsKeepsNeighboursApartAndVotesTheClass) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 10; ++i) {
+    const double j = 0.02 * (i % 3 - 1);
+    map.Add(
+        Volume(i == 4 ? "couch" : "chair", {1 + j, 1 - j, 0.45}, {0.5 + j, 0.5, 0.9}, {1, 2, 3}));
+    map.Add(Volume("chair", {2 + j, 1, 0.45}, {0.5, 0.5, 0.9}, {7, 8, 9}));
+  }
+  map.Add(Volume("chair", {5, 5, 0.45}, {0.5, 0.5, 0.9}));  // seen once: not reported
+  const Refinement r = map.Objects();
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_EQ(r.stages.merged, 3);
+  for (const ObjectVolume& o : r.objects) {
+    EXPECT_EQ(o.class_name, "chair");
+    EXPECT_EQ(o.appearances, 10);
+    EXPECT_NEAR(o.box.size_m.x(), 0.5, 0.05);  // carved: a little smaller than the views' spread
+    EXPECT_GT(o.confidence, settings.min_confidence);
+  }
+  EXPECT_NEAR(std::abs(r.objects[0].box.centre_m.x() - r.objects[1].box.centre_m.x()), 1.0, 0.03);
+}
+
+TEST(ObjectMap, DropsAnObjectThatGoodViewsSeeThrough) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 6; ++i) map.Add(Volume("chair", {3, 0, 1}, {0.5, 0.5, 0.6}));
+  ASSERT_EQ(map.Objects().objects.size(), 1u);
+  const Eigen::Isometry3d pose = LookingAlongX();
+  for (int frame = 100; frame < 110; ++frame) {
+    MapObservation observation;
+    observation.frame_index = frame;
+    observation.world_from_cam = pose;
+    uint64_t id = 0;
+    for (double y = -0.2; y <= 0.2; y += 0.05) {
+      for (double z = 0.8; z <= 1.2; z += 0.05)
+        observation.points.push_back(Seen(id++, {6.0, y, z}, pose));
+    }
+    map.Observe(observation);
+  }
+  EXPECT_TRUE(map.Objects().objects.empty());
+}
+
+TEST(FloorPlane, FindsTheFloorBelowATableTop) {
+  std::vector<Eigen::Vector3d> points;
+  for (double x = 0; x < 3; x += 0.1) {
+    for (double y = 0; y < 3; y += 0.1) points.emplace_back(x, y, 0.02 + 0.01 * x);
+  }
+  for (double x = 0; x < 1; x += 0.05) {
+    for (double y = 0; y < 1; y += 0.05) points.emplace_back(x, y, 0.4);
+  }
+  const FloorPlane floor = FitFloor(points);
+  ASSERT_TRUE(floor.found);
+  EXPECT_NEAR(floor.HeightAt({1, 1}), 0.03, 0.005);
+  EXPECT_NEAR(floor.TiltDeg(), 0.57, 0.05);
+  EXPECT_FALSE(FitFloor({{0, 0, 0}, {1, 0, 0}}).found);
+}
+
+TEST(Judge, PassPinchAndFailByWidthAndLength) {
+  const MobilityProfile ada{"ada", 0.915, 0.815, 0.61};
+  EXPECT_EQ(Judge({1.0, 0.95, 1.2}, 0.02, ada).verdict, Verdict::kPass);
+  std::vector<double> pinch(100, 1.0);
+  for (int i = 40; i < 60; ++i) pinch[static_cast<size_t>(i)] = 0.85;  // 0.4 m at 850 mm
+  EXPECT_EQ(Judge(pinch, 0.02, ada).verdict, Verdict::kPinch);
+  EXPECT_NEAR(Judge(pinch, 0.02, ada).narrow_length_m, 0.4, 1e-9);
+  for (int i = 20; i < 80; ++i) pinch[static_cast<size_t>(i)] = 0.85;  // 1.2 m: too long
+  EXPECT_EQ(Judge(pinch, 0.02, ada).verdict, Verdict::kFail);
+  EXPECT_EQ(Judge({1.0, 0.7, 1.0}, 0.02, ada).verdict, Verdict::kFail);
+}
+
+TEST(Skeleton, OfABarIsItsMiddleLine) {
+  cv::Mat1b bar = cv::Mat1b::zeros(20, 60);
+  bar(cv::Rect(5, 6, 50, 9)) = 255;
+  const cv::Mat1b axis = Skeleton(bar);
+  EXPECT_GT(cv::countNonZero(axis), 35);
+  EXPECT_LT(cv::countNonZero(axis), 55);
+  for (int x = 15; x < 45; ++x) EXPECT_EQ(axis(10, x), 255) << x;
+}
+
+// A corridor 1.2 m wide (walls of points at y = 0 and 1.2) with a bench narrowing it.
+struct Corridor {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<MapObservation> views;
+  Corridor() {
+    for (double x = 0; x <= 6; x += 0.03) {
+      for (double z = 0.1; z < 2.0; z += 0.1) {
+        points.emplace_back(x, 0.0, z);
+        points.emplace_back(x, 1.2, z);
+      }
+      for (double y = 0.05; y < 1.2; y += 0.1) points.emplace_back(x, y, 0.0);
+    }
+    for (double x = 0.5; x < 6; x += 0.5) {
+      MapObservation view;
+      view.world_from_cam.translation() = Eigen::Vector3d(x, 0.6, 1.2);
+      for (size_t i = 0; i < points.size(); i += 7) view.points.push_back({i, points[i], {0, 0}});
+      views.push_back(view);
+    }
+  }
+};
+
+TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
+  Corridor corridor;
+  GridInput input;
+  input.points_world = corridor.points;
+  input.views = corridor.views;
+  input.floor = FitFloor(corridor.points);
+  ObjectVolume bench = Volume("bench", {3, 0.175, 0.25}, {1.5, 0.35, 0.5});
+  bench.id = 0;
+  input.objects = {bench};
+  const MappingSettings settings;
+  const AccessibilityMap map =
+      AnalyseAccessibility(input, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}}, settings);
+  ASSERT_FALSE(map.passages.empty());
+  const PassageReport& route = map.passages.front();
+  EXPECT_TRUE(route.declared);
+  EXPECT_NEAR(route.clear_width_m, 0.85, 0.02);
+  EXPECT_NEAR(route.narrowest_m.x(), 3.0, 0.8);
+  ASSERT_EQ(route.verdicts.size(), settings.profiles.size());
+  EXPECT_EQ(route.verdicts[0].verdict, Verdict::kFail);      // ADA: 850 mm over 1.5 m
+  EXPECT_EQ(route.verdicts.back().verdict, Verdict::kPass);  // walker: 800 mm needed
+  ASSERT_EQ(route.limiters.size(), 1u);
+  EXPECT_EQ(route.limiters[0].object, 0);
+  EXPECT_NEAR(route.limiters[0].width_gained_m, 0.35, 0.03);
+  // The corridor itself is found as a passage too, and no turning space fits in it.
+  const bool discovered =
+      std::any_of(map.passages.begin(), map.passages.end(), [](const PassageReport& p) {
+        return !p.declared && p.clear_width_m < 0.9 && p.length_m > 2;
+      });
+  EXPECT_TRUE(discovered);
+  EXPECT_TRUE(map.turning_spaces.empty());
+}
+
+TEST(Accessibility, FlagsAShelfThatProtrudesOverThePath) {
+  Corridor corridor;
+  GridInput input;
+  input.points_world = corridor.points;
+  input.views = corridor.views;
+  input.floor = FitFloor(corridor.points);
+  ObjectVolume shelf =
+      Volume("tv", {3, 0.2, 1.2}, {1.0, 0.4, 0.3});  // underside 1.05 m, 0.4 m deep
+  shelf.id = 3;
+  ObjectVolume sign = Volume("tv", {1, 0.04, 1.2}, {0.5, 0.08, 0.3});  // 80 mm: allowed
+  sign.id = 4;
+  input.objects = {shelf, sign};
+  const AccessibilityMap map = AnalyseAccessibility(input, {}, MappingSettings{});
+  ASSERT_EQ(map.hazards.size(), 1u);
+  EXPECT_EQ(map.hazards[0].object, 3);
+  EXPECT_NEAR(map.hazards[0].underside_m, 1.05, 0.01);
+  EXPECT_GT(map.hazards[0].protrusion_m, 0.3);
+}
+
+TEST(MapExports, WritesEveryFileAndTheReportReadsBack) {
+  Corridor corridor;
+  SurveyMapper mapper(kCamera, MappingSettings{});
+  for (const MapObservation& view : corridor.views) mapper.Add(view);
+  const SurveyMap map = mapper.Finish(corridor.points, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}});
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("amaius-mapping-test-" + std::to_string(::getpid()));
+  WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z", 1.0},
+              MappingSettings{}, out);
+  for (const char* file : {"report.json", "map.ply", "floorplan.svg", "floorplan.png",
+                           "occupancy.pgm", "occupancy.yaml", "map.geojson"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  const cv::Mat pgm = cv::imread((out / "occupancy.pgm").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(pgm.cols, map.access.grid.width());
+  EXPECT_EQ(pgm.rows, map.access.grid.height());
+  const std::string report = ReportJson(map, {}, MappingSettings{});
+  EXPECT_NE(report.find(R"("schema": "amaius.report/1")"), std::string::npos);
+  EXPECT_NE(report.find(R"("name": "corridor")"), std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
+TEST(MapExports, GeoreferenceTurnsMetresIntoDegrees) {
+  MappingSettings settings;
+  settings.georeference = true;
+  settings.origin_latitude_deg = 45;
+  settings.origin_longitude_deg = 10;
+  const Eigen::Vector2d north = ToWgs84({0, 1000}, settings);  // 1 km north
+  EXPECT_NEAR(north.y() - 45, 1000 / 6378137.0 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(north.x(), 10, 1e-12);
+  settings.rotation_deg = 90;  // x points south
+  EXPECT_LT(ToWgs84({1000, 0}, settings).y(), 45);
+}
+
+}  // namespace
+}  // namespace amaius
