@@ -10,27 +10,6 @@
 #include "sim/map_file.h"
 #include "sim/map_metrics.h"
 
-namespace amaius {
-namespace {
-
-MapFile AsMapFile(const Refinement& refinement) {
-  MapFile file;
-  for (const ObjectVolume& o : refinement.objects) {
-    file.objects.push_back({o.class_name, o.box.centre_m, o.box.size_m, o.box.yaw_rad});
-  }
-  return file;
-}
-
-MapFile PassagesOf(const SurveyMap& map) {
-  MapFile file;
-  for (const PassageReport& p : map.access.passages)
-    file.passages.push_back({p.name, p.from_m, p.to_m, p.clear_width_m});
-  return file;
-}
-
-}  // namespace
-}  // namespace amaius
-
 int main() {
   using namespace amaius;
   const Settings settings = LoadSettings(DefaultConfigDir() / "amaius.yaml");
@@ -42,20 +21,17 @@ int main() {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const auto dir = bench::RenderOnce(scene, seed, 60);
       const MapFile truth = ReadMapFile(dir / "objects.json");
-      MapRunOptions options;
-      options.poses = "groundtruth";
-      options.detections = "oracle";
-      options.routes = ReadRoutes(dir / "objects.json");
+      const MapRunOptions options = GroundTruthOptions(dir);
       const MapRun run = RunMapping(dir, settings, camera, options);
       std::string modes;
       for (const Refinement* r : {&run.map.paper, &run.map.amaius}) {
-        const ObjectMetrics m = EvaluateObjects(truth, AsMapFile(*r));
+        const ObjectMetrics m = EvaluateObjects(truth, ObjectsAsMapFile(*r));
         const ThresholdScore& s = m.all.scores[1];
         modes += fmt::format("{:.2f}/{:.2f}/{:.2f} {:.3f} ({:>2})       ", s.precision, s.recall,
                              s.f1, m.duplicate_rate, m.all.estimated);
       }
       std::string passages;
-      for (const PassageMatch& p : EvaluatePassages(truth, PassagesOf(run.map)).passages) {
+      for (const PassageMatch& p : EvaluatePassages(truth, PassagesAsMapFile(run.map)).passages) {
         passages += p.found ? fmt::format(" {:.3f}->{:.3f} ({:+.3f}, {}->{})", p.true_width_m,
                                           p.estimated_width_m, p.error_m,
                                           VerdictName(WidthVerdict(p.true_width_m)),

@@ -166,6 +166,29 @@ std::vector<Route> ReadRoutes(const std::filesystem::path& file) {
   return routes;
 }
 
+MapRunOptions GroundTruthOptions(const std::filesystem::path& dir) {
+  MapRunOptions options;
+  options.poses = "groundtruth";
+  options.detections = "oracle";
+  options.routes = ReadRoutes(dir / "objects.json");
+  return options;
+}
+
+MapFile ObjectsAsMapFile(const Refinement& refinement) {
+  MapFile file;
+  for (const ObjectVolume& o : refinement.objects) {
+    file.objects.push_back({o.class_name, o.box.centre_m, o.box.size_m, o.box.yaw_rad});
+  }
+  return file;
+}
+
+MapFile PassagesAsMapFile(const SurveyMap& map) {
+  MapFile file;
+  for (const PassageReport& p : map.access.passages)
+    file.passages.push_back({p.name, p.from_m, p.to_m, p.clear_width_m});
+  return file;
+}
+
 MapRun RunMapping(const std::filesystem::path& dir, const Settings& settings,
                   const CameraProfile& camera, const MapRunOptions& options) {
   if (options.poses != "groundtruth" && options.poses != "slam") {

@@ -14,6 +14,7 @@
 #include "mapping/accessibility.h"
 #include "mapping/map_exports.h"
 #include "mapping/survey_mapper.h"
+#include "sim/map_file.h"
 
 namespace amaius {
 
@@ -39,5 +40,13 @@ MapRun RunMapping(const std::filesystem::path& dir, const Settings& settings,
 
 // The passages of a map file (objects.json or report.json) as routes to measure.
 std::vector<Route> ReadRoutes(const std::filesystem::path& file);
+
+// A simulator folder mapped from its ground truth: true poses, oracle detections and its
+// passages as routes (the setting of the mapping acceptance figures).
+MapRunOptions GroundTruthOptions(const std::filesystem::path& dir);
+
+// Objects and passages as the evaluators read them.
+MapFile ObjectsAsMapFile(const Refinement& refinement);
+MapFile PassagesAsMapFile(const SurveyMap& map);
 
 }  // namespace amaius

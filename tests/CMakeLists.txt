@@ -33,3 +33,8 @@ amaius_test(slam_datasets_test
   SOURCES slam_datasets_test.cc
   DEPS amaius_cli amaius_sim
   LABELS integration)
+
+amaius_test(mapping_flight_test
+  SOURCES mapping_flight_test.cc
+  DEPS amaius_cli amaius_sim
+  LABELS integration)
