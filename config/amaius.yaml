@@ -86,7 +86,7 @@ mapping:
   refine: amaius              # amaius (incremental, robust merging) or paper (Algorithm 1 of the seed paper)
   front_depth: percentile     # front face of a volume: percentile of the box's point depths, or closest (the paper)
   front_depth_percentile: 0.1
-  rear_depth: paper           # paper (front + mean of metric width and height) or spread (the points' depths)
+  rear_depth: bounded         # paper (front + mean of metric width and height), spread (the points' depths), or bounded (paper, cut at the points seen behind)
   box_margin: 0.1             # share of a box ignored at each edge when picking its map points
   min_points_in_box: 3        # fewer points: no volume (counted)
   min_volume_m3: 0.005        # plausible volume for classes not in size_limits (the paper's ValidObject)

@@ -105,7 +105,7 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
   reader.ReadChoice("refine", m.refine, {"amaius", "paper"});
   reader.ReadChoice("front_depth", m.front_depth, {"percentile", "closest"});
   reader.Read("front_depth_percentile", m.front_depth_percentile, 0.0, 1.0);
-  reader.ReadChoice("rear_depth", m.rear_depth, {"paper", "spread"});
+  reader.ReadChoice("rear_depth", m.rear_depth, {"paper", "spread", "bounded"});
   reader.Read("box_margin", m.box_margin, 0.0, 0.45);
   reader.Read("min_points_in_box", m.min_points_in_box, 1, 100000);
   reader.Read("min_volume_m3", m.min_volume_m3, 0.0, 1000.0);

@@ -132,7 +132,7 @@ struct MappingSettings {
   std::string refine = "amaius";        // amaius (incremental, robust) or paper (Algorithm 1)
   std::string front_depth = "percentile";  // percentile of the box's point depths, or closest (the paper)
   double front_depth_percentile = 0.1;
-  std::string rear_depth = "paper";     // paper (front + mean of metric width and height) or spread
+  std::string rear_depth = "bounded";   // paper (front + mean of metric width and height), spread, or bounded (paper, cut at the points behind)
   double box_margin = 0.1;              // share of the box ignored at each edge when picking points
   int min_points_in_box = 3;            // fewer: no volume
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits

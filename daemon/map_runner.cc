@@ -74,10 +74,13 @@ SurveyMap MapWithGroundTruth(const std::filesystem::path& dir, const Settings& s
     if (options.progress) options.progress(observation.frame_index + 1);
   }
   std::vector<Eigen::Vector3d> seen;
+  std::vector<uint64_t> ids;
   for (size_t id = 0; id < surfaces.points().size(); ++id) {
-    if (mapper.seen_points().count(id)) seen.push_back(surfaces.points()[id]);
+    if (!mapper.seen_points().count(id)) continue;
+    seen.push_back(surfaces.points()[id]);
+    ids.push_back(id);
   }
-  return mapper.Finish(seen, options.routes);
+  return mapper.Finish(seen, ids, options.routes);
 }
 
 struct TrackedFrame {
@@ -153,8 +156,12 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
   if (skipped > 0)
     warnings.push_back(fmt::format("{} tracked frames not in the exported map", skipped));
   std::vector<Eigen::Vector3d> points;
-  for (const auto& p : run.snapshot.points) points.push_back(to_truth * p.position_world);
-  return mapper.Finish(points, options.routes);
+  std::vector<uint64_t> ids;
+  for (const auto& p : run.snapshot.points) {
+    points.push_back(to_truth * p.position_world);
+    ids.push_back(p.id);
+  }
+  return mapper.Finish(points, ids, options.routes);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <numeric>
 #include <opencv2/imgcodecs.hpp>
 
 #include "mapping/accessibility.h"
@@ -214,9 +215,16 @@ TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   input.points_world = corridor.points;
   input.views = corridor.views;
   input.floor = FitFloor(corridor.points);
+  // A bench against the wall, seen (points on its front and top), and a case the map has a
+  // volume for but no points of its own: measured by its footprint.
+  for (double x = 2.25; x <= 3.75; x += 0.03) {
+    for (double z = 0.1; z <= 0.5; z += 0.05) input.points_world.emplace_back(x, 0.35, z);
+  }
   ObjectVolume bench = Volume("bench", {3, 0.175, 0.25}, {1.5, 0.35, 0.5});
   bench.id = 0;
-  input.objects = {bench};
+  ObjectVolume suitcase = Volume("suitcase", {5, 1.0, 0.3}, {0.4, 0.2, 0.6});
+  suitcase.id = 1;
+  input.objects = {bench, suitcase};
   const MappingSettings settings;
   const AccessibilityMap map =
       AnalyseAccessibility(input, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}}, settings);
@@ -225,12 +233,15 @@ TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   EXPECT_TRUE(route.declared);
   EXPECT_NEAR(route.clear_width_m, 0.85, 0.02);
   EXPECT_NEAR(route.narrowest_m.x(), 3.0, 0.8);
+  const size_t at_suitcase =
+      static_cast<size_t>(std::lround((5.0 - 0.3) / 5.4 * (route.widths_m.size() - 1)));
+  EXPECT_NEAR(route.widths_m.at(at_suitcase), 0.9, 0.02);
   ASSERT_EQ(route.verdicts.size(), settings.profiles.size());
   EXPECT_EQ(route.verdicts[0].verdict, Verdict::kFail);      // ADA: 850 mm over 1.5 m
   EXPECT_EQ(route.verdicts.back().verdict, Verdict::kPass);  // walker: 800 mm needed
   ASSERT_EQ(route.limiters.size(), 1u);
   EXPECT_EQ(route.limiters[0].object, 0);
-  EXPECT_NEAR(route.limiters[0].width_gained_m, 0.35, 0.03);
+  EXPECT_NEAR(route.limiters[0].width_gained_m, 0.05, 0.02);  // then the case limits it, at 0.9 m
   // The corridor itself is found as a passage too, and no turning space fits in it.
   const bool discovered =
       std::any_of(map.passages.begin(), map.passages.end(), [](const PassageReport& p) {
@@ -263,7 +274,9 @@ TEST(MapExports, WritesEveryFileAndTheReportReadsBack) {
   Corridor corridor;
   SurveyMapper mapper(kCamera, MappingSettings{});
   for (const MapObservation& view : corridor.views) mapper.Add(view);
-  const SurveyMap map = mapper.Finish(corridor.points, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}});
+  std::vector<uint64_t> ids(corridor.points.size());
+  std::iota(ids.begin(), ids.end(), 0);
+  const SurveyMap map = mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}});
   const auto out = std::filesystem::temp_directory_path() /
                    ("amaius-mapping-test-" + std::to_string(::getpid()));
   WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z", 1.0},

@@ -17,7 +17,7 @@ constexpr double kDepthMarginM = 0.25;  // a point this far behind the far side 
 constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
-constexpr double kCarveQuantile = 0.25;  // of the far sides; 1 - it of the near sides
+constexpr double kCarveQuantile = 0.5;  // of the far sides; 1 - it of the near sides
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -149,9 +149,11 @@ void ObjectMap::Recompute(Tracked& object) const {
   for (int axis = 0; axis < 3; ++axis) {
     const auto a = static_cast<size_t>(axis);
     const Eigen::Vector3d floor_local = estimate.ToLocal(Eigen::Vector3d::Zero());
-    lo[axis] = !low[a].empty() ? Quantile(low[a], 1 - kCarveQuantile)
-               : axis == 2     ? floor_local.z()
-                               : -estimate.size_m[axis] / 2;
+    // An underside most views do not see (cut by the image's bottom edge) is the floor.
+    const bool underside_unseen = axis == 2 && 2 * low[a].size() < boxes.size();
+    lo[axis] = underside_unseen  ? floor_local.z()
+               : !low[a].empty() ? Quantile(low[a], 1 - kCarveQuantile)
+                                 : -estimate.size_m[axis] / 2;
     hi[axis] = !high[a].empty() ? Quantile(high[a], kCarveQuantile) : estimate.size_m[axis] / 2;
     if (lo[axis] >= hi[axis]) {  // views that disagree: keep the previous extent
       lo[axis] = -estimate.size_m[axis] / 2;
@@ -257,8 +259,8 @@ Refinement ObjectMap::Objects() const {
     object.id = static_cast<int>(result.objects.size());
     object.point_ids.clear();
     for (const auto& [id, count] : kept[i].point_counts) {
-      if (8 * count >= object.appearances)
-        object.point_ids.push_back(id);  // in >= 1/8 of its views
+      if (count >= std::max(2, object.appearances / 20))
+        object.point_ids.push_back(id);  // not a stray
     }
     std::sort(object.point_ids.begin(), object.point_ids.end());
     result.objects.push_back(std::move(object));

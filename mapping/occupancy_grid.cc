@@ -4,12 +4,15 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <unordered_map>
 
 namespace amaius {
 namespace {
 
 constexpr double kBorderM = 0.5;
 constexpr size_t kRaysPerView = 400;
+constexpr double kBelongsMarginM = 0.05;  // a point this close to an object box is its
+constexpr int kPointsToMeasureBy = 10;    // an object with fewer is measured by its footprint
 
 cv::Point ToPoint(const Eigen::Vector2i& c) { return {c.x(), c.y()}; }
 
@@ -114,14 +117,24 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
   grid.state.setTo(kFree, seen);
   // Occupied: map points in the obstacle band, then the object footprints.
   cv::Mat1i count = cv::Mat1i::zeros(height, width);
+  // A point belongs to the object whose views it was seen in, else to the one it lies in.
+  std::unordered_map<uint64_t, int> owner;
+  for (const ObjectVolume& o : grid.objects) {
+    for (uint64_t id : o.point_ids) owner.emplace(id, o.id);
+  }
+  grid.point_objects.assign(input.points_world.size(), -1);
   for (size_t i = 0; i < input.points_world.size(); ++i) {
     const Eigen::Vector3d& p = input.points_world[i];
+    int& object = grid.point_objects[i];
+    if (i < input.point_ids.size()) {
+      if (const auto found = owner.find(input.point_ids[i]); found != owner.end())
+        object = found->second;
+    }
+    for (const ObjectVolume& o : grid.objects) {
+      if (object < 0 && o.box.Contains(p, kBelongsMarginM)) object = o.id;
+    }
     const double above_floor = p.z() - input.floor.HeightAt(p.head<2>());
     if (above_floor < settings.floor_clearance_m || above_floor > settings.headroom_m) continue;
-    int object = -1;
-    for (const ObjectVolume& o : grid.objects) {
-      if (o.box.Contains(p, 0.05)) object = o.id;
-    }
     grid.obstacle_points.push_back({p.head<2>(), object});
     const Eigen::Vector2i c = grid.CellOf(p.head<2>());
     if (++count(c.y(), c.x()) >= settings.min_points_per_cell) {
@@ -134,7 +147,12 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
     const Eigen::Vector2i c = grid.CellOf(p.xy_m);
     return grid.state(c.y(), c.x()) != kOccupied;
   });
-  for (const ObjectVolume& object : grid.objects) FillFootprint(grid, object);
+  for (const ObjectVolume& object : grid.objects) {
+    FillFootprint(grid, object);
+    const auto own = std::count_if(grid.obstacle_points.begin(), grid.obstacle_points.end(),
+                                   [&](const ObstaclePoint& p) { return p.object == object.id; });
+    if (own < kPointsToMeasureBy) grid.measured_by_footprint.push_back(object);
+  }
   IndexPoints(grid);
   ComputeClearance(grid);
   return grid;
@@ -150,6 +168,8 @@ OccupancyGrid WithoutObject(const OccupancyGrid& grid, int object) {
   std::erase_if(without.obstacle_points,
                 [&](const ObstaclePoint& p) { return p.object == object; });
   std::erase_if(without.objects, [&](const ObjectVolume& o) { return o.id == object; });
+  std::erase_if(without.measured_by_footprint,
+                [&](const ObjectVolume& o) { return o.id == object; });
   // Structure points that shared a cell with the object keep it occupied.
   for (const ObstaclePoint& p : without.obstacle_points) {
     const Eigen::Vector2i c = without.CellOf(p.xy_m);
@@ -163,40 +183,26 @@ OccupancyGrid WithoutObject(const OccupancyGrid& grid, int object) {
 RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
                const Eigen::Vector2d& direction, double max_m) {
   RayHit hit{max_m, -1};
-  // Coarse: march to the first occupied cell.
-  const double step = grid.cell_m / 4;
-  double coarse = -1;
-  for (double s = 0; s <= max_m; s += step) {
+  // March along the ray; the nearest obstacle point within half a cell of it stops it.
+  const double tolerance = grid.cell_m / 2;
+  for (double s = 0; s <= max_m && s <= hit.distance_m + grid.cell_m; s += grid.cell_m / 2) {
     const Eigen::Vector2i c = grid.CellOf(origin_m + s * direction);
     if (!grid.Inside(c)) break;
-    if (grid.state(c.y(), c.x()) == kOccupied) {
-      coarse = s;
-      break;
-    }
-  }
-  // Fine: the obstacle points near the ray around the hit, and the footprints exactly.
-  // A cell occupied by a footprint alone holds no points: the footprint test below measures it.
-  if (coarse >= 0) {
-    const Eigen::Vector2i c = grid.CellOf(origin_m + coarse * direction);
-    double best = std::numeric_limits<double>::infinity();
-    for (int y = c.y() - 2; y <= c.y() + 2; ++y) {
-      for (int x = c.x() - 2; x <= c.x() + 2; ++x) {
+    for (int y = c.y() - 1; y <= c.y() + 1; ++y) {
+      for (int x = c.x() - 1; x <= c.x() + 1; ++x) {
         if (!grid.Inside({x, y})) continue;
         for (int i : grid.points_in_cell[static_cast<size_t>(y * grid.width() + x)]) {
           const ObstaclePoint& p = grid.obstacle_points[static_cast<size_t>(i)];
           const Eigen::Vector2d d = p.xy_m - origin_m;
           const double along = d.dot(direction);
-          if (along < coarse - 2 * grid.cell_m || along > coarse + grid.cell_m || along >= best)
-            continue;
-          if (std::abs(d.x() * direction.y() - d.y() * direction.x()) > grid.cell_m) continue;
-          best = along;
-          hit.object = p.object;
+          if (along < 0 || along >= hit.distance_m) continue;
+          if (std::abs(d.x() * direction.y() - d.y() * direction.x()) > tolerance) continue;
+          hit = {along, p.object};
         }
       }
     }
-    if (std::isfinite(best)) hit.distance_m = std::max(0.0, best);
   }
-  for (const ObjectVolume& object : grid.objects) {
+  for (const ObjectVolume& object : grid.measured_by_footprint) {
     const double t = RayBox(origin_m, direction, object.box);
     if (t < hit.distance_m) hit = {t, object.id};
   }

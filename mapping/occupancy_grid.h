@@ -3,7 +3,8 @@
 // saw across (rays from each camera to the points it saw), unknown elsewhere; with the
 // clearance (distance to the nearest occupied cell) of every cell. Also the obstacles at full
 // precision, for measuring widths: the map points in the band and the object footprints,
-// each tagged with the object it belongs to (-1: structure).
+// each tagged with the object it belongs to (-1: structure). Widths follow the points where an
+// object has enough of them, its footprint where it has not.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,8 +32,11 @@ struct OccupancyGrid {
   cv::Mat1i object;       // object whose footprint or points occupy the cell, -1 none
   cv::Mat1f clearance_m;  // distance from the cell centre to the nearest occupied cell centre
   std::vector<ObstaclePoint> obstacle_points;
+  std::vector<int> point_objects;                // the object each input point belongs to, -1 none
   std::vector<std::vector<int>> points_in_cell;  // obstacle_points by cell (y * width + x)
   std::vector<ObjectVolume> objects;             // obstacles (underside below the headroom)
+  // Those with too few map points of their own to measure by: rays stop at their footprint.
+  std::vector<ObjectVolume> measured_by_footprint;
 
   int width() const { return state.cols; }
   int height() const { return state.rows; }
@@ -46,7 +50,7 @@ struct OccupancyGrid {
 
 struct GridInput {
   std::vector<Eigen::Vector3d> points_world;  // the final map points
-  std::vector<uint64_t> point_ids;            // same order
+  std::vector<uint64_t> point_ids;            // same order (empty: points belong by position)
   std::vector<MapObservation> views;          // cameras and what they saw, for free space
   std::vector<ObjectVolume> objects;
   FloorPlane floor;

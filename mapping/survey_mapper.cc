@@ -29,6 +29,7 @@ void SurveyMapper::Add(const MapObservation& observation) {
 }
 
 SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
+                               const std::vector<uint64_t>& point_ids,
                                const std::vector<Route>& routes) const {
   SurveyMap map;
   map.frames = frames_;
@@ -40,16 +41,12 @@ SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
 
   GridInput input;
   input.points_world = points_world;
+  input.point_ids = point_ids;
   input.views = views_;
   input.objects = map.objects().objects;
   input.floor = FitFloor(points_world);
   map.access = AnalyseAccessibility(input, routes, settings_);
-  map.point_objects.assign(points_world.size(), -1);
-  for (size_t i = 0; i < points_world.size(); ++i) {
-    for (const ObjectVolume& object : map.objects().objects) {
-      if (object.box.Contains(points_world[i])) map.point_objects[i] = object.id;
-    }
-  }
+  map.point_objects = map.access.grid.point_objects;
   return map;
 }
 

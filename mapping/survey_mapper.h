@@ -33,9 +33,9 @@ class SurveyMapper {
 
   void Add(const MapObservation& observation);
 
-  // points_world: the final map points (from the SLAM's last snapshot, or the true surfaces).
+  // The final map points (from the SLAM's last snapshot, or the true surfaces) and their ids.
   SurveyMap Finish(const std::vector<Eigen::Vector3d>& points_world,
-                   const std::vector<Route>& routes) const;
+                   const std::vector<uint64_t>& point_ids, const std::vector<Route>& routes) const;
 
   // The ids of every map point a frame has seen.
   const std::unordered_set<uint64_t>& seen_points() const { return seen_; }

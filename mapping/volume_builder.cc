@@ -10,6 +10,9 @@ namespace {
 // Boxes this close to the image border (share of its size) are taken as cut by it: detectors
 // rarely reach the last pixels.
 constexpr float kBorderShare = 0.03f;
+constexpr double kMinDepthM = 0.05;
+constexpr double kSurfaceGapM = 0.15;  // depth gap that ends a surface
+constexpr double kRunFactor = 4;
 
 double Percentile(std::vector<double>& values, double fraction) {
   const auto k =
@@ -19,6 +22,20 @@ double Percentile(std::vector<double>& values, double fraction) {
 }
 
 }  // namespace
+
+double VolumeBuilder::BoundedRear(double front_m, double paper_rear_m) {
+  // Nothing seen through the box lies behind the object: a wall it stands against ends it...
+  std::sort(depths_.begin(), depths_.end());
+  const double farthest_m = depths_.back();
+  // ...and a surface running on without a gap from the front (the side of a bench seen end-on)
+  // carries it on, up to a few times the paper's depth.
+  const auto front = std::lower_bound(depths_.begin(), depths_.end(), front_m);
+  double run_m = front_m;
+  for (auto it = front; it != depths_.end() && *it - run_m <= kSurfaceGapM; ++it) run_m = *it;
+  const double run_limit_m = front_m + kRunFactor * (paper_rear_m - front_m);
+  return std::max(
+      {front_m + kMinDepthM, std::min(paper_rear_m, farthest_m), std::min(run_m, run_limit_m)});
+}
 
 VolumeBuilder::VolumeBuilder(const CameraProfile& camera, const MappingSettings& settings)
     : camera_(camera), settings_(settings) {}
@@ -74,10 +91,12 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
     const Eigen::Vector3d front_low = lift(a.x, a.y, front_m), front_high = lift(b.x, b.y, front_m);
     const double width_m = std::abs(front_high.x() - front_low.x());
     const double height_m = std::abs(front_high.y() - front_low.y());
-    double rear_m = front_m + (width_m + height_m) / 2;
-    if (settings_.rear_depth == "spread") {
-      rear_m = std::max(front_m + 0.05, Percentile(depths_, 1 - settings_.front_depth_percentile));
-    }
+    const double paper_rear_m = front_m + (width_m + height_m) / 2;
+    const double spread_rear_m =
+        std::max(front_m + kMinDepthM, Percentile(depths_, 1 - settings_.front_depth_percentile));
+    const double rear_m = settings_.rear_depth == "paper"    ? paper_rear_m
+                          : settings_.rear_depth == "spread" ? spread_rear_m
+                                                             : BoundedRear(front_m, paper_rear_m);
     // A right prism: the front face pushed back along the optical axis.
     std::array<Eigen::Vector3d, 8> corners_world;
     for (int c = 0; c < 8; ++c) {

@@ -1,9 +1,11 @@
 // Lifts each detection of a tracked frame into a bounding volume (the seed paper's §II-D): the
 // map points whose pixels fall inside the box give the front depth Z0; the box corners lifted
 // with x = (u - cx) z / fx, y = (v - cy) z / fy at Z0 give the front face; the rear depth comes
-// from the paper's rule (Z0 plus the mean of the metric width and height) or from the points'
-// depth spread. The prism goes to the world with world_from_cam and becomes a gravity-aligned
-// box turned to the camera's heading; the map points inside it are associated with it.
+// from the paper's rule (Z0 plus the mean of the metric width and height), from the points'
+// depth spread, or (default) the paper's rule cut at the points seen behind the object (a
+// wall it stands against) and carried on along a surface that continues from the front. The prism
+// goes to the world with world_from_cam and becomes a gravity-aligned box turned to the camera's
+// heading; the map points inside it are associated with it.
 #pragma once
 
 #include <vector>
@@ -30,6 +32,8 @@ class VolumeBuilder {
   const VolumeStats& stats() const { return stats_; }
 
  private:
+  double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
+
   CameraProfile camera_;
   MappingSettings settings_;
   VolumeStats stats_;
