@@ -32,7 +32,8 @@ Result Amaius(const std::string& arguments) {
   FILE* pipe = popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
   size_t read = 0;
-  while ((read = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), read);
+  while ((read = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), read);
   const int status = pclose(pipe);
   result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
@@ -49,14 +50,15 @@ TEST(Cli, HelpListsTheCommands) {
   EXPECT_EQ(result.status, 0);
   EXPECT_THAT(result.output, HasSubstr("detect"));
   EXPECT_THAT(result.output, HasSubstr("sim"));
+  EXPECT_THAT(result.output, HasSubstr("map"));
 }
 
 TEST(Cli, DetectHelpDescribesEveryOption) {
   const Result result = Amaius("detect --help");
   EXPECT_EQ(result.status, 0);
-  for (const char* option : {"--video FILE", "--images DIR", "--out CSV", "--gt CSV", "--model NAME",
-                             "--annotated FILE", "--every N", "--config FILE", "--log-level LEVEL",
-                             "--log-file FILE", "--set KEY=VALUE"}) {
+  for (const char* option :
+       {"--video FILE", "--images DIR", "--out CSV", "--gt CSV", "--model NAME", "--annotated FILE",
+        "--every N", "--config FILE", "--log-level LEVEL", "--log-file FILE", "--set KEY=VALUE"}) {
     EXPECT_THAT(result.output, HasSubstr(option));
   }
 }
@@ -67,12 +69,13 @@ TEST(Cli, BadUsageExitsWithTwo) {
   const Result no_input = Amaius("detect");
   EXPECT_EQ(no_input.status, 2);
   EXPECT_THAT(no_input.output, HasSubstr("give one of --video or --images"));
-  EXPECT_THAT(Amaius("detect --video x.mp4 --out a.csv --bogus").output, HasSubstr("unknown option --bogus"));
+  EXPECT_THAT(Amaius("detect --video x.mp4 --out a.csv --bogus").output,
+              HasSubstr("unknown option --bogus"));
 }
 
 TEST(Cli, MissingVideoNamesIt) {
-  const Result result = Amaius("detect --video /nonexistent/flight.mp4 --out " +
-                            (Scratch() / "x.csv").string());
+  const Result result =
+      Amaius("detect --video /nonexistent/flight.mp4 --out " + (Scratch() / "x.csv").string());
   EXPECT_EQ(result.status, 2);
   EXPECT_THAT(result.output, HasSubstr("/nonexistent/flight.mp4"));
 }
@@ -97,12 +100,14 @@ TEST(Cli, MissingModelListsThePathsTried) {
 
 TEST(CliWithModels, DetectsTheBicycleInEveryFrameAndWritesTheAnnotatedVideo) {
   const fs::path dir = Scratch();
-  const Result clip = Amaius("sim stills /usr/share/darknet/data/dog.jpg --size 480x360 --fps 10 "
-                          "--seconds-per-image 1 --out " + (dir / "clip.mp4").string());
+  const Result clip = Amaius(
+      "sim stills /usr/share/darknet/data/dog.jpg --size 480x360 --fps 10 "
+      "--seconds-per-image 1 --out " +
+      (dir / "clip.mp4").string());
   ASSERT_EQ(clip.status, 0) << clip.output;
   const Result detect = Amaius("detect --video " + (dir / "clip.mp4").string() + " --out " +
-                            (dir / "detections.csv").string() + " --annotated " +
-                            (dir / "annotated.mp4").string());
+                               (dir / "detections.csv").string() + " --annotated " +
+                               (dir / "annotated.mp4").string());
   ASSERT_EQ(detect.status, 0) << detect.output;
   EXPECT_THAT(detect.output, HasSubstr("10 frames"));
 
@@ -125,9 +130,14 @@ TEST(CliWithModels, DetectsTheBicycleInEveryFrameAndWritesTheAnnotatedVideo) {
 TEST(CliWithModels, EveryNthFrameOnly) {
   const fs::path dir = Scratch();
   ASSERT_EQ(Amaius("sim stills /usr/share/darknet/data/dog.jpg --size 480x360 --fps 10 "
-                "--seconds-per-image 1 --out " + (dir / "clip2.mp4").string()).status, 0);
+                   "--seconds-per-image 1 --out " +
+                   (dir / "clip2.mp4").string())
+                .status,
+            0);
   ASSERT_EQ(Amaius("detect --every 3 --video " + (dir / "clip2.mp4").string() + " --out " +
-                (dir / "every3.csv").string()).status, 0);
+                   (dir / "every3.csv").string())
+                .status,
+            0);
   const DetectionsCsv csv = ReadDetectionsCsv(dir / "every3.csv");
   ASSERT_FALSE(csv.detections.empty());
   for (const Detection& d : csv.detections) EXPECT_EQ(d.frame_index % 3, 0);
@@ -136,12 +146,13 @@ TEST(CliWithModels, EveryNthFrameOnly) {
 TEST(CliSim, RendersASurveyInTheRecordingLayout) {
   const fs::path out = Scratch() / "narrow";
   fs::remove_all(out);
-  const Result result = Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
-                               "/sim/scenes/narrow_passage.yaml --drone tello --duration 1 --seed 4 --out " +
-                               out.string());
+  const Result result = Amaius(
+      std::string("sim render ") + AMAIUS_SOURCE_DIR +
+      "/sim/scenes/narrow_passage.yaml --drone tello --duration 1 --seed 4 --out " + out.string());
   ASSERT_EQ(result.status, 0) << result.output;
-  for (const char* file : {"video.h264", "video_index.csv", "telemetry.csv", "meta.yaml", "groundtruth.txt",
-                           "objects.json", "visibility.csv", "oracle_detections.csv"}) {
+  for (const char* file :
+       {"video.h264", "video_index.csv", "telemetry.csv", "meta.yaml", "groundtruth.txt",
+        "objects.json", "visibility.csv", "oracle_detections.csv"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   VideoFileReader video(out / "video.h264");
@@ -174,7 +185,9 @@ TEST(CliSim, RendersASurveyInTheRecordingLayout) {
 TEST(CliSim, EvaluatesAGroundTruthAgainstItself) {
   const fs::path out = Scratch() / "narrow_eval";
   ASSERT_EQ(Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
-                   "/sim/scenes/narrow_passage.yaml --duration 1 --out " + out.string()).status, 0);
+                   "/sim/scenes/narrow_passage.yaml --duration 1 --out " + out.string())
+                .status,
+            0);
   const Result objects = Amaius("eval objects --gt " + (out / "objects.json").string() + " --est " +
                                 (out / "objects.json").string() + " --json");
   ASSERT_EQ(objects.status, 0) << objects.output;
@@ -184,6 +197,44 @@ TEST(CliSim, EvaluatesAGroundTruthAgainstItself) {
   ASSERT_EQ(traj.status, 0) << traj.output;
   EXPECT_THAT(traj.output, HasSubstr("pairs                31"));
   EXPECT_EQ(Amaius("eval passages --gt /nonexistent.json --est /nonexistent.json").status, 2);
+}
+
+TEST(CliMap, MapsASimulatorFolderAndTheEvaluatorsReadTheReport) {
+  const fs::path out = Scratch() / "narrow_map";
+  fs::remove_all(out);
+  ASSERT_EQ(Amaius(std::string("sim render ") + AMAIUS_SOURCE_DIR +
+                   "/sim/scenes/narrow_passage.yaml --duration 4 --quiet --out " + out.string())
+                .status,
+            0);
+  const Result map =
+      Amaius("map " + out.string() + " --poses groundtruth --detections oracle --routes " +
+             (out / "objects.json").string() + " --quiet --out " + (out / "map").string());
+  ASSERT_EQ(map.status, 0) << map.output;
+  EXPECT_THAT(map.output, HasSubstr("paper   raw"));  // the stages of both modes, as Table I
+  EXPECT_THAT(map.output, HasSubstr("amaius  raw"));
+  EXPECT_THAT(map.output, HasSubstr("passage passage"));
+  for (const char* file : {"report.json", "map.ply", "floorplan.svg", "floorplan.png",
+                           "occupancy.pgm", "occupancy.yaml", "map.geojson"}) {
+    EXPECT_TRUE(fs::exists(out / "map" / file)) << file;
+  }
+  const Result passages = Amaius("eval passages --gt " + (out / "objects.json").string() +
+                                 " --est " + (out / "map/report.json").string());
+  ASSERT_EQ(passages.status, 0) << passages.output;
+  EXPECT_THAT(passages.output, HasSubstr("fail -> fail"));  // 750 mm, seen from the start
+
+  const Result not_a_simulation = Amaius("map " + Scratch().string() +
+                                         " --poses groundtruth --detections oracle "
+                                         "--out " +
+                                         (out / "x").string());
+  EXPECT_EQ(not_a_simulation.status, 2);
+  EXPECT_THAT(not_a_simulation.output, HasSubstr("meta.yaml"));
+  EXPECT_THAT(Amaius("map " + out.string() + " --poses lidar --out x").output,
+              HasSubstr("--poses"));
+  EXPECT_THAT(
+      Amaius("map " + out.string() + " --poses groundtruth --detections /nonexistent.csv --out " +
+             (out / "x").string())
+          .output,
+      HasSubstr("/nonexistent.csv"));
 }
 
 }  // namespace
