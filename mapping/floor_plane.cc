@@ -11,7 +11,7 @@ double FloorPlane::TiltDeg() const { return std::atan(std::hypot(a, b)) * 180 / 
 FloorPlane FitFloor(const std::vector<Eigen::Vector3d>& points_world, double prior_z_m,
                     double search_m, double inlier_m, unsigned seed) {
   constexpr int kIterations = 300;
-  constexpr double kMaxTiltCos = 0.985;  // 10 deg
+  constexpr double kMaxTiltCos = 0.9986;  // 3 deg: the map is gravity-aligned
   constexpr int kMinPoints = 30;
   FloorPlane plane;
   plane.c = prior_z_m;

@@ -105,7 +105,7 @@ std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
       "\n"
       R"( "turning_spaces": [{}]}})"
       "\n",
-      Escape(meta.source), meta.poses, Escape(meta.detections), meta.created_utc, meta.duration_s,
+      Escape(meta.source), meta.poses, Escape(meta.detections), meta.created_utc, map.duration_s,
       map.frames, map.paper_chosen ? "paper" : "amaius", floor.found, floor.c, floor.TiltDeg(),
       settings.georeference
           ? fmt::format(

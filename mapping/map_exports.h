@@ -21,7 +21,6 @@ struct SurveyMetadata {
   std::string poses;   // groundtruth or slam
   std::string detections;
   std::string created_utc;
-  double duration_s = 0;
 };
 
 std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,

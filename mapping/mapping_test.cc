@@ -279,8 +279,8 @@ TEST(MapExports, WritesEveryFileAndTheReportReadsBack) {
   const SurveyMap map = mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}});
   const auto out = std::filesystem::temp_directory_path() /
                    ("amaius-mapping-test-" + std::to_string(::getpid()));
-  WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z", 1.0},
-              MappingSettings{}, out);
+  WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z"}, MappingSettings{},
+              out);
   for (const char* file : {"report.json", "map.ply", "floorplan.svg", "floorplan.png",
                            "occupancy.pgm", "occupancy.yaml", "map.geojson"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;

@@ -11,7 +11,8 @@ SurveyMapper::SurveyMapper(const CameraProfile& camera, const MappingSettings& s
     : settings_(settings), builder_(camera, settings), object_map_(camera, settings) {}
 
 void SurveyMapper::Add(const MapObservation& observation) {
-  ++frames_;
+  if (frames_++ == 0) first_t_s_ = observation.t_s;
+  last_t_s_ = observation.t_s;
   frame_volumes_.clear();
   builder_.Build(observation, frame_volumes_);
   for (const ObjectVolume& volume : frame_volumes_) object_map_.Add(volume);
@@ -33,6 +34,7 @@ SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
                                const std::vector<Route>& routes) const {
   SurveyMap map;
   map.frames = frames_;
+  map.duration_s = last_t_s_ - first_t_s_;
   map.volumes = builder_.stats();
   map.paper = RefinePaper(raw_, settings_);
   map.amaius = object_map_.Objects();

@@ -22,6 +22,7 @@ struct SurveyMap {
   const Refinement& objects() const { return paper_chosen ? paper : amaius; }
   VolumeStats volumes;
   int64_t frames = 0;
+  double duration_s = 0;  // first to last frame
   AccessibilityMap access;
   std::vector<Eigen::Vector3d> points_world;  // the final map points
   std::vector<int> point_objects;             // the object each lies in (-1 none), same order
@@ -48,6 +49,7 @@ class SurveyMapper {
   std::vector<MapObservation> views_;  // thinned, for free space
   std::unordered_set<uint64_t> seen_;
   int64_t frames_ = 0;
+  double first_t_s_ = 0, last_t_s_ = 0;
   std::vector<ObjectVolume> frame_volumes_;  // scratch
 };
 
