@@ -93,7 +93,7 @@ std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
       "\n"
       R"( "survey": {{"source": "{}", "poses": "{}", "detections": "{}", "created_utc": "{}", "duration_s": {:.2f}, "frames": {}, "refinement": "{}"}},)"
       "\n"
-      R"( "frame": {{"units": "m", "z": "up, gravity-aligned", "floor": {{"found": {}, "height_m": {:.4f}, "tilt_deg": {:.3f}}}, "georeference": {}}},)"
+      R"( "frame": {{"units": "m", "z": "up, gravity-aligned", "floor": {{"found": {}, "height_m": {:.4f}, "tilt_deg": {:.3f}, "inliers": {}}}, "georeference": {}}},)"
       "\n"
       R"( "stages": {{"volumes_built": {}, "detections_without_points": {}, "paper": {}, "amaius": {}}},)"
       "\n"
@@ -107,6 +107,7 @@ std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
       "\n",
       Escape(meta.source), meta.poses, Escape(meta.detections), meta.created_utc, map.duration_s,
       map.frames, map.paper_chosen ? "paper" : "amaius", floor.found, floor.c, floor.TiltDeg(),
+      floor.inliers,
       settings.georeference
           ? fmt::format(
                 R"({{"latitude_deg": {:.8f}, "longitude_deg": {:.8f}, "rotation_deg": {}}})",

@@ -34,9 +34,6 @@ class ObjectMap {
   // a last merge of duplicates, with the stage counts.
   Refinement Objects() const;
 
-  // Every object held now, reported or not.
-  size_t size() const { return objects_.size(); }
-
  private:
   struct Tracked {
     ObjectVolume estimate;

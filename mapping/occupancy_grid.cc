@@ -74,11 +74,6 @@ Eigen::Vector2d OccupancyGrid::CentreOf(int x, int y) const {
   return origin_m + Eigen::Vector2d(x + 0.5, y + 0.5) * cell_m;
 }
 
-uint8_t OccupancyGrid::At(const Eigen::Vector2d& xy_m) const {
-  const Eigen::Vector2i c = CellOf(xy_m);
-  return Inside(c) ? state(c.y(), c.x()) : static_cast<uint8_t>(kUnknown);
-}
-
 OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& settings) {
   OccupancyGrid grid;
   grid.cell_m = settings.cell_m;

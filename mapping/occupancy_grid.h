@@ -45,7 +45,6 @@ struct OccupancyGrid {
   bool Inside(const Eigen::Vector2i& cell) const {
     return cell.x() >= 0 && cell.y() >= 0 && cell.x() < width() && cell.y() < height();
   }
-  uint8_t At(const Eigen::Vector2d& xy_m) const;
 };
 
 struct GridInput {
