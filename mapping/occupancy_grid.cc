@@ -42,27 +42,6 @@ void FillFootprint(OccupancyGrid& grid, const ObjectVolume& object) {
   grid.object.setTo(object.id, mask);
 }
 
-// Where a ray from origin meets a footprint rectangle, or infinity.
-double RayBox(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
-              const OrientedBox& box) {
-  const Eigen::Vector3d o = box.ToLocal({origin.x(), origin.y(), box.centre_m.z()});
-  const Eigen::Vector3d d =
-      box.ToLocal({origin.x() + direction.x(), origin.y() + direction.y(), box.centre_m.z()}) - o;
-  double enter = 0, leave = std::numeric_limits<double>::infinity();
-  for (int axis = 0; axis < 2; ++axis) {
-    const double half = box.size_m[axis] / 2;
-    if (std::abs(d[axis]) < 1e-12) {
-      if (std::abs(o[axis]) > half) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double t0 = (-half - o[axis]) / d[axis], t1 = (half - o[axis]) / d[axis];
-    if (t0 > t1) std::swap(t0, t1);
-    enter = std::max(enter, t0);
-    leave = std::min(leave, t1);
-  }
-  return enter <= leave ? enter : std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 Eigen::Vector2i OccupancyGrid::CellOf(const Eigen::Vector2d& xy_m) const {
@@ -198,7 +177,9 @@ RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
     }
   }
   for (const ObjectVolume& object : grid.measured_by_footprint) {
-    const double t = RayBox(origin_m, direction, object.box);
+    // At the box's mid-height: a footprint test.
+    const double t = object.box.RayEntry({origin_m.x(), origin_m.y(), object.box.centre_m.z()},
+                                         {direction.x(), direction.y(), 0}, max_m);
     if (t < hit.distance_m) hit = {t, object.id};
   }
   return hit;

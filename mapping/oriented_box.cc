@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -22,6 +23,26 @@ bool OrientedBox::Contains(const OrientedBox& inner, double margin_m) const {
     if (!Contains(corner, margin_m)) return false;
   }
   return true;
+}
+
+double OrientedBox::RayEntry(const Eigen::Vector3d& from_m, const Eigen::Vector3d& direction,
+                             double max_t) const {
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d o = ToLocal(from_m), d = ToLocal(from_m + direction) - o;
+  double enter = 0, leave = max_t;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double half = size_m[axis] / 2;
+    if (std::abs(d[axis]) < 1e-12) {
+      if (std::abs(o[axis]) > half) return kNever;
+      continue;
+    }
+    double t0 = (-half - o[axis]) / d[axis], t1 = (half - o[axis]) / d[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    enter = std::max(enter, t0);
+    leave = std::min(leave, t1);
+    if (enter > leave) return kNever;
+  }
+  return enter;
 }
 
 std::array<Eigen::Vector2d, 4> OrientedBox::FootprintCorners() const {

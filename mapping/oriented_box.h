@@ -21,6 +21,10 @@ struct OrientedBox {
   bool Contains(const Eigen::Vector3d& world_m, double margin_m = 0) const;
   // Every corner of inner within margin_m of this box.
   bool Contains(const OrientedBox& inner, double margin_m) const;
+  // Where the ray from + t * direction, t in [0, max_t], first meets the box (slab test), or
+  // infinity; t = 0 when it starts inside.
+  double RayEntry(const Eigen::Vector3d& from_m, const Eigen::Vector3d& direction,
+                  double max_t) const;
   std::array<Eigen::Vector2d, 4> FootprintCorners() const;  // counter-clockwise
   std::array<Eigen::Vector3d, 8> Corners() const;
 };

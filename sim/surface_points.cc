@@ -20,25 +20,6 @@ void SampleQuad(const Eigen::Vector3d& origin, const Eigen::Vector3d& u, const E
   }
 }
 
-bool SegmentHitsBox(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
-                    const OrientedBox& box) {
-  const Eigen::Vector3d o = box.ToLocal(from), d = box.ToLocal(to) - o;
-  double enter = 0, leave = 1;
-  for (int axis = 0; axis < 3; ++axis) {
-    const double half = box.size_m[axis] / 2;
-    if (std::abs(d[axis]) < 1e-12) {
-      if (std::abs(o[axis]) > half) return false;
-      continue;
-    }
-    double t0 = (-half - o[axis]) / d[axis], t1 = (half - o[axis]) / d[axis];
-    if (t0 > t1) std::swap(t0, t1);
-    enter = std::max(enter, t0);
-    leave = std::min(leave, t1);
-    if (enter > leave) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 SurfacePoints::SurfacePoints(const Scene& scene, double spacing_m) {
@@ -95,7 +76,7 @@ bool SurfacePoints::Occluded(const Eigen::Vector3d& from, const Eigen::Vector3d&
   // Stop short of the point so the surface it lies on does not hide it.
   const Eigen::Vector3d end = to - (to - from).normalized() * 0.02;
   for (const OrientedBox& box : boxes_) {
-    if (SegmentHitsBox(from, end, box)) return true;
+    if (std::isfinite(box.RayEntry(from, end - from, 1.0))) return true;
   }
   const Eigen::Vector2d p = from.head<2>(), r = end.head<2>() - p;
   for (const WallQuad& wall : walls_) {
