@@ -132,6 +132,19 @@ TEST(ObjectMap, MergesRepeatedViewsKeepsNeighboursApartAndVotesTheClass) {
   EXPECT_NEAR(std::abs(r.objects[0].box.centre_m.x() - r.objects[1].box.centre_m.x()), 1.0, 0.03);
 }
 
+TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 30; ++i) map.Add(Volume("dining table", {2, 1, 0.375}, {1.2, 0.8, 0.75}));
+  // Smaller boxes inside it (IoU about 0.2: too weak to join across classes as they come).
+  for (int i = 0; i < 6; ++i) map.Add(Volume("backpack", {2.2, 1, 0.3}, {0.6, 0.5, 0.6}));
+  const Refinement r = map.Objects();
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].class_name, "dining table");
+  EXPECT_EQ(r.objects[0].appearances, 36);
+  EXPECT_EQ(r.stages.merged, 2);
+}
+
 TEST(ObjectMap, DropsAnObjectThatGoodViewsSeeThrough) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);

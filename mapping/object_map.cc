@@ -17,6 +17,7 @@ constexpr double kDepthMarginM = 0.25;  // a point this far behind the far side 
 constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
+constexpr size_t kOutvoted = 5;         // observations of an object that absorbs another class's
 constexpr double kCarveQuantile = 0.5;  // of the far sides; 1 - it of the near sides
 
 double Quantile(std::vector<double>& values, double q) {
@@ -35,10 +36,14 @@ double FoldedYaw(double a_rad, double b_rad, bool& swapped) {
   return d;
 }
 
+// The share of the volume's points the object has held more than once (strays do not count).
 double SharedPoints(const ObjectVolume& volume, const std::unordered_map<uint64_t, int>& counts) {
   if (volume.point_ids.empty()) return 0;
   int shared = 0;
-  for (uint64_t id : volume.point_ids) shared += counts.count(id) ? 1 : 0;
+  for (uint64_t id : volume.point_ids) {
+    const auto found = counts.find(id);
+    shared += found != counts.end() && found->second >= 2 ? 1 : 0;
+  }
   return static_cast<double>(shared) / static_cast<double>(volume.point_ids.size());
 }
 
@@ -241,10 +246,13 @@ Refinement ObjectMap::Objects() const {
   for (size_t i = 0; i < kept.size(); ++i) {
     if (absorbed[i]) continue;
     for (size_t j = i + 1; j < kept.size(); ++j) {
-      if (absorbed[j] || kept[j].estimate.class_name != kept[i].estimate.class_name) continue;
+      if (absorbed[j]) continue;
       const OrientedBox& a = kept[i].estimate.box;
       const OrientedBox& b = kept[j].estimate.box;
       if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m)) continue;
+      // Another class only when it is a few confused detections of a well-seen object.
+      const bool outvoted = kept[i].observations.size() >= kOutvoted * kept[j].observations.size();
+      if (kept[j].estimate.class_name != kept[i].estimate.class_name && !outvoted) continue;
       absorbed[j] = 1;
       kept[i].estimate.appearances += kept[j].estimate.appearances;
       kept[i].estimate.first_seen_s =
