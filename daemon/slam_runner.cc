@@ -55,10 +55,17 @@ class Feeder {
   int64_t frames_ = 0;
 };
 
+constexpr double kOfflineBaMaxS = 10.0;  // the setting's upper bound
+
 Settings ForMode(Settings settings, const SlamRunOptions& options) {
   // Offline, each keyframe is mapped before the next frame: repeatable, and as a live
   // mapper that keeps up would do.
-  if (!options.realtime) settings.slam.wait_for_mapping = true;
+  // The solver's time limit is for keeping up live; offline it would make results depend on
+  // the machine's load, so only the iteration count bounds it.
+  if (!options.realtime) {
+    settings.slam.wait_for_mapping = true;
+    settings.slam.local_ba_max_s = kOfflineBaMaxS;
+  }
   return settings;
 }
 
