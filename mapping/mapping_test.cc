@@ -220,14 +220,17 @@ struct Corridor {
       views.push_back(view);
     }
   }
+  GridInput Input() const {
+    GridInput input;
+    input.points_world = points;
+    input.views = views;
+    input.floor = FitFloor(points);
+    return input;
+  }
 };
 
 TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
-  Corridor corridor;
-  GridInput input;
-  input.points_world = corridor.points;
-  input.views = corridor.views;
-  input.floor = FitFloor(corridor.points);
+  GridInput input = Corridor().Input();
   // A bench against the wall, seen (points on its front and top), and a case the map has a
   // volume for but no points of its own: measured by its footprint.
   for (double x = 2.25; x <= 3.75; x += 0.03) {
@@ -265,11 +268,7 @@ TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
 }
 
 TEST(Accessibility, FlagsAShelfThatProtrudesOverThePath) {
-  Corridor corridor;
-  GridInput input;
-  input.points_world = corridor.points;
-  input.views = corridor.views;
-  input.floor = FitFloor(corridor.points);
+  GridInput input = Corridor().Input();
   ObjectVolume shelf =
       Volume("tv", {3, 0.2, 1.2}, {1.0, 0.4, 0.3});  // underside 1.05 m, 0.4 m deep
   shelf.id = 3;
