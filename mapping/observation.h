@@ -8,14 +8,9 @@
 #include <vector>
 
 #include "core/detection.h"
+#include "core/observed_point.h"
 
 namespace amaius {
-
-struct ObservedPoint {
-  uint64_t id = 0;
-  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in the (distorted) image
-};
 
 struct MapObservation {
   int64_t frame_index = 0;

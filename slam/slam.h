@@ -13,6 +13,7 @@
 
 #include "core/camera_profile.h"
 #include "core/frame.h"
+#include "core/observed_point.h"
 #include "core/settings.h"
 #include "core/stamped_pose.h"
 #include "core/telemetry.h"
@@ -22,11 +23,7 @@
 
 namespace amaius::slam {
 
-struct VisiblePoint {
-  uint64_t id = 0;
-  Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in the (distorted) image
-};
+using VisiblePoint = ObservedPoint;
 
 struct TrackResult {
   int64_t frame_index = 0;
