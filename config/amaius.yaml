@@ -43,6 +43,17 @@ tello:  # DJI / Ryze Tello, UDP SDK 1.3 / 2.0
   keepalive_s: 5.0          # a command at least this often (the drone lands after 15 s without)
   lost_after_s: 2.0         # silence that marks the link lost; it reconnects when the drone returns
 
+bebop:  # Parrot Bebop 2, ARSDK3 (ARNetworkAL over UDP, ARStream2 RTP video)
+  address: 192.168.42.1     # the drone; datagrams from elsewhere are dropped and counted
+  discovery_port: 44444     # the drone's TCP handshake port
+  d2c_port: 43210           # ours: the drone sends ARNetwork frames here
+  stream_port: 55004        # ours: RTP video
+  control_port: 55005       # ours: RTCP
+  ack_timeout_s: 0.15       # an acknowledged command not acknowledged by then is sent again
+  ack_retries: 5            # sends after the first before a command times out
+  pcmd_period_s: 0.05       # stick commands while flight control is on (the drone wants 25-50 ms)
+  lost_after_s: 5.0         # silence that marks the link lost; it reconnects when the drone returns
+
 sim:  # amaius sim render: how the simulated drone measures, films and detects
   velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)
   velocity_bias_m_s: 0.01       # standard deviation of a constant horizontal velocity bias

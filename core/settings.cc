@@ -47,6 +47,18 @@ void Bind(ConfigReader& reader, DetectorSettings& detector) {
 
 void Bind(ConfigReader& reader, LinkSettings& link) { reader.Read("flight_control", link.flight_control); }
 
+void Bind(ConfigReader& reader, BebopSettings& bebop) {
+  reader.Read("address", bebop.address);
+  reader.Read("discovery_port", bebop.discovery_port, 1, 65535);
+  reader.Read("d2c_port", bebop.d2c_port, 1, 65535);
+  reader.Read("stream_port", bebop.stream_port, 1, 65535);
+  reader.Read("control_port", bebop.control_port, 1, 65535);
+  reader.Read("ack_timeout_s", bebop.ack_timeout_s, 0.01, 10.0);
+  reader.Read("ack_retries", bebop.ack_retries, 0, 100);
+  reader.Read("pcmd_period_s", bebop.pcmd_period_s, 0.01, 1.0);
+  reader.Read("lost_after_s", bebop.lost_after_s, 0.1, 60.0);
+}
+
 void Bind(ConfigReader& reader, TelloSettings& tello) {
   reader.Read("address", tello.address);
   reader.Read("command_port", tello.command_port, 1, 65535);
@@ -166,6 +178,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("detector", [&](ConfigReader& r) { Bind(r, settings.detector); });
   reader.Section("link", [&](ConfigReader& r) { Bind(r, settings.link); });
   reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
+  reader.Section("bebop", [&](ConfigReader& r) { Bind(r, settings.bebop); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Section("slam", [&](ConfigReader& r) { Bind(r, settings.slam); });
   reader.Section("mapping", [&](ConfigReader& r) { Bind(r, settings.mapping); });

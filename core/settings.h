@@ -62,6 +62,19 @@ struct TelloSettings {
   bool operator==(const TelloSettings&) const = default;
 };
 
+struct BebopSettings {
+  std::string address = "192.168.42.1";
+  int discovery_port = 44444;   // the drone's TCP handshake port
+  int d2c_port = 43210;         // ours: the drone sends ARNetwork frames here
+  int stream_port = 55004;      // ours: RTP video
+  int control_port = 55005;     // ours: RTCP
+  double ack_timeout_s = 0.15;  // an acknowledged command not acknowledged by then is sent again
+  int ack_retries = 5;
+  double pcmd_period_s = 0.05;  // stick commands while flight control is on
+  double lost_after_s = 5.0;    // silence that marks the link lost
+  bool operator==(const BebopSettings&) const = default;
+};
+
 // The simulator's sensor and detector models (amaius sim render).
 struct SimSettings {
   // Telemetry as the drone measures it, before the wire's rounding.
@@ -174,6 +187,7 @@ struct Settings {
   DetectorSettings detector;
   LinkSettings link;
   TelloSettings tello;
+  BebopSettings bebop;
   SimSettings sim;
   SlamSettings slam;
   MappingSettings mapping;

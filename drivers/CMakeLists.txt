@@ -2,4 +2,5 @@ amaius_library(amaius_link SOURCES drone_link.cc DEPS amaius_core Boost::headers
 
 add_subdirectory(video)
 add_subdirectory(tello)
+add_subdirectory(bebop)
 add_subdirectory(recording)

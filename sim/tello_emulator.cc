@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-
-#include "drivers/recording/recording.h"
 #include "drivers/tello/tello_state.h"
 
 namespace amaius {
@@ -23,20 +21,8 @@ TelloEmulator::TelloEmulator(asio::io_context& io, const TelloEmulatorOptions& o
       video_socket_(io, udp::endpoint(asio::ip::make_address(options.address), 0)),
       state_timer_(io),
       video_timer_(io),
-      rng_(options.seed) {
-  if (!options.recording.empty()) {
-    Recording recording = ReadRecording(options.recording);
-    for (RecordedUnit& unit : recording.video) frames_.emplace_back(unit.bytes.begin(), unit.bytes.end());
-    if (recording.video.size() > 1 && recording.video.back().t > recording.video.front().t) {
-      fps_ = static_cast<double>(recording.video.size() - 1) /
-             ToSeconds(recording.video.back().t - recording.video.front().t);
-    }
-    // Telemetry stamps from the start of the recording.
-    const Timestamp start = recording.telemetry.empty() ? Timestamp{0} : recording.telemetry.front().t;
-    for (TelemetrySample& sample : recording.telemetry) sample.t -= start;
-    telemetry_ = std::move(recording.telemetry);
-  }
-}
+      flight_(options.recording),
+      faults_(io, options.faults, options.seed) {}
 
 void TelloEmulator::Start() {
   asio::post(io_, [this] {
@@ -79,7 +65,7 @@ void TelloEmulator::Answer(const std::string& command) {
   }
   auto reply = [&](const std::string& text) {
     boost::system::error_code ignored;
-    if (!Silent()) command_socket_.send_to(asio::buffer(text), sender_, 0, ignored);
+    if (!faults_.Silent()) command_socket_.send_to(asio::buffer(text), sender_, 0, ignored);
   };
   if (command.rfind("rc ", 0) == 0) return;  // never answered
   if (command == "command") {
@@ -87,6 +73,7 @@ void TelloEmulator::Answer(const std::string& command) {
     if (!sdk_mode_) {
       sdk_mode_ = true;
       sdk_start_ = std::chrono::steady_clock::now();
+      faults_.StartClock();
       SendState();
     }
     reply("ok");
@@ -112,44 +99,16 @@ void TelloEmulator::Answer(const std::string& command) {
   }
 }
 
-bool TelloEmulator::Silent() const {
-  if (options_.faults.silent_from_s < 0 || !sdk_mode_) return false;
-  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - sdk_start_).count();
-  return t >= options_.faults.silent_from_s && t < options_.faults.silent_from_s + options_.faults.silent_for_s;
-}
-
-void TelloEmulator::Emit(udp::socket& socket, const udp::endpoint& to, const std::string& bytes) {
-  if (Silent()) return;
-  std::uniform_real_distribution<double> percent(0, 100);
-  if (percent(rng_) < options_.faults.loss_percent) return;
-  const int copies = percent(rng_) < options_.faults.duplicate_percent ? 2 : 1;
-  for (int i = 0; i < copies; ++i) {
-    boost::system::error_code ignored;
-    socket.send_to(asio::buffer(bytes), to, 0, ignored);
-  }
-}
-
 void TelloEmulator::SendState() {
   const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - sdk_start_).count();
-  TelemetrySample sample;
-  sample.height_m = 0;
-  sample.battery_percent = 87;
-  if (!telemetry_.empty()) {
-    // The recorded sample at this time into the recording, looped.
-    const double span = std::max(ToSeconds(telemetry_.back().t), 0.1);
-    const double at = std::fmod(t, span);
-    auto it = std::lower_bound(telemetry_.begin(), telemetry_.end(), at,
-                               [](const TelemetrySample& s, double value) { return ToSeconds(s.t) < value; });
-    sample = it == telemetry_.end() ? telemetry_.back() : *it;
-  }
+  const TelemetrySample sample = flight_.SampleAt(t);
   const udp::endpoint state_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_state_port));
   TelloState state = ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond);
   battery_percent_ = state.battery_percent;
   state.mission_pad = -1;
   state.motor_time_s = static_cast<int>(t);
-  Emit(command_socket_, state_endpoint, FormatTelloState(state));
-  std::uniform_real_distribution<double> unit(0, 1);
-  if (unit(rng_) < options_.faults.malformed_per_s / 10.0) Emit(command_socket_, state_endpoint, "pitch:;;\x01\xff garbage");
+  faults_.Send(command_socket_, state_endpoint, FormatTelloState(state));
+  if (faults_.GarbageDue(0.1)) faults_.Send(command_socket_, state_endpoint, "pitch:;;\x01\xff garbage");
   {
     std::lock_guard lock(stats_mutex_);
     ++stats_.state_datagrams;
@@ -162,18 +121,19 @@ void TelloEmulator::SendState() {
 
 void TelloEmulator::SendVideo() {
   if (!streaming_ || !running_) return;
-  if (!frames_.empty()) {
-    const std::string& frame = frames_[next_frame_ % frames_.size()];
+  const std::vector<std::string>& frames = flight_.frames();
+  if (!frames.empty()) {
+    const std::string& frame = frames[next_frame_ % frames.size()];
     ++next_frame_;
     const udp::endpoint video_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_video_port));
     size_t sent = 0;
     for (size_t offset = 0; offset < frame.size(); offset += kDatagramBytes) {
-      Emit(video_socket_, video_endpoint, frame.substr(offset, kDatagramBytes));
+      faults_.Send(video_socket_, video_endpoint, std::string_view(frame).substr(offset, kDatagramBytes));
       ++sent;
     }
     // A frame of a whole number of datagrams ends with an empty-ish short one, as the drone does.
     if (frame.size() % kDatagramBytes == 0) {
-      Emit(video_socket_, video_endpoint, std::string());
+      faults_.Send(video_socket_, video_endpoint, std::string_view());
       ++sent;
     }
     std::lock_guard lock(stats_mutex_);
@@ -181,7 +141,7 @@ void TelloEmulator::SendVideo() {
     stats_.video_datagrams += sent;
   }
   const auto due = stream_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                       std::chrono::duration<double>(static_cast<double>(next_frame_) / fps_));
+                                       std::chrono::duration<double>(static_cast<double>(next_frame_) / flight_.fps()));
   video_timer_.expires_at(due);
   video_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error) SendVideo();

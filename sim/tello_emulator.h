@@ -2,28 +2,20 @@
 // sends state strings at 10 Hz from that port to the controller's state port once in SDK mode,
 // and after "streamon" streams H.264 in 1460-byte datagrams paced at the frame rate. Telemetry
 // and video come from a recording folder (the simulator's output), looped, else it hovers.
-// Faults can be injected: loss, duplication, a silent gap, malformed datagrams.
+// Faults can be injected (sim/fault_injector.h).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
-#include <random>
 #include <string>
 #include <vector>
 
-#include "core/telemetry.h"
 #include "drivers/asio.h"
+#include "sim/emulated_flight.h"
+#include "sim/fault_injector.h"
 
 namespace amaius {
-
-struct EmulatorFaults {
-  double loss_percent = 0;        // of state and video datagrams
-  double duplicate_percent = 0;
-  double malformed_per_s = 0;     // garbage state datagrams
-  double silent_from_s = -1;      // send nothing from this time (since streaming began) ...
-  double silent_for_s = 0;        // ... for this long
-};
 
 struct TelloEmulatorOptions {
   std::string address = "127.0.0.1";  // where it listens (192.168.10.1 on a real network)
@@ -57,8 +49,6 @@ class TelloEmulator {
   void Answer(const std::string& command);
   void SendState();
   void SendVideo();
-  bool Silent() const;
-  void Emit(udp::socket& socket, const udp::endpoint& to, const std::string& bytes);
 
   boost::asio::io_context& io_;
   TelloEmulatorOptions options_;
@@ -66,14 +56,12 @@ class TelloEmulator {
   boost::asio::steady_timer state_timer_, video_timer_;
   udp::endpoint sender_, controller_;
   std::array<char, 2048> buffer_{};
-  std::vector<std::string> frames_;         // access units, in order
-  std::vector<TelemetrySample> telemetry_;  // recorded samples, t from 0
-  double fps_ = 30;
+  EmulatedFlight flight_;
+  FaultInjector faults_;
   bool sdk_mode_ = false, streaming_ = false, running_ = false;
   size_t next_frame_ = 0;
   int battery_percent_ = 87;  // what state last said; battery? answers the same
   std::chrono::steady_clock::time_point stream_start_, sdk_start_;
-  std::mt19937_64 rng_;
   mutable std::mutex stats_mutex_;
   TelloEmulatorStats stats_;
 };

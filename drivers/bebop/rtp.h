@@ -1,0 +1,65 @@
+// RTP carrying H.264 (RFC 3550, RFC 6184) as the Bebop 2's ARStream2 sends it: version 2,
+// payload type 96, a 90 kHz clock, the marker bit on the last packet of an access unit, NAL
+// units as single packets, STAP-A (24) aggregates or FU-A (28) fragments.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/time.h"
+
+namespace amaius {
+
+struct RtpStats {
+  uint64_t packets = 0;
+  uint64_t malformed = 0;       // bad header, bad aggregate, unsupported packetisation
+  uint64_t lost = 0;            // packets missing by sequence number
+  uint64_t late = 0;            // behind the sequence already taken (reordered or duplicated): dropped
+  uint64_t units = 0;           // whole access units delivered
+  uint64_t units_dropped = 0;   // access units a loss or a bad packet damaged
+};
+
+// Rebuilds Annex-B access units from RTP packets in arrival order. A gap in the sequence numbers
+// damages the unit it falls in (dropped) and any FU-A fragment run it cuts; delivery resumes with
+// the next whole unit: no waiting for an IDR, which the Bebop may never send (intra refresh).
+class RtpDepacketizer {
+ public:
+  using UnitHandler = std::function<void(std::span<const uint8_t> annex_b, Timestamp first_arrival)>;
+  explicit RtpDepacketizer(UnitHandler handler) : handler_(std::move(handler)) {}
+
+  void Feed(std::span<const uint8_t> packet, Timestamp arrival);
+  const RtpStats& stats() const { return stats_; }
+
+  static constexpr size_t kMaxUnitBytes = 4 << 20;
+
+ private:
+  void AppendNal(std::span<const uint8_t> nal);
+  void EndUnit();
+
+  UnitHandler handler_;
+  RtpStats stats_;
+  std::vector<uint8_t> unit_;
+  Timestamp unit_arrival_{0};
+  uint32_t unit_timestamp_ = 0;
+  bool in_unit_ = false;
+  bool damaged_ = false;
+  bool in_fragment_ = false;  // an FU-A run has started and not ended
+  bool have_sequence_ = false;
+  uint16_t next_sequence_ = 0;
+};
+
+// Cuts an Annex-B access unit into RTP packets of at most max_packet_bytes: small NAL units
+// aggregated into STAP-A, large ones fragmented into FU-A, the marker on the last packet.
+// sequence is advanced by the packets made.
+std::vector<std::vector<uint8_t>> PacketizeAccessUnit(std::span<const uint8_t> annex_b, uint32_t timestamp,
+                                                      uint32_t ssrc, uint16_t& sequence, size_t max_packet_bytes);
+
+// The NAL units of an Annex-B stream (start codes removed).
+std::vector<std::span<const uint8_t>> SplitAnnexB(std::span<const uint8_t> annex_b);
+
+constexpr size_t kRtpHeaderBytes = 12;
+constexpr uint8_t kRtpPayloadTypeH264 = 96;
+
+}  // namespace amaius

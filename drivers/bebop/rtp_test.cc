@@ -1,0 +1,158 @@
+// RTP H.264 packetisation both ways (RFC 6184: single NAL, STAP-A, FU-A), loss, reordering and
+// bad packets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "drivers/bebop/rtp.h"
+
+namespace amaius {
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+
+// An access unit: SPS, PPS and one slice of the given size, each with a 4-byte start code.
+Bytes AccessUnit(size_t slice_bytes, uint8_t fill) {
+  Bytes unit = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1e, 0x95, 0, 0, 0, 1, 0x68, 0xce, 0x38, 0x80, 0, 0, 0, 1, 0x65};
+  for (size_t i = 0; i < slice_bytes; ++i) unit.push_back(static_cast<uint8_t>(fill + i % 200 + 1));
+  return unit;
+}
+
+struct Collector {
+  std::vector<Bytes> units;
+  RtpDepacketizer depacketizer{[this](std::span<const uint8_t> unit, Timestamp) { units.emplace_back(unit.begin(), unit.end()); }};
+  void Feed(const Bytes& packet) { depacketizer.Feed(packet, Timestamp{0}); }
+};
+
+std::vector<Bytes> Packets(const std::vector<Bytes>& units, uint16_t& sequence) {
+  std::vector<Bytes> packets;
+  for (size_t i = 0; i < units.size(); ++i) {
+    for (Bytes& packet : PacketizeAccessUnit(units[i], static_cast<uint32_t>(3000 * i), 0x1234, sequence, 1400)) {
+      packets.push_back(std::move(packet));
+    }
+  }
+  return packets;
+}
+
+TEST(Rtp, SmallUnitsGoAsOneStapAAndComeBackWhole) {
+  uint16_t sequence = 65530;  // wraps during the test
+  const Bytes unit = AccessUnit(100, 0);
+  const auto packets = PacketizeAccessUnit(unit, 90000, 1, sequence, 1400);
+  ASSERT_EQ(packets.size(), 1u);
+  EXPECT_EQ(packets[0][12] & 0x1f, 24);  // STAP-A
+  EXPECT_TRUE(packets[0][1] & 0x80);     // marker
+  EXPECT_EQ(packets[0][1] & 0x7f, 96);
+  Collector collector;
+  collector.Feed(packets[0]);
+  ASSERT_EQ(collector.units.size(), 1u);
+  EXPECT_EQ(collector.units[0], unit);
+}
+
+TEST(Rtp, LargeSlicesGoAsFuAFragmentsAndSingleNalsAsThemselves) {
+  uint16_t sequence = 0;
+  const Bytes unit = AccessUnit(5000, 7);
+  const auto packets = PacketizeAccessUnit(unit, 0, 1, sequence, 1400);
+  ASSERT_GE(packets.size(), 5u);
+  EXPECT_EQ(packets[0][12] & 0x1f, 24);      // SPS + PPS aggregated
+  EXPECT_EQ(packets[1][12] & 0x1f, 28);      // then the slice in fragments
+  EXPECT_TRUE(packets[1][13] & 0x80);        // start
+  EXPECT_TRUE(packets.back()[13] & 0x40);    // end
+  for (const Bytes& packet : packets) EXPECT_LE(packet.size(), 1400u);
+  Collector collector;
+  for (const Bytes& packet : packets) collector.Feed(packet);
+  ASSERT_EQ(collector.units.size(), 1u);
+  EXPECT_EQ(collector.units[0], unit);
+  // A lone NAL unit that fits is sent as a single-NAL packet.
+  const Bytes slice = {0, 0, 0, 1, 0x41, 1, 2, 3};
+  const auto single = PacketizeAccessUnit(slice, 0, 1, sequence, 1400);
+  ASSERT_EQ(single.size(), 1u);
+  EXPECT_EQ(single[0][12], 0x41);
+  collector.Feed(single[0]);
+  EXPECT_EQ(collector.units.back(), slice);
+}
+
+TEST(Rtp, ThreeByteStartCodesSplitToo) {
+  const Bytes stream = {0, 0, 1, 0x67, 1, 0, 0, 0, 1, 0x68, 2, 0, 0, 1, 0x65, 3, 4};
+  const auto nals = SplitAnnexB(stream);
+  ASSERT_EQ(nals.size(), 3u);
+  EXPECT_EQ(Bytes(nals[0].begin(), nals[0].end()), (Bytes{0x67, 1}));
+  EXPECT_EQ(Bytes(nals[2].begin(), nals[2].end()), (Bytes{0x65, 3, 4}));
+}
+
+TEST(Rtp, ALostPacketDropsOnlyTheUnitItWasIn) {
+  std::vector<Bytes> units;
+  for (int i = 0; i < 6; ++i) units.push_back(AccessUnit(3000, static_cast<uint8_t>(i)));
+  uint16_t sequence = 100;
+  std::vector<Bytes> packets = Packets(units, sequence);
+  const size_t per_unit = packets.size() / units.size();
+  packets.erase(packets.begin() + static_cast<long>(2 * per_unit + 1));  // a fragment of unit 2
+  Collector collector;
+  for (const Bytes& packet : packets) collector.Feed(packet);
+  ASSERT_EQ(collector.units.size(), 5u);
+  EXPECT_EQ(collector.units[2], units[3]);  // the next unit comes through whole, no IDR wait
+  EXPECT_EQ(collector.depacketizer.stats().lost, 1u);
+  EXPECT_EQ(collector.depacketizer.stats().units_dropped, 1u);
+}
+
+TEST(Rtp, ALostMarkerPacketDamagesBothUnitsAroundIt) {
+  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2), AccessUnit(3000, 3)};
+  uint16_t sequence = 0;
+  std::vector<Bytes> packets = Packets(units, sequence);
+  const size_t per_unit = packets.size() / units.size();
+  packets.erase(packets.begin() + static_cast<long>(per_unit - 1));  // unit 0's last packet
+  Collector collector;
+  for (const Bytes& packet : packets) collector.Feed(packet);
+  // Unit 0 lost its end; unit 1 cannot be told whole from the gap alone, so it goes too.
+  ASSERT_EQ(collector.units.size(), 1u);
+  EXPECT_EQ(collector.units[0], units[2]);
+}
+
+TEST(Rtp, DuplicatesAndLatePacketsAreDropped) {
+  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2)};
+  uint16_t sequence = 0;
+  std::vector<Bytes> packets = Packets(units, sequence);
+  std::vector<Bytes> shuffled;
+  for (const Bytes& packet : packets) {
+    shuffled.push_back(packet);
+    shuffled.push_back(packet);  // every packet twice
+  }
+  Collector collector;
+  for (const Bytes& packet : shuffled) collector.Feed(packet);
+  ASSERT_EQ(collector.units.size(), 2u);
+  EXPECT_EQ(collector.units[1], units[1]);
+  EXPECT_EQ(collector.depacketizer.stats().late, packets.size());
+  EXPECT_EQ(collector.depacketizer.stats().lost, 0u);
+}
+
+TEST(Rtp, BadPacketsAreCountedNotTrusted) {
+  Collector collector;
+  collector.Feed({0x80, 96});                                            // shorter than a header
+  collector.Feed({0x40, 96, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});         // version 1
+  collector.Feed({0x8f, 96, 0, 2, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});         // 15 CSRCs announced, none there
+  collector.Feed({0x90, 96, 0, 3, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0xff, 0xff});  // extension longer than the packet
+  collector.Feed({0xa0, 0xe0, 0, 4, 0, 0, 0, 0, 0, 0, 0, 1, 0x41, 200});  // padding longer than the packet
+  collector.Feed({0x80, 0xe0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 1, 24, 0x00, 0x09, 0x41});  // STAP-A size past the end
+  EXPECT_GE(collector.depacketizer.stats().malformed, 5u);
+  EXPECT_TRUE(collector.units.empty());
+  // And a good unit after them still comes through.
+  uint16_t sequence = 6;
+  for (const Bytes& packet : PacketizeAccessUnit(AccessUnit(10, 0), 9, 1, sequence, 1400)) collector.Feed(packet);
+  EXPECT_EQ(collector.units.size(), 1u);
+}
+
+TEST(Rtp, RandomBytesNeverGrowAUnitPastItsLimit) {
+  std::mt19937 rng(5);
+  Collector collector;
+  for (int i = 0; i < 20000; ++i) {
+    Bytes packet(12 + rng() % 1400);
+    for (uint8_t& b : packet) b = static_cast<uint8_t>(rng());
+    packet[0] = static_cast<uint8_t>(0x80 | (packet[0] & 0x3f));
+    packet[12 % packet.size()] = static_cast<uint8_t>(28 | (packet[12] & 0xe0));
+    collector.Feed(packet);
+  }
+  for (const Bytes& unit : collector.units) EXPECT_LE(unit.size(), RtpDepacketizer::kMaxUnitBytes);
+}
+
+}  // namespace
+}  // namespace amaius
