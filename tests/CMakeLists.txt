@@ -11,6 +11,11 @@ amaius_test(tello_link_test
   DEPS amaius_tello amaius_sim amaius_video amaius_recording
   LABELS integration)
 
+amaius_test(bebop_link_test
+  SOURCES bebop_link_test.cc
+  DEPS amaius_bebop amaius_sim amaius_video amaius_recording
+  LABELS integration)
+
 amaius_test(record_replay_test
   SOURCES record_replay_test.cc
   DEPS amaius_sim amaius_recording amaius_video

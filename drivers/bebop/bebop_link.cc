@@ -267,10 +267,10 @@ void BebopLink::HandleCommand(std::span<const uint8_t> payload, bool& navdata_ch
                       command.command == BebopCommand::kAltitudeChanged;
   } else if (command.command == BebopCommand::kVideoEnableChanged) {
     const int64_t state = command.Int(0);
-    if (state == 0) {
-      log_->info("Bebop video streaming enabled");
+    if (state == 2) {
+      log_->warn("Bebop video streaming failed to start");
     } else {
-      log_->warn("Bebop video streaming {}", state == 1 ? "disabled" : "failed to start");
+      log_->info("Bebop video streaming {}", state == 0 ? "enabled" : "disabled");
     }
   }
 }
@@ -373,7 +373,7 @@ LinkHealth BebopLink::health() const {
   health.last_packet_age_s = health.datagrams_received == 0 ? -1.0 : ToSeconds(Clock::Now() - last_packet_);
   health.datagrams_malformed += video_stats_.malformed;
   health.video_units = video_stats_.units;
-  health.video_units_dropped = video_stats_.units_dropped;
+  health.video_units_dropped = video_stats_.units_damaged + video_stats_.units_dropped;
   return health;
 }
 

@@ -15,15 +15,19 @@ namespace amaius {
 struct RtpStats {
   uint64_t packets = 0;
   uint64_t malformed = 0;       // bad header, bad aggregate, unsupported packetisation
-  uint64_t lost = 0;            // packets missing by sequence number
-  uint64_t late = 0;            // behind the sequence already taken (reordered or duplicated): dropped
+  uint64_t reordered = 0;       // arrived early and were put back in order
+  uint64_t lost = 0;            // never arrived within the reordering window
+  uint64_t late = 0;            // behind what was already taken (duplicates, very late): dropped
   uint64_t units = 0;           // whole access units delivered
-  uint64_t units_dropped = 0;   // access units a loss or a bad packet damaged
+  uint64_t units_damaged = 0;   // delivered with what arrived of them after a loss
+  uint64_t units_dropped = 0;   // nothing of them could be used
 };
 
-// Rebuilds Annex-B access units from RTP packets in arrival order. A gap in the sequence numbers
-// damages the unit it falls in (dropped) and any FU-A fragment run it cuts; delivery resumes with
-// the next whole unit: no waiting for an IDR, which the Bebop may never send (intra refresh).
+// Rebuilds Annex-B access units from RTP packets. Packets that arrive out of order are held (up
+// to kReorderWindow) and put back in sequence; a packet still missing then is lost. A unit hit by
+// a loss is delivered with what arrived of it (its whole NAL units and the part of a fragmented
+// one before the gap), so that the decoder conceals and carries on: no waiting for an IDR, which
+// the Bebop may never send (intra refresh).
 class RtpDepacketizer {
  public:
   using UnitHandler = std::function<void(std::span<const uint8_t> annex_b, Timestamp first_arrival)>;
@@ -33,13 +37,22 @@ class RtpDepacketizer {
   const RtpStats& stats() const { return stats_; }
 
   static constexpr size_t kMaxUnitBytes = 4 << 20;
+  static constexpr size_t kReorderWindow = 8;  // packets held while one is missing
 
  private:
+  struct Held {
+    uint16_t sequence;
+    std::vector<uint8_t> bytes;
+    Timestamp arrival;
+  };
+  void Take(std::span<const uint8_t> packet, Timestamp arrival, bool after_gap);
+  void TakeHeldInOrder();
   void AppendNal(std::span<const uint8_t> nal);
   void EndUnit();
 
   UnitHandler handler_;
   RtpStats stats_;
+  std::vector<Held> held_;  // early packets, waiting for the one before them
   std::vector<uint8_t> unit_;
   Timestamp unit_arrival_{0};
   uint32_t unit_timestamp_ = 0;

@@ -1,79 +1,132 @@
 #include "drivers/bebop/rtp.h"
 
+#include <algorithm>
+
 namespace amaius {
 namespace {
 
 constexpr uint8_t kStapA = 24;
 constexpr uint8_t kFuA = 28;
 constexpr uint8_t kStartCode[] = {0, 0, 0, 1};
+// A jump further ahead than this is a new stream (the sender restarted), not a reordering.
+constexpr uint16_t kMaxJump = 1000;
+
+struct RtpPacket {
+  uint16_t sequence = 0;
+  uint32_t timestamp = 0;
+  bool marker = false;
+  std::span<const uint8_t> payload;
+};
+
+// The header checked and the payload located; false for anything that is not RTP version 2
+// with a payload inside the packet.
+bool ParseRtp(std::span<const uint8_t> packet, RtpPacket& out) {
+  if (packet.size() < kRtpHeaderBytes || (packet[0] >> 6) != 2) return false;
+  const bool padding = packet[0] & 0x20, extension = packet[0] & 0x10;
+  size_t begin = kRtpHeaderBytes + 4 * static_cast<size_t>(packet[0] & 0x0f);
+  size_t end = packet.size();
+  if (extension) {
+    if (end < begin + 4) return false;
+    begin += 4 + 4 * static_cast<size_t>(packet[begin + 2] << 8 | packet[begin + 3]);
+  }
+  if (padding) {
+    const size_t pad = packet[end - 1];
+    end = pad <= end ? end - pad : 0;
+  }
+  if (begin >= end) return false;
+  out.marker = packet[1] & 0x80;
+  out.sequence = static_cast<uint16_t>(packet[2] << 8 | packet[3]);
+  out.timestamp = static_cast<uint32_t>(packet[4]) << 24 | static_cast<uint32_t>(packet[5]) << 16 |
+                  static_cast<uint32_t>(packet[6]) << 8 | packet[7];
+  out.payload = packet.subspan(begin, end - begin);
+  return true;
+}
 
 }  // namespace
 
 void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
   ++stats_.packets;
-  if (packet.size() < kRtpHeaderBytes || (packet[0] >> 6) != 2) {
+  RtpPacket parsed;
+  if (!ParseRtp(packet, parsed)) {
     ++stats_.malformed;
     return;
   }
-  const bool padding = packet[0] & 0x20, extension = packet[0] & 0x10;
-  const size_t csrc_count = packet[0] & 0x0f;
-  const bool marker = packet[1] & 0x80;
-  const uint16_t sequence = static_cast<uint16_t>(packet[2] << 8 | packet[3]);
-  const uint32_t timestamp = static_cast<uint32_t>(packet[4]) << 24 | static_cast<uint32_t>(packet[5]) << 16 |
-                             static_cast<uint32_t>(packet[6]) << 8 | packet[7];
-  size_t begin = kRtpHeaderBytes + 4 * csrc_count;
-  size_t end = packet.size();
-  if (extension) {
-    if (end < begin + 4) {
-      ++stats_.malformed;
+  const uint16_t ahead = static_cast<uint16_t>(parsed.sequence - next_sequence_);
+  if (have_sequence_ && ahead != 0) {
+    if (ahead >= 0x8000 && 0x10000 - ahead <= kMaxJump) {
+      ++stats_.late;  // behind what was taken: a duplicate, or later than the window
       return;
     }
-    begin += 4 + 4 * static_cast<size_t>(packet[begin + 2] << 8 | packet[begin + 3]);
-  }
-  if (padding && end > 0) {
-    const size_t pad = packet[end - 1];
-    end = pad <= end ? end - pad : 0;
-  }
-  if (begin >= end) {
-    ++stats_.malformed;
+    if (ahead > kMaxJump) {  // the sender restarted: what was held belongs to the old stream
+      held_.clear();
+      Take(packet, arrival, true);
+      return;
+    }
+  } else {
+    Take(packet, arrival, false);
+    TakeHeldInOrder();
     return;
   }
+  // Early: hold it until the packets before it arrive or the window fills.
+  const bool duplicate = std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.sequence == parsed.sequence; });
+  if (duplicate) {
+    ++stats_.late;
+    return;
+  }
+  held_.push_back({parsed.sequence, std::vector<uint8_t>(packet.begin(), packet.end()), arrival});
+  if (held_.size() > kReorderWindow) {
+    // The missing packets are lost: go on from the earliest one held.
+    const auto earliest = std::min_element(held_.begin(), held_.end(), [&](const Held& a, const Held& b) {
+      return static_cast<uint16_t>(a.sequence - next_sequence_) < static_cast<uint16_t>(b.sequence - next_sequence_);
+    });
+    stats_.lost += static_cast<uint16_t>(earliest->sequence - next_sequence_);
+    Held next = std::move(*earliest);
+    held_.erase(earliest);
+    Take(next.bytes, next.arrival, true);
+    TakeHeldInOrder();
+  }
+}
 
-  bool gap = false;
-  if (have_sequence_) {
-    const uint16_t ahead = static_cast<uint16_t>(sequence - next_sequence_);
-    if (ahead >= 0x8000) {  // behind what was taken: a late or duplicated packet
-      ++stats_.late;
-      return;
-    }
-    stats_.lost += ahead;
-    gap = ahead > 0;
+void RtpDepacketizer::TakeHeldInOrder() {
+  while (true) {
+    const auto it = std::find_if(held_.begin(), held_.end(), [&](const Held& h) { return h.sequence == next_sequence_; });
+    if (it == held_.end()) return;
+    Held next = std::move(*it);
+    held_.erase(it);
+    ++stats_.reordered;
+    Take(next.bytes, next.arrival, false);
   }
+}
+
+void RtpDepacketizer::Take(std::span<const uint8_t> packet, Timestamp arrival, bool after_gap) {
+  RtpPacket parsed;
+  ParseRtp(packet, parsed);  // checked on arrival
   have_sequence_ = true;
-  next_sequence_ = static_cast<uint16_t>(sequence + 1);
+  next_sequence_ = static_cast<uint16_t>(parsed.sequence + 1);
 
   // A new timestamp without a marker ends the unit before it; the packets of a gap may belong
   // to the end of that unit or the start of this one, so both are damaged.
-  if (in_unit_ && timestamp != unit_timestamp_) {
-    damaged_ = damaged_ || gap;
+  if (in_unit_ && parsed.timestamp != unit_timestamp_) {
+    damaged_ = damaged_ || after_gap;
     EndUnit();
   }
-  if (gap) {
+  if (after_gap) {
     damaged_ = true;
-    in_fragment_ = false;
+    in_fragment_ = false;  // the rest of a cut fragment run cannot be placed
   }
   if (!in_unit_) {
     in_unit_ = true;
-    unit_timestamp_ = timestamp;
+    unit_timestamp_ = parsed.timestamp;
     unit_arrival_ = arrival;
   }
 
-  const std::span<const uint8_t> payload = packet.subspan(begin, end - begin);
+  const std::span<const uint8_t> payload = parsed.payload;
   const uint8_t type = payload[0] & 0x1f;
   if (type >= 1 && type <= 23) {
     in_fragment_ = false;
     AppendNal(payload);
   } else if (type == kStapA) {
+    in_fragment_ = false;
     size_t at = 1;
     while (at + 2 <= payload.size()) {
       const size_t size = static_cast<size_t>(payload[at] << 8 | payload[at + 1]);
@@ -93,11 +146,12 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
       AppendNal(std::span<const uint8_t>(&header, 1));
       in_fragment_ = true;
     } else if (!in_fragment_) {
-      damaged_ = true;  // the run's start is missing
+      damaged_ = true;  // the run's start is missing: these bytes cannot be placed
     }
     if (in_fragment_) {
       if (unit_.size() + payload.size() > kMaxUnitBytes) {
         damaged_ = true;
+        in_fragment_ = false;
       } else {
         unit_.insert(unit_.end(), payload.begin() + 2, payload.end());
       }
@@ -107,7 +161,7 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
     ++stats_.malformed;  // STAP-B, MTAP, FU-B: not sent by the Bebop
     damaged_ = true;
   }
-  if (marker) EndUnit();
+  if (parsed.marker) EndUnit();
 }
 
 void RtpDepacketizer::AppendNal(std::span<const uint8_t> nal) {
@@ -120,10 +174,10 @@ void RtpDepacketizer::AppendNal(std::span<const uint8_t> nal) {
 }
 
 void RtpDepacketizer::EndUnit() {
-  if (damaged_ || unit_.empty()) {
+  if (unit_.empty()) {
     ++stats_.units_dropped;
   } else {
-    ++stats_.units;
+    ++(damaged_ ? stats_.units_damaged : stats_.units);
     if (handler_) handler_(unit_, unit_arrival_);
   }
   unit_.clear();

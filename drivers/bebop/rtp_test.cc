@@ -80,32 +80,55 @@ TEST(Rtp, ThreeByteStartCodesSplitToo) {
   EXPECT_EQ(Bytes(nals[2].begin(), nals[2].end()), (Bytes{0x65, 3, 4}));
 }
 
-TEST(Rtp, ALostPacketDropsOnlyTheUnitItWasIn) {
+bool IsPrefix(const Bytes& prefix, const Bytes& whole) {
+  return prefix.size() < whole.size() && std::equal(prefix.begin(), prefix.end(), whole.begin());
+}
+
+TEST(Rtp, ALostPacketDamagesOnlyTheUnitItWasIn) {
   std::vector<Bytes> units;
   for (int i = 0; i < 6; ++i) units.push_back(AccessUnit(3000, static_cast<uint8_t>(i)));
   uint16_t sequence = 100;
   std::vector<Bytes> packets = Packets(units, sequence);
   const size_t per_unit = packets.size() / units.size();
-  packets.erase(packets.begin() + static_cast<long>(2 * per_unit + 1));  // a fragment of unit 2
+  packets.erase(packets.begin() + static_cast<long>(2 * per_unit + 2));  // a middle fragment of unit 2's slice
   Collector collector;
   for (const Bytes& packet : packets) collector.Feed(packet);
-  ASSERT_EQ(collector.units.size(), 5u);
-  EXPECT_EQ(collector.units[2], units[3]);  // the next unit comes through whole, no IDR wait
+  ASSERT_EQ(collector.units.size(), 6u);
+  // Unit 2 comes with what arrived before the gap; the next comes whole, with no IDR wait.
+  EXPECT_TRUE(IsPrefix(collector.units[2], units[2]));
+  for (size_t i : {0, 1, 3, 4, 5}) EXPECT_EQ(collector.units[i], units[i]) << i;
   EXPECT_EQ(collector.depacketizer.stats().lost, 1u);
-  EXPECT_EQ(collector.depacketizer.stats().units_dropped, 1u);
+  EXPECT_EQ(collector.depacketizer.stats().units_damaged, 1u);
+  EXPECT_EQ(collector.depacketizer.stats().units, 5u);
 }
 
 TEST(Rtp, ALostMarkerPacketDamagesBothUnitsAroundIt) {
-  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2), AccessUnit(3000, 3)};
+  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2), AccessUnit(3000, 3), AccessUnit(3000, 4)};
   uint16_t sequence = 0;
   std::vector<Bytes> packets = Packets(units, sequence);
   const size_t per_unit = packets.size() / units.size();
   packets.erase(packets.begin() + static_cast<long>(per_unit - 1));  // unit 0's last packet
   Collector collector;
   for (const Bytes& packet : packets) collector.Feed(packet);
-  // Unit 0 lost its end; unit 1 cannot be told whole from the gap alone, so it goes too.
-  ASSERT_EQ(collector.units.size(), 1u);
-  EXPECT_EQ(collector.units[0], units[2]);
+  // Unit 0 lost its end; unit 1 cannot be told whole from the gap alone, so it counts damaged.
+  ASSERT_EQ(collector.units.size(), 4u);
+  EXPECT_TRUE(IsPrefix(collector.units[0], units[0]));
+  EXPECT_EQ(collector.depacketizer.stats().units_damaged, 2u);
+  EXPECT_EQ(collector.units[2], units[2]);
+  EXPECT_EQ(collector.units[3], units[3]);
+}
+
+TEST(Rtp, ReorderedPacketsArePutBackInSequence) {
+  std::vector<Bytes> units;
+  for (int i = 0; i < 5; ++i) units.push_back(AccessUnit(4000, static_cast<uint8_t>(i)));
+  uint16_t sequence = 65500;
+  std::vector<Bytes> packets = Packets(units, sequence);
+  for (size_t i = 1; i + 3 < packets.size(); i += 4) std::swap(packets[i], packets[i + 2]);  // out of order
+  Collector collector;
+  for (const Bytes& packet : packets) collector.Feed(packet);
+  EXPECT_EQ(collector.units, units);
+  EXPECT_GT(collector.depacketizer.stats().reordered, 0u);
+  EXPECT_EQ(collector.depacketizer.stats().lost, 0u);
 }
 
 TEST(Rtp, DuplicatesAndLatePacketsAreDropped) {
@@ -122,6 +145,7 @@ TEST(Rtp, DuplicatesAndLatePacketsAreDropped) {
   ASSERT_EQ(collector.units.size(), 2u);
   EXPECT_EQ(collector.units[1], units[1]);
   EXPECT_EQ(collector.depacketizer.stats().late, packets.size());
+  EXPECT_EQ(collector.depacketizer.stats().units_damaged, 0u);
   EXPECT_EQ(collector.depacketizer.stats().lost, 0u);
 }
 
