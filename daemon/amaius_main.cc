@@ -17,7 +17,7 @@ constexpr const char* kHelp =
     "  detect   YOLO obstacle detection over a video or images -> detections CSV\n"
     "  sim      the survey simulator (sim render) and videos from photographs (sim stills)\n"
     "  eval     accuracy against ground truth: eval traj, eval objects, eval passages\n"
-    "  record   a live drone link into a recording folder (Tello)\n"
+    "  record   a live drone link into a recording folder (Tello or Bebop 2)\n"
     "  replay   a recording re-emitted with its timing\n"
     "  slam     monocular SLAM on a recording or an image list\n"
     "  map      obstacles and the accessibility map of a recording\n"

@@ -13,6 +13,7 @@
 #include "daemon/commands.h"
 #include "drivers/recording/recording.h"
 #include "drivers/recording/replayer.h"
+#include "drivers/bebop/bebop_link.h"
 #include "drivers/tello/tello_link.h"
 #include "drivers/video/frame_checksum.h"
 #include "drivers/video/video_decoder.h"
@@ -21,12 +22,12 @@ namespace amaius {
 namespace {
 
 CommandLine RecordSpec() {
-  CommandLine cli("amaius record --drone tello --address IP [--duration S] --out DIR",
+  CommandLine cli("amaius record --drone tello|bebop [--address IP] [--duration S] --out DIR",
                   "Records a live drone link: DIR/video.h264 (Annex-B as received) with\n"
                   "video_index.csv, DIR/telemetry.csv (SI units, t on the monotonic arrival clock)\n"
                   "and DIR/meta.yaml. Flushed every second; stops after --duration or on Ctrl-C.");
-  cli.Option("drone", "NAME", "tello (bebop follows)")
-      .Option("address", "IP", "the drone's address (default tello.address)")
+  cli.Option("drone", "NAME", "tello (default) or bebop")
+      .Option("address", "IP", "the drone's address (default tello.address or bebop.address)")
       .Option("duration", "S", "stop after S seconds (default: until interrupted)")
       .Option("out", "DIR", "recording folder (created)");
   AddCommonOptions(cli);
@@ -35,16 +36,23 @@ CommandLine RecordSpec() {
 
 int Record(const CommandLine& cli) {
   if (!cli.Has("out")) throw UsageError("--out DIR is required");
-  if (cli.Get("drone", "tello") != "tello") throw UsageError("--drone: only tello is supported so far");
+  const std::string drone = cli.Get("drone", "tello");
+  if (drone != "tello" && drone != "bebop") throw UsageError("--drone: expected tello or bebop");
   std::vector<std::string> overrides;
-  if (cli.Has("address")) overrides.push_back("tello.address=" + cli.Get("address"));
+  if (cli.Has("address")) overrides.push_back(drone + ".address=" + cli.Get("address"));
   const CommonSetup setup = LoadCommon(cli, overrides);
   const int duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
 
   boost::asio::io_context io;
   RecordingWriter recording(cli.Get("out"));
   std::mutex mutex;  // the link's handlers and the flush timer share the writer
-  TelloLink link(io, setup.settings.tello, /*flight_control=*/false);
+  std::unique_ptr<DroneLink> drone_link;
+  if (drone == "tello") {
+    drone_link = std::make_unique<TelloLink>(io, setup.settings.tello, /*flight_control=*/false);
+  } else {
+    drone_link = std::make_unique<BebopLink>(io, setup.settings.bebop, /*flight_control=*/false);
+  }
+  DroneLink& link = *drone_link;
   link.OnTelemetry([&](const TelemetrySample& sample) {
     std::lock_guard lock(mutex);
     recording.AddTelemetry(sample);
@@ -83,15 +91,15 @@ int Record(const CommandLine& cli) {
   io.run();
   std::fprintf(stderr, "\n");
   const LinkHealth health = link.health();
-  recording.Close({{"drone", "tello"},
-                   {"camera_profile", "tello"},
+  recording.Close({{"drone", drone},
+                   {"camera_profile", drone == "tello" ? "tello" : "bebop2"},
                    {"firmware", "unknown"},
-                   {"address", setup.settings.tello.address},
+                   {"address", drone == "tello" ? setup.settings.tello.address : setup.settings.bebop.address},
                    {"start_time", fmt::format("{}", std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()))},
                    {"datagrams_received", std::to_string(health.datagrams_received)},
                    {"datagrams_foreign", std::to_string(health.datagrams_foreign)},
                    {"datagrams_malformed", std::to_string(health.datagrams_malformed)},
-                   {"velocity_unit", setup.settings.tello.velocity_unit}});
+                   {"velocity_unit", drone == "tello" ? setup.settings.tello.velocity_unit : "m/s"}});
   std::printf("%lld frames, %lld telemetry samples -> %s\n", static_cast<long long>(recording.frames()),
               static_cast<long long>(recording.telemetry_samples()), cli.Get("out").c_str());
   return kExitOk;

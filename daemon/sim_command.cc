@@ -13,6 +13,7 @@
 #include "sim/scene.h"
 #include "sim/still_flyover.h"
 #include "sim/survey_render.h"
+#include "sim/bebop_emulator.h"
 #include "sim/tello_emulator.h"
 
 namespace amaius {
@@ -86,6 +87,28 @@ int Render(const CommandLine& cli) {
   return kExitOk;
 }
 
+void AddFaultOptions(CommandLine& cli) {
+  cli.Option("loss", "PCT", "drop this percentage of the datagrams it sends")
+      .Option("duplicate", "PCT", "send this percentage twice")
+      .Option("reorder", "PCT", "hold this percentage back and send it after the next")
+      .Option("delay", "MS", "add this delay to every datagram")
+      .Option("malformed", "N", "garbage datagrams per second")
+      .Option("silent-from", "S", "go silent S seconds after the handshake ...")
+      .Option("silent-for", "S", "... for S seconds");
+}
+
+EmulatorFaults ReadFaults(const CommandLine& cli) {
+  EmulatorFaults faults;
+  faults.loss_percent = cli.GetInt("loss", 0, 0, 100);
+  faults.duplicate_percent = cli.GetInt("duplicate", 0, 0, 100);
+  faults.reorder_percent = cli.GetInt("reorder", 0, 0, 100);
+  faults.extra_delay_ms = cli.GetInt("delay", 0, 0, 10000);
+  faults.malformed_per_s = cli.GetInt("malformed", 0, 0, 1000);
+  faults.silent_from_s = cli.Has("silent-from") ? cli.GetInt("silent-from", 0, 0, 86400) : -1;
+  faults.silent_for_s = cli.GetInt("silent-for", 0, 0, 86400);
+  return faults;
+}
+
 CommandLine TelloSpec() {
   CommandLine cli("amaius sim tello [--recording DIR] [--address IP] [options]",
                   "A Tello emulator on the wire: answers the SDK commands, sends state at 10 Hz and,\n"
@@ -96,14 +119,40 @@ CommandLine TelloSpec() {
       .Option("port", "N", "command port (default 8889)")
       .Option("state-port", "N", "the controller's state port (default 8890)")
       .Option("video-port", "N", "the controller's video port (default 11111)")
-      .Option("duration", "S", "stop after S seconds")
-      .Option("loss", "PCT", "drop this percentage of state and video datagrams")
-      .Option("duplicate", "PCT", "send this percentage twice")
-      .Option("malformed", "N", "garbage state datagrams per second")
-      .Option("silent-from", "S", "go silent S seconds after the handshake ...")
-      .Option("silent-for", "S", "... for S seconds");
+      .Option("duration", "S", "stop after S seconds");
+  AddFaultOptions(cli);
   AddCommonOptions(cli);
   return cli;
+}
+
+CommandLine BebopSpec() {
+  CommandLine cli("amaius sim bebop [--recording DIR] [--address IP] [options]",
+                  "A Bebop 2 emulator on the wire: the discovery handshake, ARNetworkAL with\n"
+                  "acknowledgements, navdata at 5 Hz and, after VideoEnable, the recording's video as RTP\n"
+                  "at its frame rate. Runs until Ctrl-C or --duration.");
+  cli.Option("recording", "DIR", "a recording folder to stream (amaius sim render --drone bebop); default: hover")
+      .Option("address", "IP", "address to listen on (default 127.0.0.1; 192.168.42.1 as a real Bebop)")
+      .Option("port", "N", "discovery port (default 44444)")
+      .Option("c2d-port", "N", "the port it takes ARNetwork frames on, told in the handshake (default 54321)")
+      .Option("stream-port", "N", "the port its RTP video comes from (default 5004)")
+      .Option("duration", "S", "stop after S seconds");
+  AddFaultOptions(cli);
+  AddCommonOptions(cli);
+  return cli;
+}
+
+// Runs an emulator until Ctrl-C or --duration.
+void RunEmulator(const CommandLine& cli, boost::asio::io_context& io) {
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+  boost::asio::steady_timer deadline(io);
+  if (const int duration_s = cli.GetInt("duration", 0, 0, 86400); duration_s > 0) {
+    deadline.expires_after(std::chrono::seconds(duration_s));
+    deadline.async_wait([&](const boost::system::error_code& error) {
+      if (!error) io.stop();
+    });
+  }
+  io.run();
 }
 
 int Tello(const CommandLine& cli) {
@@ -114,11 +163,7 @@ int Tello(const CommandLine& cli) {
   options.controller_state_port = cli.GetInt("state-port", 8890, 1, 65535);
   options.controller_video_port = cli.GetInt("video-port", 11111, 1, 65535);
   options.recording = cli.Get("recording");
-  options.faults.loss_percent = cli.GetInt("loss", 0, 0, 100);
-  options.faults.duplicate_percent = cli.GetInt("duplicate", 0, 0, 100);
-  options.faults.malformed_per_s = cli.GetInt("malformed", 0, 0, 1000);
-  options.faults.silent_from_s = cli.Has("silent-from") ? cli.GetInt("silent-from", 0, 0, 86400) : -1;
-  options.faults.silent_for_s = cli.GetInt("silent-for", 0, 0, 86400);
+  options.faults = ReadFaults(cli);
   boost::asio::io_context io;
   std::optional<TelloEmulator> emulator;
   try {
@@ -126,22 +171,41 @@ int Tello(const CommandLine& cli) {
   } catch (const std::exception& e) {
     throw InputError(std::string("tello emulator: ") + e.what());
   }
-  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-  boost::asio::steady_timer deadline(io);
-  if (const int duration_s = cli.GetInt("duration", 0, 0, 86400); duration_s > 0) {
-    deadline.expires_after(std::chrono::seconds(duration_s));
-    deadline.async_wait([&](const boost::system::error_code& error) {
-      if (!error) io.stop();
-    });
-  }
   emulator->Start();
   std::fprintf(stderr, "tello emulator on %s:%d\n", options.address.c_str(), options.command_port);
-  io.run();
+  RunEmulator(cli, io);
   const TelloEmulatorStats stats = emulator->stats();
   std::printf("%llu commands, %llu state datagrams, %llu video frames\n",
               static_cast<unsigned long long>(stats.commands), static_cast<unsigned long long>(stats.state_datagrams),
               static_cast<unsigned long long>(stats.video_frames));
+  return kExitOk;
+}
+
+int Bebop(const CommandLine& cli) {
+  LoadCommon(cli);
+  BebopEmulatorOptions options;
+  options.address = cli.Get("address", "127.0.0.1");
+  options.discovery_port = cli.GetInt("port", 44444, 1, 65535);
+  options.c2d_port = cli.GetInt("c2d-port", 54321, 1, 65535);
+  options.stream_port = cli.GetInt("stream-port", 5004, 1, 65535);
+  options.control_port = options.stream_port + 1;
+  options.recording = cli.Get("recording");
+  options.faults = ReadFaults(cli);
+  boost::asio::io_context io;
+  std::optional<BebopEmulator> emulator;
+  try {
+    emulator.emplace(io, options);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("bebop emulator: ") + e.what());
+  }
+  emulator->Start();
+  std::fprintf(stderr, "bebop emulator on %s:%d\n", options.address.c_str(), options.discovery_port);
+  RunEmulator(cli, io);
+  const BebopEmulatorStats stats = emulator->stats();
+  std::printf("%llu handshakes, %llu frames received, %llu navdata datagrams, %llu video frames\n",
+              static_cast<unsigned long long>(stats.handshakes), static_cast<unsigned long long>(stats.frames_received),
+              static_cast<unsigned long long>(stats.navdata_datagrams), static_cast<unsigned long long>(stats.video_frames));
+  for (const std::string& command : stats.flight_commands) std::printf("flight command: %s\n", command.c_str());
   return kExitOk;
 }
 
@@ -174,7 +238,8 @@ int SimCommand(const std::vector<std::string>& args) {
   return RunSubcommand("amaius sim",
                        {{"render", "a simulated survey with ground truth, in the recording layout", RenderSpec, Render},
                         {"stills", "a video made from photographs", StillsSpec, Stills},
-                        {"tello", "a Tello emulator on the wire, streaming a recording", TelloSpec, Tello}},
+                        {"tello", "a Tello emulator on the wire, streaming a recording", TelloSpec, Tello},
+                        {"bebop", "a Bebop 2 emulator on the wire, streaming a recording", BebopSpec, Bebop}},
                        args);
 }
 

@@ -17,7 +17,8 @@ namespace {
 
 constexpr uint32_t kSsrc = 0x42424242;
 constexpr double kNavdataPeriodS = 0.2;  // 5 Hz
-constexpr int kFlyingHovering = 2, kFlyingLanded = 0, kFlyingEmergency = 5;
+// FlyingStateChanged's values.
+constexpr int kFlyingLanded = 0, kFlyingTakingOff = 1, kFlyingHovering = 2, kFlyingLanding = 4, kFlyingEmergency = 5;
 
 }  // namespace
 
@@ -194,10 +195,12 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
     case BebopCommand::kAllSettings: SendEvent(BebopCommand::kAllSettingsChanged, {}); break;
     case BebopCommand::kTakeOff:
       commanded_ = true;
+      SetFlyingState(kFlyingTakingOff);
       SetFlyingState(kFlyingHovering);
       break;
     case BebopCommand::kLanding:
       commanded_ = true;
+      SetFlyingState(kFlyingLanding);
       SetFlyingState(kFlyingLanded);
       break;
     case BebopCommand::kEmergency:

@@ -23,13 +23,18 @@ amaius_test(record_replay_test
 target_compile_definitions(record_replay_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(record_replay_test amaius)
 
-# Independent npm Tello clients against the emulator in its own network namespace (needs root;
+# Independent npm clients against each emulator in its own network namespace (needs root;
 # skipped with a message otherwise).
 if(NOT AMAIUS_FUZZ AND NOT AMAIUS_SANITIZE)
   add_test(NAME TelloPeers.NpmClientsAndRecordAtTheDronesAddress
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/peers/tello_peers_test.sh $<TARGET_FILE:amaius>
                    ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(TelloPeers.NpmClientsAndRecordAtTheDronesAddress PROPERTIES
+                       LABELS integration SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300)
+  add_test(NAME BebopPeers.NodeBebopAndRecordAtTheDronesAddress
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/peers/bebop_peers_test.sh $<TARGET_FILE:amaius>
+                   ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(BebopPeers.NodeBebopAndRecordAtTheDronesAddress PROPERTIES
                        LABELS integration SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 300)
 endif()
 

@@ -1,4 +1,4 @@
-// A 20 s flight of the Tello emulator recorded with amaius record, then replayed: the same
+// A 20 s flight of each drone's emulator recorded with amaius record, then replayed: the same
 // telemetry rows come back, and every decoded frame has the checksum of the frame the emulator
 // streamed.
 #include <gtest/gtest.h>
@@ -27,12 +27,25 @@ std::string Lines(const fs::path& path) {
   return text.str();
 }
 
-TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
-  const fs::path dir = fs::temp_directory_path() / "amaius_record_replay";
+struct DroneCase {
+  std::string drone;
+  Drone sim_drone;
+  std::string camera;
+  std::string emulator_ports;  // amaius sim DRONE options
+  std::string link_ports;      // the matching settings of amaius record
+  size_t min_telemetry;        // in 20 s
+};
+
+class RecordReplay : public ::testing::TestWithParam<DroneCase> {};
+
+TEST_P(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
+  const DroneCase& drone = GetParam();
+  const fs::path dir = fs::temp_directory_path() / ("amaius_record_replay_" + drone.drone);
   fs::remove_all(dir);
   const fs::path source = dir / "source", recorded = dir / "recorded";
   const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())), {.duration_s = 4}, source);
+  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath(drone.camera, DefaultConfigDir())),
+               {.drone = drone.sim_drone, .duration_s = 4}, source);
 
   // The checksum of each streamed frame, by its place in the source recording.
   std::vector<uint64_t> source_checksums;
@@ -46,21 +59,17 @@ TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
   ASSERT_EQ(source_checksums.size(), 121u);
 
   const std::string amaius = AMAIUS_BINARY;
-  // A short reply timeout: the emulator may still be starting when the first command goes out.
-  const std::string ports = "--set tello.address=127.0.0.1 --set tello.command_port=30889 "
-                            "--set tello.state_port=30890 --set tello.video_port=30891 "
-                            "--set tello.reply_timeout_s=0.3";
-  FILE* emulator = popen((amaius + " sim tello --recording " + source.string() +
-                          " --port 30889 --state-port 30890 --video-port 30891 --duration 24 --log-level warn 2>&1").c_str(), "r");
+  FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
+                          drone.emulator_ports + " --duration 24 --log-level warn 2>&1").c_str(), "r");
   ASSERT_NE(emulator, nullptr);
-  const int recorded_status = std::system((amaius + " record --drone tello --duration 20 --out " + recorded.string() +
-                                           " " + ports + " --log-level warn > /dev/null 2>&1").c_str());
+  const int recorded_status = std::system((amaius + " record --drone " + drone.drone + " --duration 20 --out " +
+                                           recorded.string() + " " + drone.link_ports + " --log-level warn > /dev/null 2>&1").c_str());
   pclose(emulator);
   ASSERT_EQ(recorded_status, 0);
 
   const Recording recording = ReadRecording(recorded);
   EXPECT_TRUE(recording.errors.empty());
-  EXPECT_GT(recording.telemetry.size(), 150u);  // 10 Hz for 20 s
+  EXPECT_GT(recording.telemetry.size(), drone.min_telemetry);
   EXPECT_GT(recording.video.size(), 500u);      // 30 fps for 20 s
 
   ASSERT_EQ(std::system((amaius + " replay " + recorded.string() + " --fast --telemetry-out " +
@@ -84,6 +93,20 @@ TEST(RecordReplay, ReplayGivesTheRecordedTelemetryAndTheStreamedFrames) {
   }
   EXPECT_EQ(checked, static_cast<int>(recording.video.size()));
 }
+
+// A short reply timeout for the Tello: the emulator may still be starting when the first command
+// goes out (the Bebop link repeats its handshake until the drone answers).
+INSTANTIATE_TEST_SUITE_P(
+    Drones, RecordReplay,
+    ::testing::Values(DroneCase{"tello", Drone::kTello, "tello", "--port 30889 --state-port 30890 --video-port 30891",
+                                "--set tello.address=127.0.0.1 --set tello.command_port=30889 --set tello.state_port=30890 "
+                                "--set tello.video_port=30891 --set tello.reply_timeout_s=0.3",
+                                150},  // 10 Hz
+                      DroneCase{"bebop", Drone::kBebop, "bebop2", "--port 30944 --c2d-port 30945 --stream-port 30946",
+                                "--set bebop.address=127.0.0.1 --set bebop.discovery_port=30944 --set bebop.d2c_port=30948 "
+                                "--set bebop.stream_port=30949 --set bebop.control_port=30950",
+                                75}),  // 5 Hz
+    [](const ::testing::TestParamInfo<DroneCase>& param) { return param.param.drone; });
 
 }  // namespace
 }  // namespace amaius

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The Bebop emulator as a real host: a network namespace holds it at 192.168.42.1 (a veth pair,
+# amaius at 192.168.42.2 outside). Then the independent npm client node-bebop and amaius record
+# with its default drone address talk to it. Without root or namespaces the test says so and is
+# skipped (exit 77): node-bebop only talks to 192.168.42.1.
+set -euo pipefail
+amaius=$1 build=$2 source=$3
+ns=amaius_bebop_$$ outside=ab$$ inside=db$$
+if [[ $EUID -ne 0 ]] || ! ip netns add "$ns" 2>/dev/null; then
+  echo "bebop peers: cannot make a network namespace here (needs root and iproute2): skipped"
+  exit 77
+fi
+cleanup() {
+  [[ -n ${emulator:-} ]] && kill "$emulator" 2>/dev/null || true
+  ip netns del "$ns" 2>/dev/null || true
+  ip link del "$outside" 2>/dev/null || true
+}
+trap cleanup EXIT
+ip link add "$outside" type veth peer name "$inside"
+ip link set "$inside" netns "$ns"
+ip addr add 192.168.42.2/24 dev "$outside"
+ip link set "$outside" up
+ip netns exec "$ns" ip addr add 192.168.42.1/24 dev "$inside"
+ip netns exec "$ns" ip link set "$inside" up
+ip netns exec "$ns" ip link set lo up
+
+mkdir -p "$build/peers"
+recording="$build/peers/bebop_recording"
+if [[ ! -f $recording/meta.yaml ]]; then
+  "$amaius" sim render "$source/sim/scenes/narrow_passage.yaml" --drone bebop --duration 2 --out "$recording" \
+    --log-level warn >/dev/null
+fi
+log="$build/peers/bebop_emulator.log"
+ip netns exec "$ns" "$amaius" sim bebop --address 192.168.42.1 --recording "$recording" --duration 60 \
+  --log-level warn >"$log" 2>&1 &
+emulator=$!
+sleep 0.5
+
+npm_dir="$build/peers/npm"
+if [[ ! -d $npm_dir/node_modules/node-bebop ]]; then
+  npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error node-bebop@0.6.0 >/dev/null
+fi
+NODE_PATH="$npm_dir/node_modules" node "$source/tests/peers/bebop_peers.js"
+
+# amaius itself with its default Bebop address and ports.
+"$amaius" record --drone bebop --duration 3 --out "$build/peers/bebop_recorded" --log-level warn >/dev/null 2>&1
+frames=$(($(wc -l <"$build/peers/bebop_recorded/video_index.csv") - 1))
+samples=$(($(wc -l <"$build/peers/bebop_recorded/telemetry.csv") - 1))
+echo "amaius record at 192.168.42.1: $frames frames, $samples telemetry samples"
+
+# The emulator says which flight commands reached it.
+kill -INT "$emulator"
+wait "$emulator" || true
+emulator=
+grep -q "flight command: Piloting.TakeOff" "$log" || { cat "$log"; echo "takeoff did not reach the emulator"; exit 1; }
+grep -q "flight command: Piloting.Landing" "$log" || { cat "$log"; echo "landing did not reach the emulator"; exit 1; }
+echo "node-bebop's takeoff and landing reached the emulator"
+((frames > 30 && samples > 8))
