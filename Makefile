@@ -49,7 +49,7 @@ bench: build models
 	$(BUILD)/bench/decoder_bench
 	$(BUILD)/bench/render_bench
 	$(BUILD)/bench/sim_detection_rates
-	$(BUILD)/bench/tello_link_bench
+	$(BUILD)/bench/link_bench
 	$(BUILD)/bench/slam_bench
 	$(BUILD)/bench/slam_accuracy_bench
 	$(BUILD)/bench/mapping_bench
