@@ -34,7 +34,8 @@ double ThreadCpuSeconds() {
 fs::path Flight(Drone drone, const char* camera) {
   const fs::path folder = fs::temp_directory_path() / fmt::format("amaius_link_bench_{}", camera);
   if (!fs::exists(folder / "meta.yaml")) {
-    const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
+    const Scene scene =
+        LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
     RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath(camera, DefaultConfigDir())),
                  {.drone = drone, .duration_s = kSeconds}, folder);
   }
@@ -42,15 +43,17 @@ fs::path Flight(Drone drone, const char* camera) {
 }
 
 // Runs link_io on this thread for kSeconds with the emulator on another; prints the figures.
-int Measure(const char* label, DroneLink& link, boost::asio::io_context& link_io, boost::asio::io_context& drone_io,
-            const std::function<void()>& start_emulator, const std::function<void()>& stop_emulator) {
+int Measure(const char* label, DroneLink& link, boost::asio::io_context& link_io,
+            boost::asio::io_context& drone_io, const std::function<void()>& start_emulator,
+            const std::function<void()>& stop_emulator) {
   VideoDecoder decoder;  // gray and BGR, as the pipeline needs
   std::vector<double> latency_ms;
   Timestamp last_datagram{0};
   link.OnVideo([&](std::span<const uint8_t> unit, Timestamp) {
     last_datagram = Clock::Now();  // the unit's last datagram has just been read
     auto sink = [&](Frame&& frame) {
-      if (frame.t == last_datagram) latency_ms.push_back(ToSeconds(Clock::Now() - last_datagram) * 1e3);
+      if (frame.t == last_datagram)
+        latency_ms.push_back(ToSeconds(Clock::Now() - last_datagram) * 1e3);
     };
     decoder.Feed(unit, last_datagram, sink);
     decoder.EndOfAccessUnit(sink);  // the links deliver whole access units
@@ -71,9 +74,11 @@ int Measure(const char* label, DroneLink& link, boost::asio::io_context& link_io
     return 1;
   }
   std::sort(latency_ms.begin(), latency_ms.end());
-  auto at = [&](double q) { return latency_ms[static_cast<size_t>(q * static_cast<double>(latency_ms.size() - 1))]; };
-  std::printf("%s frames=%zu added_latency_p50_ms=%.2f p95_ms=%.2f cpu_percent_of_one_core=%.1f\n", label,
-              latency_ms.size(), at(0.5), at(0.95), 100 * cpu_s / kSeconds);
+  auto at = [&](double q) {
+    return latency_ms[static_cast<size_t>(q * static_cast<double>(latency_ms.size() - 1))];
+  };
+  std::printf("%s frames=%zu added_latency_p50_ms=%.2f p95_ms=%.2f cpu_percent_of_one_core=%.1f\n",
+              label, latency_ms.size(), at(0.5), at(0.95), 100 * cpu_s / kSeconds);
   return 0;
 }
 
@@ -91,7 +96,9 @@ int Tello() {
   settings.state_port = 31890;
   settings.video_port = 31891;
   TelloLink link(link_io, settings, false);
-  return Measure("tello_link_960x720_30fps", link, link_io, drone_io, [&] { emulator.Start(); }, [&] { emulator.Stop(); });
+  return Measure(
+      "tello_link_960x720_30fps", link, link_io, drone_io, [&] { emulator.Start(); },
+      [&] { emulator.Stop(); });
 }
 
 int Bebop() {
@@ -110,7 +117,9 @@ int Bebop() {
   settings.stream_port = 31949;
   settings.control_port = 31950;
   BebopLink link(link_io, settings, false);
-  return Measure("bebop_link_856x480_30fps", link, link_io, drone_io, [&] { emulator.Start(); }, [&] { emulator.Stop(); });
+  return Measure(
+      "bebop_link_856x480_30fps", link, link_io, drone_io, [&] { emulator.Start(); },
+      [&] { emulator.Stop(); });
 }
 
 }  // namespace

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "core/time.h"
 #include "drivers/bebop/bebop_navdata.h"
 #include "drivers/bebop/discovery.h"
-#include "core/time.h"
 #include "drivers/bebop/rtp.h"
 
 namespace amaius {
@@ -18,7 +18,8 @@ namespace {
 constexpr uint32_t kSsrc = 0x42424242;
 constexpr double kNavdataPeriodS = 0.2;  // 5 Hz
 // FlyingStateChanged's values.
-constexpr int kFlyingLanded = 0, kFlyingTakingOff = 1, kFlyingHovering = 2, kFlyingLanding = 4, kFlyingEmergency = 5;
+constexpr int kFlyingLanded = 0, kFlyingTakingOff = 1, kFlyingHovering = 2, kFlyingLanding = 4,
+              kFlyingEmergency = 5;
 
 }  // namespace
 
@@ -33,12 +34,18 @@ struct BebopEmulator::Handshake {
 BebopEmulator::BebopEmulator(asio::io_context& io, const BebopEmulatorOptions& options)
     : io_(io),
       options_(options),
-      acceptor_(io, tcp::endpoint(asio::ip::make_address(options.address), static_cast<uint16_t>(options.discovery_port))),
-      network_socket_(io, udp::endpoint(asio::ip::make_address(options.address), static_cast<uint16_t>(options.c2d_port))),
-      video_socket_(io, udp::endpoint(asio::ip::make_address(options.address), static_cast<uint16_t>(options.stream_port))),
+      acceptor_(io, tcp::endpoint(asio::ip::make_address(options.address),
+                                  static_cast<uint16_t>(options.discovery_port))),
+      network_socket_(io, udp::endpoint(asio::ip::make_address(options.address),
+                                        static_cast<uint16_t>(options.c2d_port))),
+      video_socket_(io, udp::endpoint(asio::ip::make_address(options.address),
+                                      static_cast<uint16_t>(options.stream_port))),
+      control_socket_(io, udp::endpoint(asio::ip::make_address(options.address),
+                                        static_cast<uint16_t>(options.control_port))),
       navdata_timer_(io),
       video_timer_(io),
       buffer_(65536),
+      control_buffer_(2048),
       flight_(options.recording),
       faults_(io, options.faults, options.seed),
       events_(io, bebop_buffer::kEvent, 0.15, 5, [this](std::span<const uint8_t> datagram) {
@@ -50,6 +57,7 @@ void BebopEmulator::Start() {
     running_ = true;
     Accept();
     ReceiveNetwork();
+    ReceiveReports();
   });
 }
 
@@ -63,6 +71,7 @@ void BebopEmulator::Stop() {
     acceptor_.close(ignored);
     network_socket_.close(ignored);
     video_socket_.close(ignored);
+    control_socket_.close(ignored);
   });
 }
 
@@ -73,38 +82,43 @@ BebopEmulatorStats BebopEmulator::stats() const {
 
 void BebopEmulator::Accept() {
   auto handshake = std::make_shared<Handshake>(io_);
-  acceptor_.async_accept(handshake->socket, [this, handshake](const boost::system::error_code& error) {
-    if (error || !running_) return;
-    ReadRequest(handshake);
-    Accept();
-  });
+  acceptor_.async_accept(handshake->socket,
+                         [this, handshake](const boost::system::error_code& error) {
+                           if (error || !running_) return;
+                           ReadRequest(handshake);
+                           Accept();
+                         });
 }
 
 void BebopEmulator::ReadRequest(const std::shared_ptr<Handshake>& handshake) {
-  handshake->socket.async_read_some(asio::buffer(handshake->chunk), [this, handshake](const boost::system::error_code& error, size_t size) {
-    if (error || !running_) return;  // the controller went away without a request
-    handshake->text.append(handshake->chunk.data(), size);
-    std::string request_text = handshake->text;
-    if (const size_t nul = request_text.find('\0'); nul != std::string::npos) request_text.resize(nul);
-    std::string parse_error;
-    const auto request = ParseDiscoveryRequest(request_text, parse_error);
-    if (!request) {
-      if (handshake->text.size() < kDiscoveryMaxBytes) ReadRequest(handshake);  // more may come
-      return;
-    }
-    DiscoveryReply reply;
-    reply.c2d_port = options_.c2d_port;
-    reply.stream_port = options_.stream_port;
-    reply.control_port = options_.control_port;
-    reply.max_packet_size = options_.max_packet_bytes;
-    handshake->reply = FormatDiscoveryReply(reply) + '\0';
-    const asio::ip::address controller = handshake->socket.remote_endpoint().address();
-    asio::async_write(handshake->socket, asio::buffer(handshake->reply), [handshake](const boost::system::error_code&, size_t) {
-      boost::system::error_code ignored;
-      handshake->socket.shutdown(tcp::socket::shutdown_both, ignored);
-    });
-    Connected(controller, request->d2c_port, request->stream_port);
-  });
+  handshake->socket.async_read_some(
+      asio::buffer(handshake->chunk),
+      [this, handshake](const boost::system::error_code& error, size_t size) {
+        if (error || !running_) return;  // the controller went away without a request
+        handshake->text.append(handshake->chunk.data(), size);
+        std::string request_text = handshake->text;
+        if (const size_t nul = request_text.find('\0'); nul != std::string::npos)
+          request_text.resize(nul);
+        std::string parse_error;
+        const auto request = ParseDiscoveryRequest(request_text, parse_error);
+        if (!request) {
+          if (handshake->text.size() < kDiscoveryMaxBytes) ReadRequest(handshake);  // more may come
+          return;
+        }
+        DiscoveryReply reply;
+        reply.c2d_port = options_.c2d_port;
+        reply.stream_port = options_.stream_port;
+        reply.control_port = options_.control_port;
+        reply.max_packet_size = options_.max_packet_bytes;
+        handshake->reply = FormatDiscoveryReply(reply) + '\0';
+        const asio::ip::address controller = handshake->socket.remote_endpoint().address();
+        asio::async_write(handshake->socket, asio::buffer(handshake->reply),
+                          [handshake](const boost::system::error_code&, size_t) {
+                            boost::system::error_code ignored;
+                            handshake->socket.shutdown(tcp::socket::shutdown_both, ignored);
+                          });
+        Connected(controller, request->d2c_port, request->stream_port);
+      });
 }
 
 void BebopEmulator::Connected(const asio::ip::address& controller, int d2c_port, int stream_port) {
@@ -127,38 +141,56 @@ double BebopEmulator::SecondsSinceConnect() const {
 }
 
 void BebopEmulator::ReceiveNetwork() {
-  network_socket_.async_receive_from(asio::buffer(buffer_), sender_, [this](const boost::system::error_code& error, size_t size) {
-    if (error || !running_) return;
-    const SplitResult split = SplitFrames({buffer_.data(), size});
-    for (const NetworkFrame& frame : split.frames) {
-      {
-        std::lock_guard lock(stats_mutex_);
-        ++stats_.frames_received;
-      }
-      if (frame.type == FrameType::kAck) {
-        if (frame.buffer == bebop_buffer::kEvent + bebop_buffer::kAckOffset && !frame.payload.empty()) {
-          events_.OnAck(frame.payload[0]);
-          std::lock_guard lock(stats_mutex_);
-          ++stats_.acks_received;
+  network_socket_.async_receive_from(
+      asio::buffer(buffer_), sender_, [this](const boost::system::error_code& error, size_t size) {
+        if (error || !running_) return;
+        const SplitResult split = SplitFrames({buffer_.data(), size});
+        for (const NetworkFrame& frame : split.frames) {
+          {
+            std::lock_guard lock(stats_mutex_);
+            ++stats_.frames_received;
+          }
+          if (frame.type == FrameType::kAck) {
+            if (frame.buffer == bebop_buffer::kEvent + bebop_buffer::kAckOffset &&
+                !frame.payload.empty()) {
+              events_.OnAck(frame.payload[0]);
+              std::lock_guard lock(stats_mutex_);
+              ++stats_.acks_received;
+            }
+            continue;
+          }
+          if (frame.type == FrameType::kDataWithAck) {
+            const uint8_t sequence = frame.sequence;
+            SendFrame(FrameType::kAck,
+                      static_cast<uint8_t>(frame.buffer + bebop_buffer::kAckOffset),
+                      {&sequence, 1});
+          }
+          if (!incoming_.Accept(frame.buffer, frame.sequence)) continue;
+          if (frame.buffer == bebop_buffer::kPing) {
+            SendFrame(FrameType::kData, bebop_buffer::kPong, frame.payload);
+          } else if (frame.buffer == bebop_buffer::kPong) {
+            std::lock_guard lock(stats_mutex_);
+            ++stats_.pongs;
+          } else {
+            HandleCommand(frame.payload);
+          }
         }
-        continue;
-      }
-      if (frame.type == FrameType::kDataWithAck) {
-        const uint8_t sequence = frame.sequence;
-        SendFrame(FrameType::kAck, static_cast<uint8_t>(frame.buffer + bebop_buffer::kAckOffset), {&sequence, 1});
-      }
-      if (!incoming_.Accept(frame.buffer, frame.sequence)) continue;
-      if (frame.buffer == bebop_buffer::kPing) {
-        SendFrame(FrameType::kData, bebop_buffer::kPong, frame.payload);
-      } else if (frame.buffer == bebop_buffer::kPong) {
-        std::lock_guard lock(stats_mutex_);
-        ++stats_.pongs;
-      } else {
-        HandleCommand(frame.payload);
-      }
-    }
-    ReceiveNetwork();
-  });
+        ReceiveNetwork();
+      });
+}
+
+void BebopEmulator::ReceiveReports() {
+  control_socket_.async_receive_from(
+      asio::buffer(control_buffer_), control_sender_,
+      [this](const boost::system::error_code& error, size_t size) {
+        if (error || !running_) return;
+        if (const auto report = ParseReceiverReport({control_buffer_.data(), size})) {
+          std::lock_guard lock(stats_mutex_);
+          ++stats_.receiver_reports;
+          stats_.last_report = *report;
+        }
+        ReceiveReports();
+      });
 }
 
 void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
@@ -166,11 +198,13 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
   if (decoded.status != DecodeStatus::kOk) return;
   const ArCommand& command = *decoded.command;
   if (command.command == BebopCommand::kPcmd) {
-    const std::array<int64_t, 5> pcmd = {command.Int(0), command.Int(1), command.Int(2), command.Int(3), command.Int(4)};
+    const std::array<int64_t, 5> pcmd = {command.Int(0), command.Int(1), command.Int(2),
+                                         command.Int(3), command.Int(4)};
     if (pcmd != last_pcmd_) {
       last_pcmd_ = pcmd;
       std::lock_guard lock(stats_mutex_);
-      stats_.flight_commands.push_back(fmt::format("PCMD {} {} {} {} {}", pcmd[0], pcmd[1], pcmd[2], pcmd[3], pcmd[4]));
+      stats_.flight_commands.push_back(
+          fmt::format("PCMD {} {} {} {} {}", pcmd[0], pcmd[1], pcmd[2], pcmd[3], pcmd[4]));
     }
     return;
   }
@@ -184,7 +218,8 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
   }
   switch (command.command) {
     case BebopCommand::kAllStates: {
-      const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(connected_ ? SecondsSinceConnect() : 0));
+      const BebopNavdata navdata =
+          ToBebopNavdata(flight_.SampleAt(connected_ ? SecondsSinceConnect() : 0));
       battery_percent_ = navdata.battery_percent;
       SendEvent(BebopCommand::kBatteryStateChanged, {int64_t{battery_percent_}});
       SetFlyingState(commanded_ ? flying_state_ : navdata.flying_state);
@@ -192,7 +227,9 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
       SendEvent(BebopCommand::kAllStatesChanged, {});
       break;
     }
-    case BebopCommand::kAllSettings: SendEvent(BebopCommand::kAllSettingsChanged, {}); break;
+    case BebopCommand::kAllSettings:
+      SendEvent(BebopCommand::kAllSettingsChanged, {});
+      break;
     case BebopCommand::kTakeOff:
       commanded_ = true;
       SetFlyingState(kFlyingTakingOff);
@@ -225,7 +262,8 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
       }
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -251,15 +289,17 @@ void BebopEmulator::SendNavdata() {
   const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(t));
   std::vector<uint8_t> datagram;
   const auto add = [&](BebopCommand command, std::vector<ArgValue> args) {
-    AppendFrame(datagram, FrameType::kData, bebop_buffer::kNavdata, sequences_.Next(bebop_buffer::kNavdata),
-                EncodeCommand(command, args));
+    AppendFrame(datagram, FrameType::kData, bebop_buffer::kNavdata,
+                sequences_.Next(bebop_buffer::kNavdata), EncodeCommand(command, args));
   };
-  add(BebopCommand::kSpeedChanged, {navdata.speed_north_m_s, navdata.speed_east_m_s, navdata.speed_down_m_s});
+  add(BebopCommand::kSpeedChanged,
+      {navdata.speed_north_m_s, navdata.speed_east_m_s, navdata.speed_down_m_s});
   add(BebopCommand::kAttitudeChanged, {navdata.roll_rad, navdata.pitch_rad, navdata.yaw_rad});
   add(BebopCommand::kAltitudeChanged, {navdata.altitude_m});
   faults_.Send(network_socket_, controller_, datagram);
   if (faults_.GarbageDue(kNavdataPeriodS)) {
-    const std::vector<uint8_t> garbage = {2, 127, 9, 0xff, 0xff, 0, 0, 1, 4, 5};  // a size past the end
+    const std::vector<uint8_t> garbage = {2, 127, 9, 0xff, 0xff,
+                                          0, 0,   1, 4,    5};  // a size past the end
     faults_.Send(network_socket_, controller_, garbage);
   }
   if (navdata.battery_percent != battery_percent_) {
@@ -285,17 +325,22 @@ void BebopEmulator::SendVideo() {
   const std::vector<std::string>& frames = flight_.frames();
   if (!frames.empty()) {
     const std::string& frame = frames[next_frame_ % frames.size()];
-    const auto timestamp = static_cast<uint32_t>(std::llround(static_cast<double>(next_frame_) * 90000.0 / flight_.fps()));
-    const auto packets = PacketizeAccessUnit({reinterpret_cast<const uint8_t*>(frame.data()), frame.size()}, timestamp,
-                                             kSsrc, rtp_sequence_, static_cast<size_t>(options_.max_packet_bytes));
-    for (const std::vector<uint8_t>& packet : packets) faults_.Send(video_socket_, controller_video_, packet);
+    const auto timestamp = static_cast<uint32_t>(
+        std::llround(static_cast<double>(next_frame_) * 90000.0 / flight_.fps()));
+    const auto packets = PacketizeAccessUnit(
+        {reinterpret_cast<const uint8_t*>(frame.data()), frame.size()}, timestamp, kSsrc,
+        rtp_sequence_, static_cast<size_t>(options_.max_packet_bytes));
+    for (const std::vector<uint8_t>& packet : packets)
+      faults_.Send(video_socket_, controller_video_, packet);
     std::lock_guard lock(stats_mutex_);
     ++stats_.video_frames;
     stats_.rtp_packets += packets.size();
   }
   ++next_frame_;
-  video_timer_.expires_at(stream_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                              std::chrono::duration<double>(static_cast<double>(next_frame_) / flight_.fps())));
+  video_timer_.expires_at(
+      stream_start_ +
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(static_cast<double>(next_frame_) / flight_.fps())));
   video_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error) SendVideo();
   });

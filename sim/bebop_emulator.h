@@ -3,7 +3,8 @@
 // and altitude, packed into one datagram as the drone's sender does), events on buffer 126
 // (battery, flying state, video state) retried until acknowledged, answers to AllStates and
 // AllSettings, and after VideoEnable(1) the recording's video as RTP (STAP-A / FU-A) from its
-// stream port to the controller's, paced at the frame rate. Faults: sim/fault_injector.h.
+// stream port to the controller's, paced at the frame rate; RTCP receiver reports are read on its
+// control port. Faults: sim/fault_injector.h.
 #pragma once
 
 #include <array>
@@ -17,6 +18,7 @@
 #include "drivers/bebop/acked_sender.h"
 #include "drivers/bebop/arcommands.h"
 #include "drivers/bebop/arnetwork.h"
+#include "drivers/bebop/rtcp.h"
 #include "sim/emulated_flight.h"
 #include "sim/fault_injector.h"
 
@@ -25,11 +27,11 @@ namespace amaius {
 struct BebopEmulatorOptions {
   std::string address = "127.0.0.1";  // where it listens (192.168.42.1 on a real network)
   int discovery_port = 44444;
-  int c2d_port = 54321;               // told to the controller in the discovery reply
-  int stream_port = 5004;             // RTP comes from here
+  int c2d_port = 54321;    // told to the controller in the discovery reply
+  int stream_port = 5004;  // RTP comes from here
   int control_port = 5005;
-  int max_packet_bytes = 1400;        // of RTP packets
-  std::filesystem::path recording;    // as for the Tello emulator; empty: hover, no video
+  int max_packet_bytes = 1400;      // of RTP packets
+  std::filesystem::path recording;  // as for the Tello emulator; empty: hover, no video
   EmulatorFaults faults;
   uint64_t seed = 1;
 };
@@ -37,14 +39,17 @@ struct BebopEmulatorOptions {
 struct BebopEmulatorStats {
   uint64_t handshakes = 0;
   uint64_t frames_received = 0;
-  uint64_t acks_received = 0;     // of our events
+  uint64_t acks_received = 0;  // of our events
   uint64_t navdata_datagrams = 0;
   uint64_t pongs = 0;
   uint64_t video_frames = 0;
   uint64_t rtp_packets = 0;
   bool video_enabled = false;
-  std::vector<std::string> commands;        // every command other than PCMD, by table name
-  std::vector<std::string> flight_commands;  // TakeOff, Landing, Emergency, and PCMD when it changes
+  uint64_t receiver_reports = 0;  // RTCP from the controller
+  ReceptionReport last_report;
+  std::vector<std::string> commands;  // every command other than PCMD, by table name
+  std::vector<std::string>
+      flight_commands;  // TakeOff, Landing, Emergency, and PCMD when it changes
 };
 
 class BebopEmulator {
@@ -63,6 +68,7 @@ class BebopEmulator {
   void ReadRequest(const std::shared_ptr<Handshake>& handshake);
   void Connected(const boost::asio::ip::address& controller, int d2c_port, int stream_port);
   void ReceiveNetwork();
+  void ReceiveReports();
   void HandleCommand(std::span<const uint8_t> payload);
   void SendEvent(BebopCommand command, std::vector<ArgValue> args);
   void SetFlyingState(int state);
@@ -74,10 +80,10 @@ class BebopEmulator {
   boost::asio::io_context& io_;
   BebopEmulatorOptions options_;
   tcp::acceptor acceptor_;
-  udp::socket network_socket_, video_socket_;
+  udp::socket network_socket_, video_socket_, control_socket_;
   boost::asio::steady_timer navdata_timer_, video_timer_;
-  udp::endpoint controller_, controller_video_, sender_;
-  std::vector<uint8_t> buffer_;
+  udp::endpoint controller_, controller_video_, sender_, control_sender_;
+  std::vector<uint8_t> buffer_, control_buffer_;
   EmulatedFlight flight_;
   FaultInjector faults_;
   AckedSender events_;
@@ -88,9 +94,9 @@ class BebopEmulator {
   size_t next_frame_ = 0;
   uint64_t navdata_ticks_ = 0;
   uint16_t rtp_sequence_ = 0;
-  int battery_percent_ = -1;    // last sent
-  int flying_state_ = -1;       // last sent
-  bool commanded_ = false;      // flight commands decide the flying state from then on
+  int battery_percent_ = -1;  // last sent
+  int flying_state_ = -1;     // last sent
+  bool commanded_ = false;    // flight commands decide the flying state from then on
   std::array<int64_t, 5> last_pcmd_{};
   mutable std::mutex stats_mutex_;
   BebopEmulatorStats stats_;

@@ -25,7 +25,8 @@ bool FaultInjector::GarbageDue(double period_s) {
   return std::uniform_real_distribution<double>(0, 1)(rng_) < faults_.malformed_per_s * period_s;
 }
 
-void FaultInjector::Send(udp::socket& socket, const udp::endpoint& to, std::span<const uint8_t> bytes) {
+void FaultInjector::Send(udp::socket& socket, const udp::endpoint& to,
+                         std::span<const uint8_t> bytes) {
   Send(socket, to, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
@@ -57,7 +58,8 @@ void FaultInjector::Emit(udp::socket& socket, const udp::endpoint& to, const std
   auto timer = std::make_shared<asio::steady_timer>(io_);
   timer->expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double, std::milli>(faults_.extra_delay_ms)));
-  timer->async_wait([timer, alive = std::weak_ptr<bool>(alive_), &socket, to, bytes](const boost::system::error_code& error) {
+  timer->async_wait([timer, alive = std::weak_ptr<bool>(alive_), &socket, to,
+                     bytes](const boost::system::error_code& error) {
     const auto still = alive.lock();
     if (error || !still || !*still) return;
     boost::system::error_code ignored;

@@ -50,7 +50,7 @@ class FaultInjector {
   std::mt19937_64 rng_;
   bool clock_started_ = false;
   std::chrono::steady_clock::time_point start_;
-  std::unique_ptr<Held> held_;                          // waiting to be sent out of order
+  std::unique_ptr<Held> held_;                                  // waiting to be sent out of order
   std::shared_ptr<bool> alive_ = std::make_shared<bool>(true);  // delayed sends check it
 };
 

@@ -1,6 +1,8 @@
 // The Bebop link against the Bebop emulator over real sockets (loopback addresses; the emulator
 // listens on 127.0.0.1 as the drone would on 192.168.42.1): discovery, navdata in SI units and
 // amaius frames, RTP video decoded frame for frame, acknowledged commands, and the faults.
+#include "drivers/bebop/bebop_link.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,7 +14,6 @@
 
 #include "core/settings.h"
 #include "core/telemetry_csv.h"
-#include "drivers/bebop/bebop_link.h"
 #include "drivers/recording/recording.h"
 #include "drivers/video/frame_checksum.h"
 #include "drivers/video/video_decoder.h"
@@ -28,9 +29,12 @@ namespace fs = std::filesystem;
 // A 2-second simulated Bebop survey (856x480, 5 Hz navdata), rendered once per test process.
 const fs::path& Recording() {
   static const fs::path folder = [] {
-    const fs::path out = fs::temp_directory_path() / ("amaius_bebop_link_recording_" + std::to_string(getpid()));
-    const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
-    const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath("bebop2", DefaultConfigDir()));
+    const fs::path out =
+        fs::temp_directory_path() / ("amaius_bebop_link_recording_" + std::to_string(getpid()));
+    const Scene scene =
+        LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
+    const CameraProfile camera =
+        LoadCameraProfile(ResolveCameraProfilePath("bebop2", DefaultConfigDir()));
     RenderSurvey(scene, camera, {.drone = Drone::kBebop, .duration_s = 2}, out);
     return out;
   }();
@@ -60,7 +64,8 @@ bool WaitFor(const std::function<bool()>& done, double limit_s) {
 
 class BebopLinkTest : public ::testing::Test {
  protected:
-  void Start(const EmulatorFaults& faults, bool flight_control, int port_base, double lost_after_s = 5.0) {
+  void Start(const EmulatorFaults& faults, bool flight_control, int port_base,
+             double lost_after_s = 5.0) {
     BebopEmulatorOptions emulator_options;
     emulator_options.discovery_port = port_base;
     emulator_options.c2d_port = port_base + 1;
@@ -113,7 +118,8 @@ class BebopLinkTest : public ::testing::Test {
   }
 
   boost::asio::io_context io_;
-  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_ = boost::asio::make_work_guard(io_);
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_ =
+      boost::asio::make_work_guard(io_);
   BebopSettings settings_;
   std::unique_ptr<BebopEmulator> emulator_;
   std::unique_ptr<BebopLink> link_;
@@ -128,7 +134,8 @@ TEST_F(BebopLinkTest, HandshakesAndDeliversNavdataAndEveryFrame) {
   std::vector<std::vector<uint8_t>> recorded;
   for (const RecordedUnit& unit : ReadRecording(Recording()).video) recorded.push_back(unit.bytes);
   ASSERT_EQ(recorded.size(), 61u);
-  ASSERT_TRUE(WaitFor([&] { return UnitCount() >= recorded.size() && TelemetryCount() >= 5; }, 20.0));
+  ASSERT_TRUE(
+      WaitFor([&] { return UnitCount() >= recorded.size() && TelemetryCount() >= 5; }, 20.0));
   const LinkHealth health = link_->health();
   EXPECT_TRUE(health.connected);
   EXPECT_EQ(health.datagrams_malformed, 0u);
@@ -143,34 +150,44 @@ TEST_F(BebopLinkTest, HandshakesAndDeliversNavdataAndEveryFrame) {
   ASSERT_EQ(expected.size(), recorded.size());
   EXPECT_EQ(Checksums(received), expected);
 
-  // Navdata in SI units and amaius frames: each sample is a row of the recording (floats on the wire).
+  // Navdata in SI units and amaius frames: each sample is a row of the recording (floats on the
+  // wire).
   const TelemetryCsv csv = ReadTelemetryCsv(Recording() / "telemetry.csv");
   std::lock_guard lock(mutex_);
   for (const TelemetrySample& sample : telemetry_) {
-    const bool matches = std::any_of(csv.samples.begin(), csv.samples.end(), [&](const TelemetrySample& row) {
-      return std::abs(row.height_m - sample.height_m) < 1e-9 && std::abs(row.velocity_forward_m_s - sample.velocity_forward_m_s) < 1e-5 &&
-             std::abs(row.velocity_left_m_s - sample.velocity_left_m_s) < 1e-5 &&
-             std::abs(row.velocity_up_m_s - sample.velocity_up_m_s) < 1e-5 && std::abs(row.pitch_rad - sample.pitch_rad) < 1e-6 &&
-             std::abs(std::remainder(row.yaw_rad - sample.yaw_rad, 2 * M_PI)) < 1e-6;
-    });
+    const bool matches =
+        std::any_of(csv.samples.begin(), csv.samples.end(), [&](const TelemetrySample& row) {
+          return std::abs(row.height_m - sample.height_m) < 1e-9 &&
+                 std::abs(row.velocity_forward_m_s - sample.velocity_forward_m_s) < 1e-5 &&
+                 std::abs(row.velocity_left_m_s - sample.velocity_left_m_s) < 1e-5 &&
+                 std::abs(row.velocity_up_m_s - sample.velocity_up_m_s) < 1e-5 &&
+                 std::abs(row.pitch_rad - sample.pitch_rad) < 1e-6 &&
+                 std::abs(std::remainder(row.yaw_rad - sample.yaw_rad, 2 * M_PI)) < 1e-6;
+        });
     EXPECT_TRUE(matches) << "height " << sample.height_m << " yaw " << sample.yaw_rad;
     EXPECT_GT(sample.height_m, 1.0);
     EXPECT_FALSE(sample.range_m);
   }
   EXPECT_EQ(telemetry_.back().battery_percent, csv.samples.front().battery_percent);
   const BebopEmulatorStats stats = emulator_->stats();
-  for (const char* name : {"Common.CurrentDate", "Common.CurrentTime", "Settings.AllSettings", "Common.AllStates",
-                           "MediaStreaming.VideoEnable"}) {
-    EXPECT_NE(std::find(stats.commands.begin(), stats.commands.end(), name), stats.commands.end()) << name;
+  for (const char* name : {"Common.CurrentDate", "Common.CurrentTime", "Settings.AllSettings",
+                           "Common.AllStates", "MediaStreaming.VideoEnable"}) {
+    EXPECT_NE(std::find(stats.commands.begin(), stats.commands.end(), name), stats.commands.end())
+        << name;
   }
   EXPECT_GT(stats.acks_received, 0u);  // our acknowledgements of its events
   EXPECT_TRUE(stats.video_enabled);
+  // RTCP receiver reports tell the drone its video arrives whole.
+  EXPECT_GE(stats.receiver_reports, 1u);
+  EXPECT_EQ(stats.last_report.cumulative_lost, 0);
+  EXPECT_GT(stats.last_report.extended_highest_sequence, 0u);
 }
 
 TEST_F(BebopLinkTest, StaysPassiveWithoutFlightControl) {
   Start({}, false, 31100);
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 2; }, 5.0));
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+            CommandStatus::kOk);
   EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
   EXPECT_EQ(Command([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kDisabled);
   EXPECT_EQ(link_->Rc(0, 0.5, 0, 0), CommandStatus::kDisabled);
@@ -183,14 +200,18 @@ TEST_F(BebopLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 1; }, 5.0));
   EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kOk);
   EXPECT_EQ(link_->Rc(0, 0.5, -1, 0.25), CommandStatus::kOk);
-  ASSERT_TRUE(WaitFor([&] {
-    const auto commands = emulator_->stats().flight_commands;
-    return std::find(commands.begin(), commands.end(), "PCMD 1 0 50 -100 25") != commands.end();
-  }, 5.0));
-  ASSERT_TRUE(WaitFor([&] {
-    std::lock_guard lock(mutex_);
-    return telemetry_.back().flying_state == FlyingState::kHovering;
-  }, 5.0));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        const auto commands = emulator_->stats().flight_commands;
+        return std::find(commands.begin(), commands.end(), "PCMD 1 0 50 -100 25") != commands.end();
+      },
+      5.0));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        std::lock_guard lock(mutex_);
+        return telemetry_.back().flying_state == FlyingState::kHovering;
+      },
+      5.0));
   EXPECT_EQ(Command([&](auto done) { link_->Land(done); }).status, CommandStatus::kOk);
   EXPECT_EQ(Command([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kOk);
   const auto commands = emulator_->stats().flight_commands;
@@ -200,14 +221,18 @@ TEST_F(BebopLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
 }
 
 TEST_F(BebopLinkTest, SurvivesLossDuplicationReorderingAndGarbage) {
-  Start({.loss_percent = 10, .duplicate_percent = 10, .reorder_percent = 10, .malformed_per_s = 5}, false, 31300);
+  Start({.loss_percent = 10, .duplicate_percent = 10, .reorder_percent = 10, .malformed_per_s = 5},
+        false, 31300);
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 20 && UnitCount() >= 60; }, 30.0));
   // Acknowledged commands get through by their retries.
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+            CommandStatus::kOk);
   const LinkHealth health = link_->health();
   EXPECT_TRUE(health.connected);
   EXPECT_GT(health.datagrams_malformed, 0u);
   EXPECT_GT(health.video_units_dropped, 0u);  // losses did hurt ...
+  ASSERT_TRUE(WaitFor([&] { return emulator_->stats().receiver_reports >= 2; }, 5.0));
+  EXPECT_GT(emulator_->stats().last_report.cumulative_lost, 0);  // the drone hears of the losses
   const RtpStats video = link_->video_stats();
   EXPECT_GT(video.reordered, 0u);  // put back in order ...
   EXPECT_GT(video.late, 0u);       // ... duplicates dropped
@@ -243,7 +268,8 @@ TEST_F(BebopLinkTest, WaitsForADroneThatIsNotThereYet) {
   thread_ = std::thread([this] { io_.run(); });
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_FALSE(link_->health().connected);
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status, CommandStatus::kNotConnected);
+  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+            CommandStatus::kNotConnected);
   BebopEmulatorOptions options;
   options.discovery_port = 31500;
   options.c2d_port = 31501;
@@ -260,10 +286,13 @@ TEST_F(BebopLinkTest, DropsDatagramsFromOtherAddresses) {
   boost::asio::io_context other;
   boost::asio::ip::udp::socket intruder(other, {boost::asio::ip::make_address("127.0.0.2"), 0});
   std::vector<uint8_t> fake;
-  AppendFrame(fake, FrameType::kData, bebop_buffer::kNavdata, 200, EncodeCommand(BebopCommand::kAltitudeChanged, {900.0}));
+  AppendFrame(fake, FrameType::kData, bebop_buffer::kNavdata, 200,
+              EncodeCommand(BebopCommand::kAltitudeChanged, {900.0}));
   for (int i = 0; i < 5; ++i) {
-    intruder.send_to(boost::asio::buffer(fake), {boost::asio::ip::make_address("127.0.0.1"), 31604});
-    intruder.send_to(boost::asio::buffer(fake), {boost::asio::ip::make_address("127.0.0.1"), 31605});  // the video port too
+    intruder.send_to(boost::asio::buffer(fake),
+                     {boost::asio::ip::make_address("127.0.0.1"), 31604});
+    intruder.send_to(boost::asio::buffer(fake),
+                     {boost::asio::ip::make_address("127.0.0.1"), 31605});  // the video port too
   }
   ASSERT_TRUE(WaitFor([&] { return link_->health().datagrams_foreign >= 10; }, 5.0));
   std::lock_guard lock(mutex_);

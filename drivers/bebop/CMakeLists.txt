@@ -1,6 +1,6 @@
 amaius_library(amaius_bebop
   SOURCES acked_sender.cc arcommands.cc arnetwork.cc bebop_link.cc bebop_navdata.cc discovery.cc
-          rtp_depacketizer.cc rtp_packetizer.cc
+          rtcp.cc rtp_depacketizer.cc rtp_packetizer.cc
   DEPS amaius_core amaius_link)
 
 amaius_test(bebop_test SOURCES bebop_protocol_test.cc rtp_test.cc DEPS amaius_bebop)

@@ -4,9 +4,11 @@
 
 namespace amaius {
 
-AckedSender::AckedSender(boost::asio::io_context& io, uint8_t buffer, double timeout_s, int retries, SendDatagram send)
+AckedSender::AckedSender(boost::asio::io_context& io, uint8_t buffer, double timeout_s, int retries,
+                         SendDatagram send)
     : buffer_(buffer),
-      timeout_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s))),
+      timeout_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(timeout_s))),
       retries_(retries),
       send_(std::move(send)),
       timer_(io) {}
@@ -36,7 +38,8 @@ void AckedSender::SendFront() {
 }
 
 void AckedSender::OnAck(uint8_t sequence) {
-  if (queue_.empty() || queue_.front().attempts == 0 || sequence != sequence_) return;  // stale or duplicate
+  if (queue_.empty() || queue_.front().attempts == 0 || sequence != sequence_)
+    return;  // stale or duplicate
   Finish(true);
 }
 

@@ -20,7 +20,8 @@ class AckedSender {
   using Done = std::function<void(bool acknowledged)>;
 
   // retries < 0: retried until acknowledged (the emergency buffer).
-  AckedSender(boost::asio::io_context& io, uint8_t buffer, double timeout_s, int retries, SendDatagram send);
+  AckedSender(boost::asio::io_context& io, uint8_t buffer, double timeout_s, int retries,
+              SendDatagram send);
 
   void Push(std::vector<uint8_t> payload, Done done);
   // An ACK frame arrived on this buffer's id + 128 with this sequence.

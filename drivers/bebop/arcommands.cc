@@ -14,20 +14,27 @@ using A = ArgType;
 size_t Width(ArgType type) {
   switch (type) {
     case A::kU8:
-    case A::kI8: return 1;
+    case A::kI8:
+      return 1;
     case A::kU16:
-    case A::kI16: return 2;
+    case A::kI16:
+      return 2;
     case A::kU32:
     case A::kI32:
     case A::kEnum:
-    case A::kFloat: return 4;
-    case A::kDouble: return 8;
-    case A::kString: return 0;
+    case A::kFloat:
+      return 4;
+    case A::kDouble:
+      return 8;
+    case A::kString:
+      return 0;
   }
   return 0;
 }
 
-bool Signed(ArgType type) { return type == A::kI8 || type == A::kI16 || type == A::kI32 || type == A::kEnum; }
+bool Signed(ArgType type) {
+  return type == A::kI8 || type == A::kI16 || type == A::kI32 || type == A::kEnum;
+}
 
 void PutLe(std::vector<uint8_t>& out, uint64_t bits, size_t bytes) {
   for (size_t i = 0; i < bytes; ++i) out.push_back(static_cast<uint8_t>(bits >> (8 * i)));
@@ -47,17 +54,42 @@ const std::vector<CommandSpec>& CommandTable() {
   static const std::vector<CommandSpec> table = {
       {BebopCommand::kFlatTrim, "Piloting.FlatTrim", 1, 0, 0, {}},
       {BebopCommand::kTakeOff, "Piloting.TakeOff", 1, 0, 1, {}},
-      {BebopCommand::kPcmd, "Piloting.PCMD", 1, 0, 2, {A::kU8, A::kI8, A::kI8, A::kI8, A::kI8, A::kU32}},
+      {BebopCommand::kPcmd,
+       "Piloting.PCMD",
+       1,
+       0,
+       2,
+       {A::kU8, A::kI8, A::kI8, A::kI8, A::kI8, A::kU32}},
       {BebopCommand::kLanding, "Piloting.Landing", 1, 0, 3, {}},
       {BebopCommand::kEmergency, "Piloting.Emergency", 1, 0, 4, {}},
       {BebopCommand::kFlyingStateChanged, "PilotingState.FlyingStateChanged", 1, 4, 1, {A::kEnum}},
-      {BebopCommand::kPositionChanged, "PilotingState.PositionChanged", 1, 4, 4, {A::kDouble, A::kDouble, A::kDouble}},
-      {BebopCommand::kSpeedChanged, "PilotingState.SpeedChanged", 1, 4, 5, {A::kFloat, A::kFloat, A::kFloat}},
-      {BebopCommand::kAttitudeChanged, "PilotingState.AttitudeChanged", 1, 4, 6, {A::kFloat, A::kFloat, A::kFloat}},
+      {BebopCommand::kPositionChanged,
+       "PilotingState.PositionChanged",
+       1,
+       4,
+       4,
+       {A::kDouble, A::kDouble, A::kDouble}},
+      {BebopCommand::kSpeedChanged,
+       "PilotingState.SpeedChanged",
+       1,
+       4,
+       5,
+       {A::kFloat, A::kFloat, A::kFloat}},
+      {BebopCommand::kAttitudeChanged,
+       "PilotingState.AttitudeChanged",
+       1,
+       4,
+       6,
+       {A::kFloat, A::kFloat, A::kFloat}},
       {BebopCommand::kAltitudeChanged, "PilotingState.AltitudeChanged", 1, 4, 8, {A::kDouble}},
       {BebopCommand::kCameraOrientationV2, "Camera.OrientationV2", 1, 1, 1, {A::kFloat, A::kFloat}},
       {BebopCommand::kVideoEnable, "MediaStreaming.VideoEnable", 1, 21, 0, {A::kU8}},
-      {BebopCommand::kVideoEnableChanged, "MediaStreamingState.VideoEnableChanged", 1, 22, 0, {A::kEnum}},
+      {BebopCommand::kVideoEnableChanged,
+       "MediaStreamingState.VideoEnableChanged",
+       1,
+       22,
+       0,
+       {A::kEnum}},
       {BebopCommand::kAllStates, "Common.AllStates", 0, 4, 0, {}},
       {BebopCommand::kAllStatesChanged, "CommonState.AllStatesChanged", 0, 5, 0, {}},
       {BebopCommand::kAllSettings, "Settings.AllSettings", 0, 2, 0, {}},
@@ -79,7 +111,8 @@ const CommandSpec& Spec(BebopCommand command) {
 std::vector<uint8_t> EncodeCommand(BebopCommand command, const std::vector<ArgValue>& args) {
   const CommandSpec& spec = Spec(command);
   if (args.size() != spec.args.size()) {
-    throw std::invalid_argument(fmt::format("{}: {} arguments, expected {}", spec.name, args.size(), spec.args.size()));
+    throw std::invalid_argument(
+        fmt::format("{}: {} arguments, expected {}", spec.name, args.size(), spec.args.size()));
   }
   std::vector<uint8_t> out = {spec.project, spec.class_id, static_cast<uint8_t>(spec.command_id),
                               static_cast<uint8_t>(spec.command_id >> 8)};
@@ -128,7 +161,8 @@ DecodeResult DecodeCommand(std::span<const uint8_t> payload) {
   const uint16_t id = static_cast<uint16_t>(payload[2] | payload[3] << 8);
   const CommandSpec* spec = nullptr;
   for (const CommandSpec& row : CommandTable()) {
-    if (row.project == payload[0] && row.class_id == payload[1] && row.command_id == id) spec = &row;
+    if (row.project == payload[0] && row.class_id == payload[1] && row.command_id == id)
+      spec = &row;
   }
   if (!spec) {
     result.status = DecodeStatus::kUnknown;
@@ -154,7 +188,8 @@ DecodeResult DecodeCommand(std::span<const uint8_t> payload) {
     }
     const size_t width = Width(type);
     if (left < width) {
-      result.error = fmt::format("{}: argument {} needs {} bytes, {} left", spec->name, i, width, left);
+      result.error =
+          fmt::format("{}: argument {} needs {} bytes, {} left", spec->name, i, width, left);
       return result;
     }
     const uint64_t bits = GetLe(at, width);

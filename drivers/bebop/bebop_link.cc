@@ -16,6 +16,8 @@ namespace {
 constexpr auto kDiscoveryRetry = std::chrono::seconds(1);
 constexpr auto kDiscoveryTimeout = std::chrono::seconds(2);
 constexpr auto kPingPeriod = std::chrono::seconds(1);
+constexpr auto kReportPeriod = std::chrono::seconds(1);
+constexpr uint32_t kReporterSsrc = 0x616d6169;  // "amai"
 
 }  // namespace
 
@@ -28,6 +30,7 @@ BebopLink::BebopLink(asio::io_context& io, const BebopSettings& settings, bool f
       discovery_socket_(io),
       network_socket_(io),
       video_socket_(io),
+      control_socket_(io),
       discovery_timer_(io),
       tick_timer_(io),
       pcmd_timer_(io),
@@ -47,6 +50,7 @@ BebopLink::~BebopLink() {
   discovery_socket_.close(ignored);
   network_socket_.close(ignored);
   video_socket_.close(ignored);
+  control_socket_.close(ignored);
 }
 
 void BebopLink::OpenSockets() {
@@ -58,6 +62,9 @@ void BebopLink::OpenSockets() {
   video_socket_.set_option(udp::socket::reuse_address(true));
   video_socket_.bind({any, static_cast<uint16_t>(settings_.stream_port)});
   video_socket_.set_option(asio::socket_base::receive_buffer_size(4 << 20));
+  control_socket_.open(udp::v4());
+  control_socket_.set_option(udp::socket::reuse_address(true));
+  control_socket_.bind({any, static_cast<uint16_t>(settings_.control_port)});
 }
 
 void BebopLink::Connect() {
@@ -66,8 +73,8 @@ void BebopLink::Connect() {
     try {
       OpenSockets();
     } catch (const boost::system::system_error& e) {
-      log_->error("cannot open the Bebop sockets (d2c port {}, stream port {}): {}", settings_.d2c_port,
-                  settings_.stream_port, e.what());
+      log_->error("cannot open the Bebop sockets (d2c port {}, stream port {}): {}",
+                  settings_.d2c_port, settings_.stream_port, e.what());
       return;
     }
     running_ = true;
@@ -89,6 +96,7 @@ void BebopLink::Disconnect() {
     discovery_socket_.close(ignored);
     network_socket_.close(ignored);
     video_socket_.close(ignored);
+    control_socket_.close(ignored);
     acked_.Clear();
     emergency_.Clear();
     handshaken_ = false;
@@ -116,33 +124,39 @@ void BebopLink::Discover() {
     request.stream_port = settings_.stream_port;
     request.control_port = settings_.control_port;
     auto text = std::make_shared<std::string>(FormatDiscoveryRequest(request));
-    asio::async_write(discovery_socket_, asio::buffer(*text), [this, text](const boost::system::error_code& write_error, size_t) {
-      if (!discovering_ || !running_) return;
-      if (write_error) return EndDiscovery("send: " + write_error.message());
-      ReadDiscoveryReply();
-    });
+    asio::async_write(discovery_socket_, asio::buffer(*text),
+                      [this, text](const boost::system::error_code& write_error, size_t) {
+                        if (!discovering_ || !running_) return;
+                        if (write_error) return EndDiscovery("send: " + write_error.message());
+                        ReadDiscoveryReply();
+                      });
   });
 }
 
 void BebopLink::ReadDiscoveryReply() {
-  discovery_socket_.async_read_some(asio::buffer(discovery_chunk_), [this](const boost::system::error_code& error, size_t size) {
-    if (!discovering_ || !running_) return;
-    if (error) return EndDiscovery("reply: " + error.message());
-    discovery_reply_.append(discovery_chunk_.data(), size);
-    const size_t nul = discovery_reply_.find('\0');
-    if (nul == std::string::npos) {
-      if (discovery_reply_.size() > kDiscoveryMaxBytes) {
-        return EndDiscovery(fmt::format("reply longer than {} bytes without its NUL", kDiscoveryMaxBytes));
-      }
-      return ReadDiscoveryReply();
-    }
-    std::string parse_error;
-    const auto reply = ParseDiscoveryReply(std::string_view(discovery_reply_).substr(0, nul), parse_error);
-    if (!reply) return EndDiscovery("reply: " + parse_error);
-    if (reply->status != 0) return EndDiscovery(fmt::format("the drone refused the connection (status {})", reply->status));
-    EndDiscovery("");
-    Handshake(*reply);
-  });
+  discovery_socket_.async_read_some(
+      asio::buffer(discovery_chunk_), [this](const boost::system::error_code& error, size_t size) {
+        if (!discovering_ || !running_) return;
+        if (error) return EndDiscovery("reply: " + error.message());
+        discovery_reply_.append(discovery_chunk_.data(), size);
+        const size_t nul = discovery_reply_.find('\0');
+        if (nul == std::string::npos) {
+          if (discovery_reply_.size() > kDiscoveryMaxBytes) {
+            return EndDiscovery(
+                fmt::format("reply longer than {} bytes without its NUL", kDiscoveryMaxBytes));
+          }
+          return ReadDiscoveryReply();
+        }
+        std::string parse_error;
+        const auto reply =
+            ParseDiscoveryReply(std::string_view(discovery_reply_).substr(0, nul), parse_error);
+        if (!reply) return EndDiscovery("reply: " + parse_error);
+        if (reply->status != 0)
+          return EndDiscovery(
+              fmt::format("the drone refused the connection (status {})", reply->status));
+        EndDiscovery("");
+        Handshake(*reply);
+      });
 }
 
 void BebopLink::EndDiscovery(const std::string& failure) {
@@ -151,15 +165,17 @@ void BebopLink::EndDiscovery(const std::string& failure) {
   boost::system::error_code ignored;
   discovery_socket_.close(ignored);
   if (!failure.empty() && failure != last_failure_) {
-    log_->warn("Bebop discovery at {}:{}: {}; retrying", settings_.address, settings_.discovery_port, failure);
+    log_->warn("Bebop discovery at {}:{}: {}; retrying", settings_.address,
+               settings_.discovery_port, failure);
   }
   last_failure_ = failure;
 }
 
 void BebopLink::Handshake(const DiscoveryReply& reply) {
   c2d_ = udp::endpoint(drone_address_, static_cast<uint16_t>(reply.c2d_port));
-  log_->info("Bebop at {} answered: commands to port {}, video from port {}", settings_.address, reply.c2d_port,
-             reply.stream_port);
+  drone_control_ = udp::endpoint(drone_address_, static_cast<uint16_t>(reply.control_port));
+  log_->info("Bebop at {} answered: commands to port {}, video from port {}", settings_.address,
+             reply.c2d_port, reply.stream_port);
   handshaken_ = true;
   incoming_.Reset();  // a drone that restarted counts its sequences from anywhere
   acked_.Clear();     // what waited belonged to the previous session
@@ -201,29 +217,31 @@ void BebopLink::CountMalformed(const std::string& what) {
 }
 
 void BebopLink::ReceiveNetwork() {
-  network_socket_.async_receive_from(asio::buffer(network_buffer_), network_sender_,
-                                     [this](const boost::system::error_code& error, size_t size) {
-                                       if (error || !running_) return;
-                                       if (FromDrone(network_sender_.address())) {
-                                         Heard();
-                                         HandleDatagram({network_buffer_.data(), size}, Clock::Now());
-                                       }
-                                       ReceiveNetwork();
-                                     });
+  network_socket_.async_receive_from(
+      asio::buffer(network_buffer_), network_sender_,
+      [this](const boost::system::error_code& error, size_t size) {
+        if (error || !running_) return;
+        if (FromDrone(network_sender_.address())) {
+          Heard();
+          HandleDatagram({network_buffer_.data(), size}, Clock::Now());
+        }
+        ReceiveNetwork();
+      });
 }
 
 void BebopLink::ReceiveVideo() {
-  video_socket_.async_receive_from(asio::buffer(video_buffer_), video_sender_,
-                                   [this](const boost::system::error_code& error, size_t size) {
-                                     if (error || !running_) return;
-                                     if (FromDrone(video_sender_.address())) {
-                                       Heard();
-                                       depacketizer_.Feed({video_buffer_.data(), size}, Clock::Now());
-                                       std::lock_guard lock(health_mutex_);
-                                       video_stats_ = depacketizer_.stats();
-                                     }
-                                     ReceiveVideo();
-                                   });
+  video_socket_.async_receive_from(
+      asio::buffer(video_buffer_), video_sender_,
+      [this](const boost::system::error_code& error, size_t size) {
+        if (error || !running_) return;
+        if (FromDrone(video_sender_.address())) {
+          Heard();
+          depacketizer_.Feed({video_buffer_.data(), size}, Clock::Now());
+          std::lock_guard lock(health_mutex_);
+          video_stats_ = depacketizer_.stats();
+        }
+        ReceiveVideo();
+      });
 }
 
 void BebopLink::HandleDatagram(std::span<const uint8_t> datagram, Timestamp arrival) {
@@ -243,14 +261,21 @@ void BebopLink::HandleDatagram(std::span<const uint8_t> datagram, Timestamp arri
     }
     if (frame.type == FrameType::kDataWithAck) {
       const uint8_t sequence = frame.sequence;  // acknowledged every time, duplicates too
-      SendFrame(FrameType::kAck, static_cast<uint8_t>(frame.buffer + bebop_buffer::kAckOffset), {&sequence, 1});
+      SendFrame(FrameType::kAck, static_cast<uint8_t>(frame.buffer + bebop_buffer::kAckOffset),
+                {&sequence, 1});
     }
     if (!incoming_.Accept(frame.buffer, frame.sequence)) continue;
     switch (frame.buffer) {
-      case bebop_buffer::kPing: SendFrame(FrameType::kData, bebop_buffer::kPong, frame.payload); break;
-      case bebop_buffer::kPong: break;
-      case bebop_buffer::kStreamV1: break;  // ARStream v1: old firmware, not supported
-      default: HandleCommand(frame.payload, navdata_changed); break;
+      case bebop_buffer::kPing:
+        SendFrame(FrameType::kData, bebop_buffer::kPong, frame.payload);
+        break;
+      case bebop_buffer::kPong:
+        break;
+      case bebop_buffer::kStreamV1:
+        break;  // ARStream v1: old firmware, not supported
+      default:
+        HandleCommand(frame.payload, navdata_changed);
+        break;
     }
   }
   if (navdata_changed && telemetry_handler_) telemetry_handler_(ToTelemetry(navdata_, arrival));
@@ -284,7 +309,8 @@ void BebopLink::SendFrame(FrameType type, uint8_t buffer, std::span<const uint8_
 void BebopLink::SendDatagram(std::span<const uint8_t> datagram) {
   if (!running_ || !handshaken_) return;
   boost::system::error_code error;
-  network_socket_.send_to(asio::buffer(datagram.data(), datagram.size()), c2d_, 0, error);  // UDP: never blocks long
+  network_socket_.send_to(asio::buffer(datagram.data(), datagram.size()), c2d_, 0,
+                          error);  // UDP: never blocks long
   if (error) log_->debug("sending to the Bebop: {}", error.message());
 }
 
@@ -309,6 +335,14 @@ void BebopLink::Tick() {
       last_ping_ = now;
       SendFrame(FrameType::kData, bebop_buffer::kPing, PingPayload(now));
     }
+    if (handshaken_ && now - last_report_ >= kReportPeriod) {
+      last_report_ = now;
+      if (const auto report = depacketizer_.Report(kReporterSsrc)) {
+        boost::system::error_code ignored;
+        control_socket_.send_to(asio::buffer(FormatReceiverReport(*report)), drone_control_, 0,
+                                ignored);
+      }
+    }
     Tick();
   });
 }
@@ -320,8 +354,9 @@ void BebopLink::SendPcmd() {
   // timestampAndSeqNum: milliseconds in the low 24 bits, a sequence number in the high 8.
   const uint32_t stamp = (milliseconds & 0xffffff) | static_cast<uint32_t>(pcmd_sequence_++) << 24;
   SendFrame(FrameType::kData, bebop_buffer::kCommand,
-            EncodeCommand(BebopCommand::kPcmd, {int64_t{moving ? 1 : 0}, int64_t{sticks_[0]}, int64_t{sticks_[1]},
-                                                int64_t{sticks_[2]}, int64_t{sticks_[3]}, int64_t{stamp}}));
+            EncodeCommand(BebopCommand::kPcmd,
+                          {int64_t{moving ? 1 : 0}, int64_t{sticks_[0]}, int64_t{sticks_[1]},
+                           int64_t{sticks_[2]}, int64_t{sticks_[3]}, int64_t{stamp}}));
   pcmd_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(settings_.pcmd_period_s)));
   pcmd_timer_.async_wait([this](const boost::system::error_code& error) {
@@ -333,7 +368,10 @@ void BebopLink::SendAcked(BebopCommand command, std::vector<ArgValue> args, Resu
   asio::post(io_, [this, command, args = std::move(args), done = std::move(done)]() mutable {
     if (!running_ || !handshaken_) return done({CommandStatus::kNotConnected, ""});
     acked_.Push(EncodeCommand(command, args), [this, done = std::move(done)](bool acknowledged) {
-      done({acknowledged ? CommandStatus::kOk : running_ ? CommandStatus::kTimeout : CommandStatus::kNotConnected, ""});
+      done({acknowledged ? CommandStatus::kOk
+            : running_   ? CommandStatus::kTimeout
+                         : CommandStatus::kNotConnected,
+            ""});
     });
   });
 }
@@ -352,25 +390,28 @@ void BebopLink::Emergency(ResultHandler done) {
   if (!flight_control_) return done({CommandStatus::kDisabled, ""});
   asio::post(io_, [this, done = std::move(done)]() mutable {
     if (!running_ || !handshaken_) return done({CommandStatus::kNotConnected, ""});
-    emergency_.Push(EncodeCommand(BebopCommand::kEmergency), [done = std::move(done)](bool acknowledged) {
-      done({acknowledged ? CommandStatus::kOk : CommandStatus::kNotConnected, ""});
-    });
+    emergency_.Push(EncodeCommand(BebopCommand::kEmergency),
+                    [done = std::move(done)](bool acknowledged) {
+                      done({acknowledged ? CommandStatus::kOk : CommandStatus::kNotConnected, ""});
+                    });
   });
 }
 
 CommandStatus BebopLink::Rc(double roll, double pitch, double yaw, double climb) {
   if (!flight_control_) return CommandStatus::kDisabled;
-  auto stick = [](double v) { return static_cast<int8_t>(std::lround(std::clamp(v, -1.0, 1.0) * 100)); };
-  asio::post(io_, [this, sticks = std::array<int8_t, 4>{stick(roll), stick(pitch), stick(yaw), stick(climb)}] {
-    sticks_ = sticks;
-  });
+  auto stick = [](double v) {
+    return static_cast<int8_t>(std::lround(std::clamp(v, -1.0, 1.0) * 100));
+  };
+  asio::post(io_, [this, sticks = std::array<int8_t, 4>{stick(roll), stick(pitch), stick(yaw),
+                                                        stick(climb)}] { sticks_ = sticks; });
   return CommandStatus::kOk;
 }
 
 LinkHealth BebopLink::health() const {
   std::lock_guard lock(health_mutex_);
   LinkHealth health = health_;
-  health.last_packet_age_s = health.datagrams_received == 0 ? -1.0 : ToSeconds(Clock::Now() - last_packet_);
+  health.last_packet_age_s =
+      health.datagrams_received == 0 ? -1.0 : ToSeconds(Clock::Now() - last_packet_);
   health.datagrams_malformed += video_stats_.malformed;
   health.video_units = video_stats_.units;
   health.video_units_dropped = video_stats_.units_damaged + video_stats_.units_dropped;

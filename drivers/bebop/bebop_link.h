@@ -1,7 +1,8 @@
 // The Parrot Bebop 2 link (ARSDK3): a TCP discovery handshake on the drone's port 44444, then
 // ARNetworkAL frames over UDP (commands to the reply's c2d_port, navdata and events to our
 // d2c_port, acknowledgements both ways, ping/pong) and ARStream2 video as RTP to our stream port.
-// Telemetry: one sample per datagram that carried speed, attitude or altitude.
+// Telemetry: one sample per datagram that carried speed, attitude or altitude. RTCP receiver
+// reports go to the drone's control port every second while video arrives.
 #pragma once
 
 #include <mutex>
@@ -67,11 +68,11 @@ class BebopLink : public DroneLink {
   std::shared_ptr<spdlog::logger> log_;
   boost::asio::ip::address drone_address_;
   tcp::socket discovery_socket_;
-  udp::socket network_socket_, video_socket_;
+  udp::socket network_socket_, video_socket_, control_socket_;
   boost::asio::steady_timer discovery_timer_, tick_timer_, pcmd_timer_;
   std::string discovery_reply_;
   std::array<char, 512> discovery_chunk_{};
-  udp::endpoint c2d_, network_sender_, video_sender_;
+  udp::endpoint c2d_, drone_control_, network_sender_, video_sender_;
   std::vector<uint8_t> network_buffer_, video_buffer_;
   AckedSender acked_, emergency_;
   SequenceCounter sequences_;
@@ -82,7 +83,7 @@ class BebopLink : public DroneLink {
   bool discovering_ = false;
   bool handshaken_ = false;
   std::string last_failure_;  // logged once until something changes
-  Timestamp last_packet_{0}, last_discovery_{0}, last_ping_{0};
+  Timestamp last_packet_{0}, last_discovery_{0}, last_ping_{0}, last_report_{0};
   std::array<int8_t, 4> sticks_{};  // roll, pitch, yaw, gaz in -100..100
   uint8_t pcmd_sequence_ = 0;
   TelemetryHandler telemetry_handler_;

@@ -6,28 +6,41 @@ namespace amaius {
 
 FlyingState ToFlyingState(int bebop_flying_state) {
   switch (bebop_flying_state) {
-    case 0: return FlyingState::kLanded;
+    case 0:
+      return FlyingState::kLanded;
     case 1:  // takingoff
     case 6:  // usertakeoff
-    case 7: return FlyingState::kTakingOff;  // motor_ramping
-    case 2: return FlyingState::kHovering;
-    case 3: return FlyingState::kFlying;
+    case 7:
+      return FlyingState::kTakingOff;  // motor_ramping
+    case 2:
+      return FlyingState::kHovering;
+    case 3:
+      return FlyingState::kFlying;
     case 4:  // landing
-    case 8: return FlyingState::kLanding;  // emergency_landing
-    case 5: return FlyingState::kEmergency;
-    default: return FlyingState::kUnknown;
+    case 8:
+      return FlyingState::kLanding;  // emergency_landing
+    case 5:
+      return FlyingState::kEmergency;
+    default:
+      return FlyingState::kUnknown;
   }
 }
 
 int ToBebopFlyingState(FlyingState state) {
   switch (state) {
-    case FlyingState::kTakingOff: return 1;
-    case FlyingState::kHovering: return 2;
-    case FlyingState::kFlying: return 3;
-    case FlyingState::kLanding: return 4;
-    case FlyingState::kEmergency: return 5;
+    case FlyingState::kTakingOff:
+      return 1;
+    case FlyingState::kHovering:
+      return 2;
+    case FlyingState::kFlying:
+      return 3;
+    case FlyingState::kLanding:
+      return 4;
+    case FlyingState::kEmergency:
+      return 5;
     case FlyingState::kLanded:
-    case FlyingState::kUnknown: return 0;
+    case FlyingState::kUnknown:
+      return 0;
   }
   return 0;
 }
@@ -84,7 +97,8 @@ bool ApplyNavdata(const ArCommand& command, BebopNavdata& navdata) {
     case BebopCommand::kFlyingStateChanged:
       navdata.flying_state = static_cast<int>(command.Int(0));
       return true;
-    default: return false;
+    default:
+      return false;
   }
 }
 

@@ -15,7 +15,7 @@ struct BebopNavdata {
   double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;  // NED convention
   double altitude_m = 0;                            // above take-off
   int battery_percent = 0;
-  int flying_state = 0;                             // FlyingStateChanged's enum
+  int flying_state = 0;  // FlyingStateChanged's enum
 };
 
 FlyingState ToFlyingState(int bebop_flying_state);

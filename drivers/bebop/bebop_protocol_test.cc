@@ -31,8 +31,10 @@ TEST(ArNetwork, FramesAsNodeBebopSendsThem) {
 }
 
 TEST(ArNetwork, SplitsSeveralFramesOfOneDatagram) {
-  Bytes datagram = Frame(FrameType::kData, 127, 7, EncodeCommand(BebopCommand::kSpeedChanged, {0.5, -0.25, 0.0}));
-  const Bytes second = Frame(FrameType::kDataWithAck, 126, 3, EncodeCommand(BebopCommand::kBatteryStateChanged, {int64_t{64}}));
+  Bytes datagram = Frame(FrameType::kData, 127, 7,
+                         EncodeCommand(BebopCommand::kSpeedChanged, {0.5, -0.25, 0.0}));
+  const Bytes second = Frame(FrameType::kDataWithAck, 126, 3,
+                             EncodeCommand(BebopCommand::kBatteryStateChanged, {int64_t{64}}));
   datagram.insert(datagram.end(), second.begin(), second.end());
   const SplitResult split = SplitFrames(datagram);
   ASSERT_TRUE(split.error.empty()) << split.error;
@@ -88,7 +90,10 @@ struct Row {
   Bytes expected;  // the exact payload
 };
 
-Bytes Le32(uint32_t v) { return {static_cast<uint8_t>(v), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v >> 16), static_cast<uint8_t>(v >> 24)}; }
+Bytes Le32(uint32_t v) {
+  return {static_cast<uint8_t>(v), static_cast<uint8_t>(v >> 8), static_cast<uint8_t>(v >> 16),
+          static_cast<uint8_t>(v >> 24)};
+}
 Bytes FloatBytes(float f) {
   uint32_t bits;
   std::memcpy(&bits, &f, 4);
@@ -111,24 +116,37 @@ TEST(ArCommands, EveryTableRowEncodesAndDecodes) {
   const std::vector<Row> rows = {
       {BebopCommand::kFlatTrim, {}, {1, 0, 0, 0}},
       {BebopCommand::kTakeOff, {}, {1, 0, 1, 0}},
-      {BebopCommand::kPcmd, {int64_t{1}, int64_t{-20}, int64_t{50}, int64_t{0}, int64_t{100}, int64_t{0x01020304}},
+      {BebopCommand::kPcmd,
+       {int64_t{1}, int64_t{-20}, int64_t{50}, int64_t{0}, int64_t{100}, int64_t{0x01020304}},
        Cat({{1, 0, 2, 0, 1, 0xec, 50, 0, 100}, Le32(0x01020304)})},
       {BebopCommand::kLanding, {}, {1, 0, 3, 0}},
       {BebopCommand::kEmergency, {}, {1, 0, 4, 0}},
       {BebopCommand::kFlyingStateChanged, {int64_t{2}}, Cat({{1, 4, 1, 0}, Le32(2)})},
-      {BebopCommand::kPositionChanged, {48.85, 2.35, 500.0}, Cat({{1, 4, 4, 0}, DoubleBytes(48.85), DoubleBytes(2.35), DoubleBytes(500)})},
-      {BebopCommand::kSpeedChanged, {0.5, -1.25, 0.125}, Cat({{1, 4, 5, 0}, FloatBytes(0.5f), FloatBytes(-1.25f), FloatBytes(0.125f)})},
-      {BebopCommand::kAttitudeChanged, {0.0625, -0.5, 3.0}, Cat({{1, 4, 6, 0}, FloatBytes(0.0625f), FloatBytes(-0.5f), FloatBytes(3.0f)})},
+      {BebopCommand::kPositionChanged,
+       {48.85, 2.35, 500.0},
+       Cat({{1, 4, 4, 0}, DoubleBytes(48.85), DoubleBytes(2.35), DoubleBytes(500)})},
+      {BebopCommand::kSpeedChanged,
+       {0.5, -1.25, 0.125},
+       Cat({{1, 4, 5, 0}, FloatBytes(0.5f), FloatBytes(-1.25f), FloatBytes(0.125f)})},
+      {BebopCommand::kAttitudeChanged,
+       {0.0625, -0.5, 3.0},
+       Cat({{1, 4, 6, 0}, FloatBytes(0.0625f), FloatBytes(-0.5f), FloatBytes(3.0f)})},
       {BebopCommand::kAltitudeChanged, {1.234}, Cat({{1, 4, 8, 0}, DoubleBytes(1.234)})},
-      {BebopCommand::kCameraOrientationV2, {-10.0, 0.0}, Cat({{1, 1, 1, 0}, FloatBytes(-10.0f), FloatBytes(0.0f)})},
+      {BebopCommand::kCameraOrientationV2,
+       {-10.0, 0.0},
+       Cat({{1, 1, 1, 0}, FloatBytes(-10.0f), FloatBytes(0.0f)})},
       {BebopCommand::kVideoEnable, {int64_t{1}}, {1, 21, 0, 0, 1}},
       {BebopCommand::kVideoEnableChanged, {int64_t{0}}, Cat({{1, 22, 0, 0}, Le32(0)})},
       {BebopCommand::kAllStates, {}, {0, 4, 0, 0}},
       {BebopCommand::kAllStatesChanged, {}, {0, 5, 0, 0}},
       {BebopCommand::kAllSettings, {}, {0, 2, 0, 0}},
       {BebopCommand::kAllSettingsChanged, {}, {0, 3, 0, 0}},
-      {BebopCommand::kCurrentDate, {std::string("2026-12-15")}, Cat({{0, 4, 1, 0}, Bytes{'2', '0', '2', '6', '-', '1', '2', '-', '1', '5', 0}})},
-      {BebopCommand::kCurrentTime, {std::string("T101500+0000")}, Cat({{0, 4, 2, 0}, Bytes{'T', '1', '0', '1', '5', '0', '0', '+', '0', '0', '0', '0', 0}})},
+      {BebopCommand::kCurrentDate,
+       {std::string("2026-12-15")},
+       Cat({{0, 4, 1, 0}, Bytes{'2', '0', '2', '6', '-', '1', '2', '-', '1', '5', 0}})},
+      {BebopCommand::kCurrentTime,
+       {std::string("T101500+0000")},
+       Cat({{0, 4, 2, 0}, Bytes{'T', '1', '0', '1', '5', '0', '0', '+', '0', '0', '0', '0', 0}})},
       {BebopCommand::kBatteryStateChanged, {int64_t{87}}, {0, 5, 1, 0, 87}},
   };
   ASSERT_EQ(rows.size(), CommandTable().size());
@@ -154,7 +172,8 @@ TEST(ArCommands, NodeBebopPcmdWithAFloatPsiDecodes) {
 TEST(ArCommands, UnknownShortAndUnterminatedPayloadsAreTold) {
   EXPECT_EQ(DecodeCommand(Bytes{1, 4, 99, 0}).status, DecodeStatus::kUnknown);
   EXPECT_EQ(DecodeCommand(Bytes{1, 4}).status, DecodeStatus::kMalformed);
-  EXPECT_EQ(DecodeCommand(Bytes{1, 4, 5, 0, 0, 0, 0}).status, DecodeStatus::kMalformed);  // speed cut short
+  EXPECT_EQ(DecodeCommand(Bytes{1, 4, 5, 0, 0, 0, 0}).status,
+            DecodeStatus::kMalformed);  // speed cut short
   EXPECT_EQ(DecodeCommand(Bytes{0, 4, 1, 0, '2', '0'}).status, DecodeStatus::kMalformed);  // no NUL
   const Bytes longer = {0, 5, 1, 0, 55, 9, 9};  // extra bytes after the last argument
   ASSERT_EQ(DecodeCommand(longer).status, DecodeStatus::kOk);
@@ -165,7 +184,8 @@ TEST(ArCommands, EncodingChecksArguments) {
   EXPECT_THROW(EncodeCommand(BebopCommand::kVideoEnable), std::invalid_argument);
   EXPECT_THROW(EncodeCommand(BebopCommand::kVideoEnable, {int64_t{256}}), std::invalid_argument);
   EXPECT_THROW(EncodeCommand(BebopCommand::kVideoEnable, {1.0}), std::invalid_argument);
-  EXPECT_THROW(EncodeCommand(BebopCommand::kPcmd, {int64_t{0}, int64_t{-129}, int64_t{0}, int64_t{0}, int64_t{0}, int64_t{0}}),
+  EXPECT_THROW(EncodeCommand(BebopCommand::kPcmd, {int64_t{0}, int64_t{-129}, int64_t{0},
+                                                   int64_t{0}, int64_t{0}, int64_t{0}}),
                std::invalid_argument);
 }
 
@@ -183,7 +203,8 @@ TEST(Discovery, ReadsTheDronesReplyAndNodeBebopsRequest) {
   EXPECT_EQ(reply->stream_port, 5004);
   EXPECT_EQ(reply->max_packet_size, 1500);
   EXPECT_EQ(reply->qos_mode, 1);
-  const auto node_bebop = ParseDiscoveryRequest(R"({"controller_type":"computer","controller_name":"node-bebop","d2c_port":"43210"})", error);
+  const auto node_bebop = ParseDiscoveryRequest(
+      R"({"controller_type":"computer","controller_name":"node-bebop","d2c_port":"43210"})", error);
   ASSERT_TRUE(node_bebop) << error;
   EXPECT_EQ(node_bebop->d2c_port, 43210);
   EXPECT_EQ(node_bebop->stream_port, 55004);  // not sent: the default
@@ -243,10 +264,11 @@ TEST(BebopNavdata, NedSpeedAndAttitudeBecomeAmaiusFrames) {
 }
 
 TEST(BebopNavdata, FlyingStatesMapBothWays) {
-  for (int state = 0; state <= 8; ++state) EXPECT_NE(ToFlyingState(state), FlyingState::kUnknown) << state;
+  for (int state = 0; state <= 8; ++state)
+    EXPECT_NE(ToFlyingState(state), FlyingState::kUnknown) << state;
   EXPECT_EQ(ToFlyingState(42), FlyingState::kUnknown);
-  for (FlyingState state : {FlyingState::kLanded, FlyingState::kTakingOff, FlyingState::kHovering, FlyingState::kFlying,
-                            FlyingState::kLanding, FlyingState::kEmergency}) {
+  for (FlyingState state : {FlyingState::kLanded, FlyingState::kTakingOff, FlyingState::kHovering,
+                            FlyingState::kFlying, FlyingState::kLanding, FlyingState::kEmergency}) {
     EXPECT_EQ(ToFlyingState(ToBebopFlyingState(state)), state);
   }
 }

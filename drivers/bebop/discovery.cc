@@ -14,7 +14,8 @@ class FlatJsonParser {
 
   FlatJson Parse() {
     FlatJson result;
-    if (text_.size() > kDiscoveryMaxBytes) return Fail(result, fmt::format("{} bytes, more than {}", text_.size(), kDiscoveryMaxBytes));
+    if (text_.size() > kDiscoveryMaxBytes)
+      return Fail(result, fmt::format("{} bytes, more than {}", text_.size(), kDiscoveryMaxBytes));
     Skip();
     if (!Take('{')) return Fail(result, "expected '{'");
     Skip();
@@ -47,7 +48,9 @@ class FlatJsonParser {
     return result;
   }
   void Skip() {
-    while (at_ < text_.size() && (text_[at_] == ' ' || text_[at_] == '\t' || text_[at_] == '\n' || text_[at_] == '\r')) ++at_;
+    while (at_ < text_.size() &&
+           (text_[at_] == ' ' || text_[at_] == '\t' || text_[at_] == '\n' || text_[at_] == '\r'))
+      ++at_;
   }
   bool Take(char c) {
     if (at_ < text_.size() && text_[at_] == c) {
@@ -69,18 +72,33 @@ class FlatJsonParser {
       if (at_ >= text_.size()) return false;
       const char escaped = text_[at_++];
       switch (escaped) {
-        case '"': case '\\': case '/': out.push_back(escaped); break;
-        case 'n': out.push_back('\n'); break;
-        case 't': out.push_back('\t'); break;
-        case 'r': out.push_back('\r'); break;
-        case 'b': out.push_back('\b'); break;
-        case 'f': out.push_back('\f'); break;
+        case '"':
+        case '\\':
+        case '/':
+          out.push_back(escaped);
+          break;
+        case 'n':
+          out.push_back('\n');
+          break;
+        case 't':
+          out.push_back('\t');
+          break;
+        case 'r':
+          out.push_back('\r');
+          break;
+        case 'b':
+          out.push_back('\b');
+          break;
+        case 'f':
+          out.push_back('\f');
+          break;
         case 'u':  // kept as written: amaius only reads ports and names
           if (text_.size() - at_ < 4) return false;
           out.append("\\u").append(text_.substr(at_, 4));
           at_ += 4;
           break;
-        default: return false;
+        default:
+          return false;
       }
     }
     return false;
@@ -88,8 +106,8 @@ class FlatJsonParser {
   bool Value(std::string& out) {
     if (at_ < text_.size() && text_[at_] == '"') return String(out);
     const size_t start = at_;
-    while (at_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[at_])) || text_[at_] == '-' ||
-                                  text_[at_] == '+' || text_[at_] == '.')) {
+    while (at_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[at_])) ||
+                                  text_[at_] == '-' || text_[at_] == '+' || text_[at_] == '.')) {
       ++at_;
     }
     out = std::string(text_.substr(start, at_ - start));
@@ -101,7 +119,8 @@ class FlatJsonParser {
 };
 
 // A member as an integer in [low, high]: missing keeps value; present but bad is an error.
-bool ReadInt(const FlatJson& json, const char* key, int& value, int low, int high, bool required, std::string& error) {
+bool ReadInt(const FlatJson& json, const char* key, int& value, int low, int high, bool required,
+             std::string& error) {
   const auto it = json.members.find(key);
   if (it == json.members.end()) {
     if (required) error = fmt::format("\"{}\" is missing", key);
@@ -133,10 +152,11 @@ FlatJson ParseFlatJson(std::string_view text) { return FlatJsonParser(text).Pars
 
 std::string FormatDiscoveryRequest(const DiscoveryRequest& request) {
   return fmt::format(
-      "{{\"controller_type\":{},\"controller_name\":{},\"d2c_port\":{},\"arstream2_client_stream_port\":{},"
+      "{{\"controller_type\":{},\"controller_name\":{},\"d2c_port\":{},\"arstream2_client_stream_"
+      "port\":{},"
       "\"arstream2_client_control_port\":{}}}",
-      Quoted(request.controller_type), Quoted(request.controller_name), request.d2c_port, request.stream_port,
-      request.control_port);
+      Quoted(request.controller_type), Quoted(request.controller_name), request.d2c_port,
+      request.stream_port, request.control_port);
 }
 
 std::optional<DiscoveryRequest> ParseDiscoveryRequest(std::string_view text, std::string& error) {
@@ -146,11 +166,14 @@ std::optional<DiscoveryRequest> ParseDiscoveryRequest(std::string_view text, std
     return std::nullopt;
   }
   DiscoveryRequest request;
-  if (auto it = json.members.find("controller_type"); it != json.members.end()) request.controller_type = it->second;
-  if (auto it = json.members.find("controller_name"); it != json.members.end()) request.controller_name = it->second;
+  if (auto it = json.members.find("controller_type"); it != json.members.end())
+    request.controller_type = it->second;
+  if (auto it = json.members.find("controller_name"); it != json.members.end())
+    request.controller_name = it->second;
   if (!ReadInt(json, "d2c_port", request.d2c_port, 1, 65535, true, error) ||
       !ReadInt(json, "arstream2_client_stream_port", request.stream_port, 1, 65535, false, error) ||
-      !ReadInt(json, "arstream2_client_control_port", request.control_port, 1, 65535, false, error)) {
+      !ReadInt(json, "arstream2_client_control_port", request.control_port, 1, 65535, false,
+               error)) {
     return std::nullopt;
   }
   return request;
@@ -159,9 +182,10 @@ std::optional<DiscoveryRequest> ParseDiscoveryRequest(std::string_view text, std
 std::string FormatDiscoveryReply(const DiscoveryReply& reply) {
   return fmt::format(
       "{{\"status\":{},\"c2d_port\":{},\"c2d_update_port\":{},\"c2d_user_port\":{},\"qos_mode\":{},"
-      "\"arstream2_server_stream_port\":{},\"arstream2_server_control_port\":{},\"arstream2_max_packet_size\":{}}}",
-      reply.status, reply.c2d_port, reply.c2d_update_port, reply.c2d_user_port, reply.qos_mode, reply.stream_port,
-      reply.control_port, reply.max_packet_size);
+      "\"arstream2_server_stream_port\":{},\"arstream2_server_control_port\":{},\"arstream2_max_"
+      "packet_size\":{}}}",
+      reply.status, reply.c2d_port, reply.c2d_update_port, reply.c2d_user_port, reply.qos_mode,
+      reply.stream_port, reply.control_port, reply.max_packet_size);
 }
 
 std::optional<DiscoveryReply> ParseDiscoveryReply(std::string_view text, std::string& error) {

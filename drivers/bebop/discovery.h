@@ -21,17 +21,17 @@ FlatJson ParseFlatJson(std::string_view text);
 struct DiscoveryRequest {
   std::string controller_type = "computer";
   std::string controller_name = "amaius";
-  int d2c_port = 43210;                 // where the drone sends ARNetwork frames
-  int stream_port = 55004;              // where the drone sends RTP video
-  int control_port = 55005;             // RTCP
+  int d2c_port = 43210;      // where the drone sends ARNetwork frames
+  int stream_port = 55004;   // where the drone sends RTP video
+  int control_port = 55005;  // RTCP
 };
 
 struct DiscoveryReply {
-  int status = 0;                       // 0: accepted
-  int c2d_port = 54321;                 // where the drone takes ARNetwork frames
-  int stream_port = 5004;               // the drone's RTP port
-  int control_port = 5005;              // the drone's RTCP port
-  int max_packet_size = 1500;           // of RTP packets
+  int status = 0;              // 0: accepted
+  int c2d_port = 54321;        // where the drone takes ARNetwork frames
+  int stream_port = 5004;      // the drone's RTP port
+  int control_port = 5005;     // the drone's RTCP port
+  int max_packet_size = 1500;  // of RTP packets
   int c2d_update_port = 51;
   int c2d_user_port = 21;
   int qos_mode = 0;

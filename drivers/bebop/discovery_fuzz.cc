@@ -13,12 +13,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string error;
   if (const auto reply = amaius::ParseDiscoveryReply(text, error)) {
     const auto again = amaius::ParseDiscoveryReply(amaius::FormatDiscoveryReply(*reply), error);
-    if (!again || again->c2d_port != reply->c2d_port || again->stream_port != reply->stream_port) std::abort();
+    if (!again || again->c2d_port != reply->c2d_port || again->stream_port != reply->stream_port)
+      std::abort();
   } else if (error.empty()) {
     std::abort();
   }
   if (const auto request = amaius::ParseDiscoveryRequest(text, error)) {
-    const auto again = amaius::ParseDiscoveryRequest(amaius::FormatDiscoveryRequest(*request), error);
+    const auto again =
+        amaius::ParseDiscoveryRequest(amaius::FormatDiscoveryRequest(*request), error);
     if (!again || again->d2c_port != request->d2c_port) std::abort();
   }
   return 0;

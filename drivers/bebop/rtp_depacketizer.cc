@@ -1,6 +1,7 @@
-#include "drivers/bebop/rtp.h"
-
 #include <algorithm>
+#include <cmath>
+
+#include "drivers/bebop/rtp.h"
 
 namespace amaius {
 namespace {
@@ -11,12 +12,18 @@ constexpr uint8_t kStartCode[] = {0, 0, 0, 1};
 // A jump further ahead than this is a new stream (the sender restarted), not a reordering.
 constexpr uint16_t kMaxJump = 1000;
 
+}  // namespace
+
+// One packet's header fields and payload.
 struct RtpPacket {
   uint16_t sequence = 0;
   uint32_t timestamp = 0;
   bool marker = false;
+  uint32_t ssrc = 0;
   std::span<const uint8_t> payload;
 };
+
+namespace {
 
 // The header checked and the payload located; false for anything that is not RTP version 2
 // with a payload inside the packet.
@@ -39,6 +46,8 @@ bool ParseRtp(std::span<const uint8_t> packet, RtpPacket& out) {
   out.timestamp = static_cast<uint32_t>(packet[4]) << 24 | static_cast<uint32_t>(packet[5]) << 16 |
                   static_cast<uint32_t>(packet[6]) << 8 | packet[7];
   out.payload = packet.subspan(begin, end - begin);
+  out.ssrc = static_cast<uint32_t>(packet[8]) << 24 | static_cast<uint32_t>(packet[9]) << 16 |
+             static_cast<uint32_t>(packet[10]) << 8 | packet[11];
   return true;
 }
 
@@ -51,6 +60,7 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
     ++stats_.malformed;
     return;
   }
+  Account(parsed, arrival);
   const uint16_t ahead = static_cast<uint16_t>(parsed.sequence - next_sequence_);
   if (have_sequence_ && ahead != 0) {
     if (ahead >= 0x8000 && 0x10000 - ahead <= kMaxJump) {
@@ -68,7 +78,8 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
     return;
   }
   // Early: hold it until the packets before it arrive or the window fills.
-  const bool duplicate = std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.sequence == parsed.sequence; });
+  const bool duplicate = std::any_of(held_.begin(), held_.end(),
+                                     [&](const Held& h) { return h.sequence == parsed.sequence; });
   if (duplicate) {
     ++stats_.late;
     return;
@@ -76,9 +87,11 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
   held_.push_back({parsed.sequence, std::vector<uint8_t>(packet.begin(), packet.end()), arrival});
   if (held_.size() > kReorderWindow) {
     // The missing packets are lost: go on from the earliest one held.
-    const auto earliest = std::min_element(held_.begin(), held_.end(), [&](const Held& a, const Held& b) {
-      return static_cast<uint16_t>(a.sequence - next_sequence_) < static_cast<uint16_t>(b.sequence - next_sequence_);
-    });
+    const auto earliest =
+        std::min_element(held_.begin(), held_.end(), [&](const Held& a, const Held& b) {
+          return static_cast<uint16_t>(a.sequence - next_sequence_) <
+                 static_cast<uint16_t>(b.sequence - next_sequence_);
+        });
     stats_.lost += static_cast<uint16_t>(earliest->sequence - next_sequence_);
     Held next = std::move(*earliest);
     held_.erase(earliest);
@@ -87,9 +100,53 @@ void RtpDepacketizer::Feed(std::span<const uint8_t> packet, Timestamp arrival) {
   }
 }
 
+void RtpDepacketizer::Account(const RtpPacket& packet, Timestamp arrival) {
+  if (!have_source_ || packet.ssrc != source_ssrc_) {  // a new source starts the counts again
+    have_source_ = true;
+    source_ssrc_ = packet.ssrc;
+    base_sequence_ = max_sequence_ = packet.sequence;
+    cycles_ = 0;
+    received_ = expected_prior_ = received_prior_ = 0;
+    jitter_ = 0;
+    transit_ = ToSeconds(arrival) * 90000.0 - packet.timestamp;
+  }
+  ++received_;
+  const uint16_t delta = static_cast<uint16_t>(packet.sequence - max_sequence_);
+  if (delta < 0x8000) {
+    if (packet.sequence < max_sequence_) cycles_ += 0x10000;
+    max_sequence_ = packet.sequence;
+  }
+  const double transit = ToSeconds(arrival) * 90000.0 - packet.timestamp;
+  jitter_ += (std::abs(transit - transit_) - jitter_) / 16.0;
+  transit_ = transit;
+}
+
+std::optional<ReceptionReport> RtpDepacketizer::Report(uint32_t reporter_ssrc) {
+  if (!have_source_) return std::nullopt;
+  ReceptionReport report;
+  report.reporter_ssrc = reporter_ssrc;
+  report.source_ssrc = source_ssrc_;
+  report.extended_highest_sequence = cycles_ + max_sequence_;
+  const uint64_t expected = report.extended_highest_sequence - base_sequence_ + 1;
+  report.cumulative_lost =
+      static_cast<int32_t>(static_cast<int64_t>(expected) - static_cast<int64_t>(received_));
+  const int64_t expected_interval = static_cast<int64_t>(expected - expected_prior_);
+  const int64_t lost_interval =
+      expected_interval - static_cast<int64_t>(received_ - received_prior_);
+  expected_prior_ = expected;
+  received_prior_ = received_;
+  report.fraction_lost =
+      expected_interval == 0 || lost_interval <= 0
+          ? 0
+          : static_cast<uint8_t>(std::min<int64_t>(255, (lost_interval << 8) / expected_interval));
+  report.jitter = static_cast<uint32_t>(jitter_);
+  return report;
+}
+
 void RtpDepacketizer::TakeHeldInOrder() {
   while (true) {
-    const auto it = std::find_if(held_.begin(), held_.end(), [&](const Held& h) { return h.sequence == next_sequence_; });
+    const auto it = std::find_if(held_.begin(), held_.end(),
+                                 [&](const Held& h) { return h.sequence == next_sequence_; });
     if (it == held_.end()) return;
     Held next = std::move(*it);
     held_.erase(it);

@@ -1,5 +1,6 @@
 // libFuzzer target: the input is cut into RTP packets at the lengths its first bytes give; no
-// packet sequence makes the depacketiser read out of bounds or grow a unit past its limit.
+// packet sequence makes the depacketiser read out of bounds or grow a unit past its limit. The
+// whole input is also read as RTCP: a receiver report found formats back to the same report.
 #include <cstdint>
 #include <cstdlib>
 
@@ -17,6 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     depacketizer.Feed({data + at, take}, amaius::Timestamp{0});
     at += take;
   }
+  if (const auto report = amaius::ParseReceiverReport({data, size})) {
+    const auto again = amaius::ParseReceiverReport(amaius::FormatReceiverReport(*report));
+    if (!again || again->cumulative_lost != report->cumulative_lost ||
+        again->jitter != report->jitter)
+      std::abort();
+  }
+  depacketizer.Report(1);
   const amaius::RtpStats& stats = depacketizer.stats();
   if (stats.units + stats.units_dropped > stats.packets) std::abort();
   return 0;

@@ -1,6 +1,6 @@
-#include "drivers/bebop/rtp.h"
-
 #include <algorithm>
+
+#include "drivers/bebop/rtp.h"
 
 namespace amaius {
 namespace {
@@ -50,8 +50,9 @@ std::vector<std::span<const uint8_t>> SplitAnnexB(std::span<const uint8_t> annex
   return nals;
 }
 
-std::vector<std::vector<uint8_t>> PacketizeAccessUnit(std::span<const uint8_t> annex_b, uint32_t timestamp,
-                                                      uint32_t ssrc, uint16_t& sequence, size_t max_packet_bytes) {
+std::vector<std::vector<uint8_t>> PacketizeAccessUnit(std::span<const uint8_t> annex_b,
+                                                      uint32_t timestamp, uint32_t ssrc,
+                                                      uint16_t& sequence, size_t max_packet_bytes) {
   std::vector<std::vector<uint8_t>> packets;
   const size_t room = max_packet_bytes - kRtpHeaderBytes;  // payload bytes per packet
   std::vector<std::span<const uint8_t>> pending;           // small NAL units for one STAP-A
@@ -89,8 +90,10 @@ std::vector<std::vector<uint8_t>> PacketizeAccessUnit(std::span<const uint8_t> a
       const size_t size = std::min(chunk, nal.size() - at);
       std::vector<uint8_t> packet = Header(false, sequence++, timestamp, ssrc);
       packet.push_back(indicator);
-      packet.push_back(static_cast<uint8_t>((at == 1 ? 0x80 : 0) | (at + size == nal.size() ? 0x40 : 0) | (nal[0] & 0x1f)));
-      packet.insert(packet.end(), nal.begin() + static_cast<long>(at), nal.begin() + static_cast<long>(at + size));
+      packet.push_back(static_cast<uint8_t>(
+          (at == 1 ? 0x80 : 0) | (at + size == nal.size() ? 0x40 : 0) | (nal[0] & 0x1f)));
+      packet.insert(packet.end(), nal.begin() + static_cast<long>(at),
+                    nal.begin() + static_cast<long>(at + size));
       packets.push_back(std::move(packet));
     }
   }

@@ -1,11 +1,11 @@
 // RTP H.264 packetisation both ways (RFC 6184: single NAL, STAP-A, FU-A), loss, reordering and
 // bad packets.
+#include "drivers/bebop/rtp.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
-
-#include "drivers/bebop/rtp.h"
 
 namespace amaius {
 namespace {
@@ -14,21 +14,25 @@ using Bytes = std::vector<uint8_t>;
 
 // An access unit: SPS, PPS and one slice of the given size, each with a 4-byte start code.
 Bytes AccessUnit(size_t slice_bytes, uint8_t fill) {
-  Bytes unit = {0, 0, 0, 1, 0x67, 0x42, 0x00, 0x1e, 0x95, 0, 0, 0, 1, 0x68, 0xce, 0x38, 0x80, 0, 0, 0, 1, 0x65};
+  Bytes unit = {0, 0, 0,    1,    0x67, 0x42, 0x00, 0x1e, 0x95, 0, 0,
+                0, 1, 0x68, 0xce, 0x38, 0x80, 0,    0,    0,    1, 0x65};
   for (size_t i = 0; i < slice_bytes; ++i) unit.push_back(static_cast<uint8_t>(fill + i % 200 + 1));
   return unit;
 }
 
 struct Collector {
   std::vector<Bytes> units;
-  RtpDepacketizer depacketizer{[this](std::span<const uint8_t> unit, Timestamp) { units.emplace_back(unit.begin(), unit.end()); }};
+  RtpDepacketizer depacketizer{[this](std::span<const uint8_t> unit, Timestamp) {
+    units.emplace_back(unit.begin(), unit.end());
+  }};
   void Feed(const Bytes& packet) { depacketizer.Feed(packet, Timestamp{0}); }
 };
 
 std::vector<Bytes> Packets(const std::vector<Bytes>& units, uint16_t& sequence) {
   std::vector<Bytes> packets;
   for (size_t i = 0; i < units.size(); ++i) {
-    for (Bytes& packet : PacketizeAccessUnit(units[i], static_cast<uint32_t>(3000 * i), 0x1234, sequence, 1400)) {
+    for (Bytes& packet :
+         PacketizeAccessUnit(units[i], static_cast<uint32_t>(3000 * i), 0x1234, sequence, 1400)) {
       packets.push_back(std::move(packet));
     }
   }
@@ -54,10 +58,10 @@ TEST(Rtp, LargeSlicesGoAsFuAFragmentsAndSingleNalsAsThemselves) {
   const Bytes unit = AccessUnit(5000, 7);
   const auto packets = PacketizeAccessUnit(unit, 0, 1, sequence, 1400);
   ASSERT_GE(packets.size(), 5u);
-  EXPECT_EQ(packets[0][12] & 0x1f, 24);      // SPS + PPS aggregated
-  EXPECT_EQ(packets[1][12] & 0x1f, 28);      // then the slice in fragments
-  EXPECT_TRUE(packets[1][13] & 0x80);        // start
-  EXPECT_TRUE(packets.back()[13] & 0x40);    // end
+  EXPECT_EQ(packets[0][12] & 0x1f, 24);    // SPS + PPS aggregated
+  EXPECT_EQ(packets[1][12] & 0x1f, 28);    // then the slice in fragments
+  EXPECT_TRUE(packets[1][13] & 0x80);      // start
+  EXPECT_TRUE(packets.back()[13] & 0x40);  // end
   for (const Bytes& packet : packets) EXPECT_LE(packet.size(), 1400u);
   Collector collector;
   for (const Bytes& packet : packets) collector.Feed(packet);
@@ -90,7 +94,8 @@ TEST(Rtp, ALostPacketDamagesOnlyTheUnitItWasIn) {
   uint16_t sequence = 100;
   std::vector<Bytes> packets = Packets(units, sequence);
   const size_t per_unit = packets.size() / units.size();
-  packets.erase(packets.begin() + static_cast<long>(2 * per_unit + 2));  // a middle fragment of unit 2's slice
+  packets.erase(packets.begin() +
+                static_cast<long>(2 * per_unit + 2));  // a middle fragment of unit 2's slice
   Collector collector;
   for (const Bytes& packet : packets) collector.Feed(packet);
   ASSERT_EQ(collector.units.size(), 6u);
@@ -103,7 +108,8 @@ TEST(Rtp, ALostPacketDamagesOnlyTheUnitItWasIn) {
 }
 
 TEST(Rtp, ALostMarkerPacketDamagesBothUnitsAroundIt) {
-  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2), AccessUnit(3000, 3), AccessUnit(3000, 4)};
+  std::vector<Bytes> units = {AccessUnit(3000, 1), AccessUnit(3000, 2), AccessUnit(3000, 3),
+                              AccessUnit(3000, 4)};
   uint16_t sequence = 0;
   std::vector<Bytes> packets = Packets(units, sequence);
   const size_t per_unit = packets.size() / units.size();
@@ -123,7 +129,8 @@ TEST(Rtp, ReorderedPacketsArePutBackInSequence) {
   for (int i = 0; i < 5; ++i) units.push_back(AccessUnit(4000, static_cast<uint8_t>(i)));
   uint16_t sequence = 65500;
   std::vector<Bytes> packets = Packets(units, sequence);
-  for (size_t i = 1; i + 3 < packets.size(); i += 4) std::swap(packets[i], packets[i + 2]);  // out of order
+  for (size_t i = 1; i + 3 < packets.size(); i += 4)
+    std::swap(packets[i], packets[i + 2]);  // out of order
   Collector collector;
   for (const Bytes& packet : packets) collector.Feed(packet);
   EXPECT_EQ(collector.units, units);
@@ -151,17 +158,21 @@ TEST(Rtp, DuplicatesAndLatePacketsAreDropped) {
 
 TEST(Rtp, BadPacketsAreCountedNotTrusted) {
   Collector collector;
-  collector.Feed({0x80, 96});                                            // shorter than a header
-  collector.Feed({0x40, 96, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});         // version 1
-  collector.Feed({0x8f, 96, 0, 2, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});         // 15 CSRCs announced, none there
-  collector.Feed({0x90, 96, 0, 3, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0xff, 0xff});  // extension longer than the packet
-  collector.Feed({0xa0, 0xe0, 0, 4, 0, 0, 0, 0, 0, 0, 0, 1, 0x41, 200});  // padding longer than the packet
-  collector.Feed({0x80, 0xe0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 1, 24, 0x00, 0x09, 0x41});  // STAP-A size past the end
+  collector.Feed({0x80, 96});                                      // shorter than a header
+  collector.Feed({0x40, 96, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});  // version 1
+  collector.Feed({0x8f, 96, 0, 2, 0, 0, 0, 0, 0, 0, 0, 1, 0x41});  // 15 CSRCs announced, none there
+  collector.Feed({0x90, 96, 0, 3, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0xff,
+                  0xff});  // extension longer than the packet
+  collector.Feed(
+      {0xa0, 0xe0, 0, 4, 0, 0, 0, 0, 0, 0, 0, 1, 0x41, 200});  // padding longer than the packet
+  collector.Feed({0x80, 0xe0, 0, 5, 0, 0, 0, 0, 0, 0, 0, 1, 24, 0x00, 0x09,
+                  0x41});  // STAP-A size past the end
   EXPECT_GE(collector.depacketizer.stats().malformed, 5u);
   EXPECT_TRUE(collector.units.empty());
   // And a good unit after them still comes through.
   uint16_t sequence = 6;
-  for (const Bytes& packet : PacketizeAccessUnit(AccessUnit(10, 0), 9, 1, sequence, 1400)) collector.Feed(packet);
+  for (const Bytes& packet : PacketizeAccessUnit(AccessUnit(10, 0), 9, 1, sequence, 1400))
+    collector.Feed(packet);
   EXPECT_EQ(collector.units.size(), 1u);
 }
 
@@ -176,6 +187,37 @@ TEST(Rtp, RandomBytesNeverGrowAUnitPastItsLimit) {
     collector.Feed(packet);
   }
   for (const Bytes& unit : collector.units) EXPECT_LE(unit.size(), RtpDepacketizer::kMaxUnitBytes);
+}
+
+TEST(Rtcp, ReceiverReportsCountLossAcrossTheSequenceWrap) {
+  std::vector<Bytes> units;
+  for (int i = 0; i < 10; ++i) units.push_back(AccessUnit(3000, static_cast<uint8_t>(i)));
+  uint16_t sequence = 65520;
+  std::vector<Bytes> packets = Packets(units, sequence);
+  Collector collector;
+  EXPECT_FALSE(collector.depacketizer.Report(7));  // nothing arrived yet
+  for (size_t i = 0; i < packets.size(); ++i) {
+    if (i != 5 && i != 30) collector.Feed(packets[i]);  // two lost, one of them after the wrap
+  }
+  const auto report = collector.depacketizer.Report(7);
+  ASSERT_TRUE(report);
+  EXPECT_EQ(report->reporter_ssrc, 7u);
+  EXPECT_EQ(report->source_ssrc, 0x1234u);
+  EXPECT_EQ(report->cumulative_lost, 2);
+  EXPECT_EQ(report->extended_highest_sequence,
+            65536u + static_cast<uint16_t>(65520 + packets.size() - 1));
+  EXPECT_EQ(report->fraction_lost, 2 * 256 / packets.size());
+  EXPECT_EQ(collector.depacketizer.Report(7)->fraction_lost, 0);  // nothing new since
+  // On the wire and back.
+  const auto parsed = ParseReceiverReport(FormatReceiverReport(*report));
+  ASSERT_TRUE(parsed);
+  EXPECT_EQ(parsed->cumulative_lost, 2);
+  EXPECT_EQ(parsed->extended_highest_sequence, report->extended_highest_sequence);
+  ReceptionReport negative = *report;
+  negative.cumulative_lost = -3;  // duplicates can make it negative
+  EXPECT_EQ(ParseReceiverReport(FormatReceiverReport(negative))->cumulative_lost, -3);
+  EXPECT_FALSE(ParseReceiverReport(Bytes{0x81, 201, 0, 7, 1, 2}));  // cut short
+  EXPECT_FALSE(ParseReceiverReport(Bytes{0x80, 200, 0, 0}));        // a sender report only
 }
 
 }  // namespace
