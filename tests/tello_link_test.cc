@@ -166,8 +166,8 @@ TEST_F(TelloLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
   EXPECT_EQ(commands[2], "land");
 }
 
-TEST_F(TelloLinkTest, SurvivesLossAndDuplicationAndMalformedState) {
-  Start({.loss_percent = 10, .duplicate_percent = 10, .malformed_per_s = 5}, false, 29189);
+TEST_F(TelloLinkTest, SurvivesLossDuplicationReorderingAndMalformedState) {
+  Start({.loss_percent = 10, .duplicate_percent = 10, .reorder_percent = 10, .malformed_per_s = 5}, false, 29189);
   ASSERT_TRUE(WaitFor([&] { return Count(telemetry_) >= 30 && frames_.load() >= 60; }, 30.0));
   const LinkHealth health = link_->health();
   EXPECT_TRUE(health.connected);
