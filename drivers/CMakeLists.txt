@@ -1,4 +1,4 @@
-amaius_library(amaius_link SOURCES drone_link.cc DEPS amaius_core Boost::headers)
+amaius_library(amaius_link SOURCES drone_link.cc link_monitor.cc DEPS amaius_core Boost::headers)
 
 add_subdirectory(video)
 add_subdirectory(tello)

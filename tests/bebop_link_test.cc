@@ -20,6 +20,7 @@
 #include "sim/bebop_emulator.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
+#include "tests/link_test_util.h"
 
 namespace amaius {
 namespace {
@@ -51,15 +52,6 @@ std::vector<uint64_t> Checksums(const std::vector<std::vector<uint8_t>>& units) 
   }
   decoder.Flush(sink);
   return sums;
-}
-
-bool WaitFor(const std::function<bool()>& done, double limit_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
 }
 
 class BebopLinkTest : public ::testing::Test {
@@ -100,12 +92,6 @@ class BebopLinkTest : public ::testing::Test {
     work_.reset();
     io_.stop();
     if (thread_.joinable()) thread_.join();
-  }
-
-  CommandResult Command(const std::function<void(DroneLink::ResultHandler)>& send) {
-    std::promise<CommandResult> result;
-    send([&](const CommandResult& r) { result.set_value(r); });
-    return result.get_future().get();
   }
 
   size_t TelemetryCount() {
@@ -186,10 +172,10 @@ TEST_F(BebopLinkTest, HandshakesAndDeliversNavdataAndEveryFrame) {
 TEST_F(BebopLinkTest, StaysPassiveWithoutFlightControl) {
   Start({}, false, 31100);
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 2; }, 5.0));
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+  EXPECT_EQ(Await([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
             CommandStatus::kOk);
-  EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
-  EXPECT_EQ(Command([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kDisabled);
+  EXPECT_EQ(Await([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
+  EXPECT_EQ(Await([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kDisabled);
   EXPECT_EQ(link_->Rc(0, 0.5, 0, 0), CommandStatus::kDisabled);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_TRUE(emulator_->stats().flight_commands.empty());  // not even a PCMD
@@ -198,7 +184,7 @@ TEST_F(BebopLinkTest, StaysPassiveWithoutFlightControl) {
 TEST_F(BebopLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
   Start({}, true, 31200);
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 1; }, 5.0));
-  EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Await([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kOk);
   EXPECT_EQ(link_->Rc(0, 0.5, -1, 0.25), CommandStatus::kOk);
   ASSERT_TRUE(WaitFor(
       [&] {
@@ -212,8 +198,8 @@ TEST_F(BebopLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
         return telemetry_.back().flying_state == FlyingState::kHovering;
       },
       5.0));
-  EXPECT_EQ(Command([&](auto done) { link_->Land(done); }).status, CommandStatus::kOk);
-  EXPECT_EQ(Command([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Await([&](auto done) { link_->Land(done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Await([&](auto done) { link_->Emergency(done); }).status, CommandStatus::kOk);
   const auto commands = emulator_->stats().flight_commands;
   EXPECT_EQ(std::count(commands.begin(), commands.end(), "Piloting.TakeOff"), 1);
   EXPECT_EQ(std::count(commands.begin(), commands.end(), "Piloting.Landing"), 1);
@@ -225,7 +211,7 @@ TEST_F(BebopLinkTest, SurvivesLossDuplicationReorderingAndGarbage) {
         false, 31300);
   ASSERT_TRUE(WaitFor([&] { return TelemetryCount() >= 20 && UnitCount() >= 60; }, 30.0));
   // Acknowledged commands get through by their retries.
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+  EXPECT_EQ(Await([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
             CommandStatus::kOk);
   const LinkHealth health = link_->health();
   EXPECT_TRUE(health.connected);
@@ -268,7 +254,7 @@ TEST_F(BebopLinkTest, WaitsForADroneThatIsNotThereYet) {
   thread_ = std::thread([this] { io_.run(); });
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_FALSE(link_->health().connected);
-  EXPECT_EQ(Command([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
+  EXPECT_EQ(Await([&](auto done) { link_->SendAcked(BebopCommand::kFlatTrim, {}, done); }).status,
             CommandStatus::kNotConnected);
   BebopEmulatorOptions options;
   options.discovery_port = 31500;

@@ -16,6 +16,7 @@
 #include "drivers/tello/tello_link.h"
 #include "drivers/video/video_decoder.h"
 #include "sim/scene.h"
+#include "tests/link_test_util.h"
 #include "sim/survey_render.h"
 #include "sim/tello_emulator.h"
 
@@ -40,15 +41,6 @@ std::vector<std::string> RecordedFrames() {
   std::vector<std::string> frames;
   for (const RecordedUnit& unit : ReadRecording(Recording()).video) frames.emplace_back(unit.bytes.begin(), unit.bytes.end());
   return frames;
-}
-
-bool WaitFor(const std::function<bool()>& done, double limit_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
 }
 
 class TelloLinkTest : public ::testing::Test {
@@ -88,12 +80,6 @@ class TelloLinkTest : public ::testing::Test {
     work_.reset();
     io_.stop();
     if (thread_.joinable()) thread_.join();
-  }
-
-  CommandResult Command(const std::function<void(DroneLink::ResultHandler)>& send) {
-    std::promise<CommandResult> result;
-    send([&](const CommandResult& r) { result.set_value(r); });
-    return result.get_future().get();
   }
 
   size_t Count(const std::vector<TelemetrySample>& v) {
@@ -146,19 +132,19 @@ TEST_F(TelloLinkTest, AnswersCommandsWithTypedResults) {
     std::lock_guard lock(mutex_);
     return telemetry_.back().battery_percent;
   }();
-  EXPECT_EQ(Command([&](auto done) { link_->Send("battery?", done); }).reply, fmt::format("{:.0f}", battery));
-  EXPECT_EQ(Command([&](auto done) { link_->Send("flip x", done); }).status, CommandStatus::kRefused);
+  EXPECT_EQ(Await([&](auto done) { link_->Send("battery?", done); }).reply, fmt::format("{:.0f}", battery));
+  EXPECT_EQ(Await([&](auto done) { link_->Send("flip x", done); }).status, CommandStatus::kRefused);
   // Flight control is off: nothing is sent.
-  EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
+  EXPECT_EQ(Await([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kDisabled);
   EXPECT_EQ(link_->Rc(0, 0.5, 0, 0), CommandStatus::kDisabled);
   EXPECT_TRUE(emulator_->stats().flight_commands.empty());
 }
 
 TEST_F(TelloLinkTest, FlightCommandsReachTheDroneWhenEnabled) {
   Start({}, true, 29089);
-  EXPECT_EQ(Command([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Await([&](auto done) { link_->Takeoff(done); }).status, CommandStatus::kOk);
   EXPECT_EQ(link_->Rc(0, 0.5, -1, 0.25), CommandStatus::kOk);
-  EXPECT_EQ(Command([&](auto done) { link_->Land(done); }).status, CommandStatus::kOk);
+  EXPECT_EQ(Await([&](auto done) { link_->Land(done); }).status, CommandStatus::kOk);
   ASSERT_TRUE(WaitFor([&] { return emulator_->stats().flight_commands.size() >= 3; }, 5.0));
   const auto commands = emulator_->stats().flight_commands;
   EXPECT_EQ(commands[0], "takeoff");

@@ -42,7 +42,8 @@ BebopLink::BebopLink(asio::io_context& io, const BebopSettings& settings, bool f
                  [this](std::span<const uint8_t> datagram) { SendDatagram(datagram); }),
       depacketizer_([this](std::span<const uint8_t> unit, Timestamp arrival) {
         if (video_handler_) video_handler_(unit, arrival);
-      }) {}
+      }),
+      monitor_("Bebop at " + settings.address, drone_address_, settings.lost_after_s, log_) {}
 
 BebopLink::~BebopLink() {
   running_ = false;
@@ -100,8 +101,7 @@ void BebopLink::Disconnect() {
     acked_.Clear();
     emergency_.Clear();
     handshaken_ = false;
-    std::lock_guard lock(health_mutex_);
-    health_.connected = false;
+    monitor_.Disconnected();
   });
 }
 
@@ -192,28 +192,9 @@ void BebopLink::Handshake(const DiscoveryReply& reply) {
   });
 }
 
-bool BebopLink::FromDrone(const asio::ip::address& sender) {
-  if (sender == drone_address_) return true;
-  std::lock_guard lock(health_mutex_);
-  ++health_.datagrams_foreign;
-  return false;
-}
-
-void BebopLink::Heard() {
-  last_packet_ = Clock::Now();
-  std::lock_guard lock(health_mutex_);
-  ++health_.datagrams_received;
-  if (!health_.connected) {
-    if (health_.datagrams_received > 1) ++health_.reconnects;
-    health_.connected = true;
-    log_->info("Bebop at {} connected", settings_.address);
-  }
-}
-
 void BebopLink::CountMalformed(const std::string& what) {
   log_->debug("malformed datagram from the Bebop: {}", what);
-  std::lock_guard lock(health_mutex_);
-  ++health_.datagrams_malformed;
+  monitor_.CountMalformed();
 }
 
 void BebopLink::ReceiveNetwork() {
@@ -221,8 +202,7 @@ void BebopLink::ReceiveNetwork() {
       asio::buffer(network_buffer_), network_sender_,
       [this](const boost::system::error_code& error, size_t size) {
         if (error || !running_) return;
-        if (FromDrone(network_sender_.address())) {
-          Heard();
+        if (monitor_.Accept(network_sender_.address())) {
           HandleDatagram({network_buffer_.data(), size}, Clock::Now());
         }
         ReceiveNetwork();
@@ -234,10 +214,9 @@ void BebopLink::ReceiveVideo() {
       asio::buffer(video_buffer_), video_sender_,
       [this](const boost::system::error_code& error, size_t size) {
         if (error || !running_) return;
-        if (FromDrone(video_sender_.address())) {
-          Heard();
+        if (monitor_.Accept(video_sender_.address())) {
           depacketizer_.Feed({video_buffer_.data(), size}, Clock::Now());
-          std::lock_guard lock(health_mutex_);
+          std::lock_guard lock(video_stats_mutex_);
           video_stats_ = depacketizer_.stats();
         }
         ReceiveVideo();
@@ -319,16 +298,7 @@ void BebopLink::Tick() {
   tick_timer_.async_wait([this](const boost::system::error_code& error) {
     if (error || !running_) return;
     const Timestamp now = Clock::Now();
-    bool connected = false;
-    {
-      std::lock_guard lock(health_mutex_);
-      const double silent_s = ToSeconds(now - last_packet_);
-      if (health_.connected && silent_s > settings_.lost_after_s) {
-        health_.connected = false;
-        log_->warn("Bebop silent for {:.1f} s: link lost, reconnecting", silent_s);
-      }
-      connected = health_.connected;
-    }
+    const bool connected = monitor_.CheckSilence();
     // While lost, repeat the handshake so a drone that comes back resumes navdata and video.
     if (!connected && !discovering_ && now - last_discovery_ >= kDiscoveryRetry) Discover();
     if (handshaken_ && now - last_ping_ >= kPingPeriod) {
@@ -408,10 +378,8 @@ CommandStatus BebopLink::Rc(double roll, double pitch, double yaw, double climb)
 }
 
 LinkHealth BebopLink::health() const {
-  std::lock_guard lock(health_mutex_);
-  LinkHealth health = health_;
-  health.last_packet_age_s =
-      health.datagrams_received == 0 ? -1.0 : ToSeconds(Clock::Now() - last_packet_);
+  LinkHealth health = monitor_.health();
+  std::lock_guard lock(video_stats_mutex_);
   health.datagrams_malformed += video_stats_.malformed;
   health.video_units = video_stats_.units;
   health.video_units_dropped = video_stats_.units_damaged + video_stats_.units_dropped;
@@ -419,7 +387,7 @@ LinkHealth BebopLink::health() const {
 }
 
 RtpStats BebopLink::video_stats() const {
-  std::lock_guard lock(health_mutex_);
+  std::lock_guard lock(video_stats_mutex_);
   return video_stats_;
 }
 

@@ -20,6 +20,7 @@
 #include "drivers/bebop/discovery.h"
 #include "drivers/bebop/rtp.h"
 #include "drivers/drone_link.h"
+#include "drivers/link_monitor.h"
 
 namespace amaius {
 
@@ -58,8 +59,6 @@ class BebopLink : public DroneLink {
   void SendDatagram(std::span<const uint8_t> datagram);
   void SendPcmd();
   void Tick();
-  bool FromDrone(const boost::asio::ip::address& sender);
-  void Heard();
   void CountMalformed(const std::string& what);
 
   boost::asio::io_context& io_;
@@ -83,13 +82,13 @@ class BebopLink : public DroneLink {
   bool discovering_ = false;
   bool handshaken_ = false;
   std::string last_failure_;  // logged once until something changes
-  Timestamp last_packet_{0}, last_discovery_{0}, last_ping_{0}, last_report_{0};
+  Timestamp last_discovery_{0}, last_ping_{0}, last_report_{0};
   std::array<int8_t, 4> sticks_{};  // roll, pitch, yaw, gaz in -100..100
   uint8_t pcmd_sequence_ = 0;
   TelemetryHandler telemetry_handler_;
   VideoHandler video_handler_;
-  mutable std::mutex health_mutex_;
-  LinkHealth health_;
+  LinkMonitor monitor_;
+  mutable std::mutex video_stats_mutex_;
   RtpStats video_stats_;
 };
 

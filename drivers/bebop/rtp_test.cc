@@ -180,10 +180,10 @@ TEST(Rtp, RandomBytesNeverGrowAUnitPastItsLimit) {
   std::mt19937 rng(5);
   Collector collector;
   for (int i = 0; i < 20000; ++i) {
-    Bytes packet(12 + rng() % 1400);
+    Bytes packet(13 + rng() % 1400);
     for (uint8_t& b : packet) b = static_cast<uint8_t>(rng());
     packet[0] = static_cast<uint8_t>(0x80 | (packet[0] & 0x3f));
-    packet[12 % packet.size()] = static_cast<uint8_t>(28 | (packet[12] & 0xe0));
+    packet[12] = static_cast<uint8_t>(28 | (packet[12] & 0xe0));  // mostly FU-A fragments
     collector.Feed(packet);
   }
   for (const Bytes& unit : collector.units) EXPECT_LE(unit.size(), RtpDepacketizer::kMaxUnitBytes);

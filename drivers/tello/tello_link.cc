@@ -22,7 +22,8 @@ TelloLink::TelloLink(asio::io_context& io, const TelloSettings& settings, bool f
       reply_timer_(io),
       tick_timer_(io),
       pace_timer_(io),
-      video_buffer_(65536) {}
+      video_buffer_(65536),
+      monitor_("Tello at " + settings.address, drone_.address(), settings.lost_after_s, log_) {}
 
 TelloLink::~TelloLink() {
   running_ = false;
@@ -78,27 +79,8 @@ void TelloLink::Disconnect() {
     state_socket_.close(ignored);
     video_socket_.close(ignored);
     while (!queue_.empty()) Finish(CommandStatus::kNotConnected, "");
-    std::lock_guard lock(health_mutex_);
-    health_.connected = false;
+    monitor_.Disconnected();
   });
-}
-
-bool TelloLink::FromDrone(const udp::endpoint& sender) {
-  if (sender.address() == drone_.address()) return true;
-  std::lock_guard lock(health_mutex_);
-  ++health_.datagrams_foreign;
-  return false;
-}
-
-void TelloLink::Heard() {
-  last_packet_ = Clock::Now();
-  std::lock_guard lock(health_mutex_);
-  ++health_.datagrams_received;
-  if (!health_.connected) {
-    if (health_.datagrams_received > 1) ++health_.reconnects;
-    health_.connected = true;
-    log_->info("Tello at {} connected", drone_.address().to_string());
-  }
 }
 
 void TelloLink::ReceiveCommandReply() {
@@ -116,8 +98,7 @@ void TelloLink::ReceiveState() {
     const Timestamp arrival = Clock::Now();
     const TelloParseResult parsed = ParseTelloState({state_buffer_.data(), size});
     if (!parsed.state) {
-      std::lock_guard lock(health_mutex_);
-      ++health_.datagrams_malformed;
+      monitor_.CountMalformed();
     } else if (telemetry_handler_) {
       telemetry_handler_(ToTelemetry(*parsed.state, arrival, velocity_unit_));
     }
@@ -129,16 +110,14 @@ void TelloLink::ReceiveVideo() {
     if (frame_.empty()) frame_arrival_ = Clock::Now();
     if (frame_.size() + size > kMaxFrameBytes) {
       frame_.clear();  // no end in sight: not a Tello frame
-      std::lock_guard lock(health_mutex_);
-      ++health_.video_units_dropped;
+      monitor_.CountVideoUnit(false);
       return;
     }
     frame_.insert(frame_.end(), video_buffer_.begin(), video_buffer_.begin() + static_cast<long>(size));
     if (size < kDatagramBytes) {
       if (video_handler_) video_handler_(frame_, frame_arrival_);
       frame_.clear();
-      std::lock_guard lock(health_mutex_);
-      ++health_.video_units;
+      monitor_.CountVideoUnit(true);
     }
   });
 }
@@ -206,16 +185,7 @@ void TelloLink::Tick() {
   tick_timer_.async_wait([this](const boost::system::error_code& error) {
     if (error || !running_) return;
     const Timestamp now = Clock::Now();
-    const double silent_s = ToSeconds(now - last_packet_);
-    bool connected = false;
-    {
-      std::lock_guard lock(health_mutex_);
-      if (health_.connected && silent_s > settings_.lost_after_s) {
-        health_.connected = false;
-        log_->warn("Tello silent for {:.1f} s: link lost, reconnecting", silent_s);
-      }
-      connected = health_.connected;
-    }
+    const bool connected = monitor_.CheckSilence();
     // While lost, repeat the handshake so the drone resumes state and video when it returns.
     if (!connected && queue_.empty() && ToSeconds(now - last_handshake_) >= settings_.lost_after_s) {
       last_handshake_ = now;
@@ -260,11 +230,6 @@ CommandStatus TelloLink::Rc(double roll, double pitch, double yaw, double climb)
   return CommandStatus::kOk;
 }
 
-LinkHealth TelloLink::health() const {
-  std::lock_guard lock(health_mutex_);
-  LinkHealth health = health_;
-  health.last_packet_age_s = health.datagrams_received == 0 ? -1.0 : ToSeconds(Clock::Now() - last_packet_);
-  return health;
-}
+LinkHealth TelloLink::health() const { return monitor_.health(); }
 
 }  // namespace amaius

@@ -5,13 +5,13 @@
 
 #include "drivers/asio.h"
 #include <deque>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/logging.h"
 #include "core/settings.h"
 #include "drivers/drone_link.h"
+#include "drivers/link_monitor.h"
 #include "drivers/tello/tello_state.h"
 
 namespace amaius {
@@ -54,10 +54,7 @@ class TelloLink : public DroneLink {
                               [this, &socket, &buffer, &sender, on_datagram](const boost::system::error_code& error,
                                                                              size_t size) {
                                 if (error || !running_) return;
-                                if (FromDrone(sender)) {
-                                  Heard();
-                                  on_datagram(size);
-                                }
+                                if (monitor_.Accept(sender.address())) on_datagram(size);
                                 Listen(socket, buffer, sender, on_datagram);
                               });
   }
@@ -68,8 +65,6 @@ class TelloLink : public DroneLink {
   void Finish(CommandStatus status, const std::string& reply);
   void ArmReplyTimer();
   void Tick();
-  bool FromDrone(const udp::endpoint& sender);
-  void Heard();
 
   boost::asio::io_context& io_;
   TelloSettings settings_;
@@ -89,13 +84,11 @@ class TelloLink : public DroneLink {
   bool in_flight_ = false;  // sent and waiting for its reply
   bool pacing_ = false;     // waiting to be sent (100 ms after the previous command)
   bool running_ = false;
-  Timestamp last_packet_{0};
   Timestamp last_command_{0};
   Timestamp last_handshake_{0};
   TelemetryHandler telemetry_handler_;
   VideoHandler video_handler_;
-  mutable std::mutex health_mutex_;
-  LinkHealth health_;
+  LinkMonitor monitor_;
 };
 
 }  // namespace amaius

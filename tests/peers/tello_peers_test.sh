@@ -5,24 +5,8 @@
 # says so and is skipped (exit 77): the npm clients only talk to 192.168.10.1.
 set -euo pipefail
 amaius=$1 build=$2 source=$3
-ns=amaius_tello_$$ outside=am$$ inside=dr$$
-if [[ $EUID -ne 0 ]] || ! ip netns add "$ns" 2>/dev/null; then
-  echo "tello peers: cannot make a network namespace here (needs root and iproute2): skipped"
-  exit 77
-fi
-cleanup() {
-  [[ -n ${emulator:-} ]] && kill "$emulator" 2>/dev/null || true
-  ip netns del "$ns" 2>/dev/null || true
-  ip link del "$outside" 2>/dev/null || true
-}
-trap cleanup EXIT
-ip link add "$outside" type veth peer name "$inside"
-ip link set "$inside" netns "$ns"
-ip addr add 192.168.10.2/24 dev "$outside"
-ip link set "$outside" up
-ip netns exec "$ns" ip addr add 192.168.10.1/24 dev "$inside"
-ip netns exec "$ns" ip link set "$inside" up
-ip netns exec "$ns" ip link set lo up
+source "$(dirname "$0")/drone_host.sh"
+make_drone_host tello 192.168.10
 
 recording="$build/peers/recording"
 if [[ ! -f $recording/meta.yaml ]]; then
