@@ -54,6 +54,9 @@ bebop:  # Parrot Bebop 2, ARSDK3 (ARNetworkAL over UDP, ARStream2 RTP video)
   pcmd_period_s: 0.05       # stick commands while flight control is on (the drone wants 25-50 ms)
   lost_after_s: 5.0         # silence that marks the link lost; it reconnects when the drone returns
 
+survey:  # the live survey (amaius survey)
+  map_period_s: 5.0         # the live map is rebuilt with the SLAM's latest poses this often
+
 sim:  # amaius sim render: how the simulated drone measures, films and detects
   velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)
   velocity_bias_m_s: 0.01       # standard deviation of a constant horizontal velocity bias

@@ -59,6 +59,8 @@ void Bind(ConfigReader& reader, BebopSettings& bebop) {
   reader.Read("lost_after_s", bebop.lost_after_s, 0.1, 60.0);
 }
 
+void Bind(ConfigReader& reader, SurveySettings& survey) { reader.Read("map_period_s", survey.map_period_s, 0.5, 600.0); }
+
 void Bind(ConfigReader& reader, TelloSettings& tello) {
   reader.Read("address", tello.address);
   reader.Read("command_port", tello.command_port, 1, 65535);
@@ -179,6 +181,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("link", [&](ConfigReader& r) { Bind(r, settings.link); });
   reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
   reader.Section("bebop", [&](ConfigReader& r) { Bind(r, settings.bebop); });
+  reader.Section("survey", [&](ConfigReader& r) { Bind(r, settings.survey); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Section("slam", [&](ConfigReader& r) { Bind(r, settings.slam); });
   reader.Section("mapping", [&](ConfigReader& r) { Bind(r, settings.mapping); });

@@ -75,6 +75,12 @@ struct BebopSettings {
   bool operator==(const BebopSettings&) const = default;
 };
 
+// The live survey (amaius survey, amaiusd).
+struct SurveySettings {
+  double map_period_s = 5.0;  // the live map is rebuilt with the SLAM's latest poses this often
+  bool operator==(const SurveySettings&) const = default;
+};
+
 // The simulator's sensor and detector models (amaius sim render).
 struct SimSettings {
   // Telemetry as the drone measures it, before the wire's rounding.
@@ -188,6 +194,7 @@ struct Settings {
   LinkSettings link;
   TelloSettings tello;
   BebopSettings bebop;
+  SurveySettings survey;
   SimSettings sim;
   SlamSettings slam;
   MappingSettings mapping;

@@ -21,6 +21,7 @@ constexpr const char* kHelp =
     "  replay   a recording re-emitted with its timing\n"
     "  slam     monocular SLAM on a recording or an image list\n"
     "  map      obstacles and the accessibility map of a recording\n"
+    "  survey   a live survey from a drone: the map as it flies, its exports at the end\n"
     "\n"
     "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
     "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   if (args[0] == "replay") return amaius::ReplayCommand(rest);
   if (args[0] == "slam") return amaius::SlamCommand(rest);
   if (args[0] == "map") return amaius::MapCommand(rest);
+  if (args[0] == "survey") return amaius::SurveyCommand(rest);
   std::fprintf(stderr, "amaius: unknown command '%s' (see amaius --help)\n", args[0].c_str());
   return amaius::kExitBadInput;
 }

@@ -14,5 +14,6 @@ int RecordCommand(const std::vector<std::string>& args);
 int ReplayCommand(const std::vector<std::string>& args);
 int SlamCommand(const std::vector<std::string>& args);
 int MapCommand(const std::vector<std::string>& args);
+int SurveyCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

@@ -13,8 +13,7 @@
 #include "daemon/commands.h"
 #include "drivers/recording/recording.h"
 #include "drivers/recording/replayer.h"
-#include "drivers/bebop/bebop_link.h"
-#include "drivers/tello/tello_link.h"
+#include "daemon/drone_links.h"
 #include "drivers/video/frame_checksum.h"
 #include "drivers/video/video_decoder.h"
 
@@ -37,7 +36,7 @@ CommandLine RecordSpec() {
 int Record(const CommandLine& cli) {
   if (!cli.Has("out")) throw UsageError("--out DIR is required");
   const std::string drone = cli.Get("drone", "tello");
-  if (drone != "tello" && drone != "bebop") throw UsageError("--drone: expected tello or bebop");
+  CheckDroneName(drone);
   std::vector<std::string> overrides;
   if (cli.Has("address")) overrides.push_back(drone + ".address=" + cli.Get("address"));
   const CommonSetup setup = LoadCommon(cli, overrides);
@@ -46,12 +45,9 @@ int Record(const CommandLine& cli) {
   boost::asio::io_context io;
   RecordingWriter recording(cli.Get("out"));
   std::mutex mutex;  // the link's handlers and the flush timer share the writer
-  std::unique_ptr<DroneLink> drone_link;
-  if (drone == "tello") {
-    drone_link = std::make_unique<TelloLink>(io, setup.settings.tello, /*flight_control=*/false);
-  } else {
-    drone_link = std::make_unique<BebopLink>(io, setup.settings.bebop, /*flight_control=*/false);
-  }
+  Settings observe_only = setup.settings;
+  observe_only.link.flight_control = false;  // recording never flies
+  const std::unique_ptr<DroneLink> drone_link = MakeDroneLink(io, drone, observe_only);
   DroneLink& link = *drone_link;
   link.OnTelemetry([&](const TelemetrySample& sample) {
     std::lock_guard lock(mutex);
@@ -92,9 +88,9 @@ int Record(const CommandLine& cli) {
   std::fprintf(stderr, "\n");
   const LinkHealth health = link.health();
   recording.Close({{"drone", drone},
-                   {"camera_profile", drone == "tello" ? "tello" : "bebop2"},
+                   {"camera_profile", DroneCameraProfile(drone)},
                    {"firmware", "unknown"},
-                   {"address", drone == "tello" ? setup.settings.tello.address : setup.settings.bebop.address},
+                   {"address", DroneAddress(drone, setup.settings)},
                    {"start_time", fmt::format("{}", std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()))},
                    {"datagrams_received", std::to_string(health.datagrams_received)},
                    {"datagrams_foreign", std::to_string(health.datagrams_foreign)},

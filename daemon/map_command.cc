@@ -74,20 +74,7 @@ int Run(const CommandLine& cli) {
     line.Finish();
     for (const std::string& warning : run.warnings) log->warn("{}", warning);
     WriteSurvey(run.map, run.meta, setup.settings.mapping, cli.Get("out"));
-    const auto stages = [](const char* name, const RefinementStages& s) {
-      return fmt::format("{:<7} raw {:>6}  valid {:>6}  merged {:>5}  reported {:>4}\n", name,
-                         s.raw, s.valid, s.merged, s.reported);
-    };
-    std::string text =
-        fmt::format("frames {}  volumes {}  detections without map points {}\n", run.map.frames,
-                    run.map.volumes.volumes, run.map.volumes.without_points);
-    text += stages("paper", run.map.paper.stages) + stages("amaius", run.map.amaius.stages);
-    for (const PassageReport& p : run.map.access.passages) {
-      text += fmt::format("passage {:<26} clear width {:.3f} m  {}\n", p.name, p.clear_width_m,
-                          p.verdicts.empty() ? "" : VerdictName(p.verdicts.front().verdict));
-    }
-    text += fmt::format("turning spaces {}  hazards {}\n", run.map.access.turning_spaces.size(),
-                        run.map.access.hazards.size());
+    const std::string text = MapSummaryText(run.map);
     std::fputs(text.c_str(), stdout);
     return kExitOk;
   } catch (const ConfigError&) {

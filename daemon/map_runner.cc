@@ -11,6 +11,7 @@
 #include "core/tum_trajectory.h"
 #include "core/umeyama.h"
 #include "daemon/slam_runner.h"
+#include "daemon/tracked_views.h"
 #include "sim/map_file.h"
 #include "sim/scene.h"
 #include "sim/surface_points.h"
@@ -34,14 +35,6 @@ std::map<int64_t, std::vector<Detection>> ReadDetections(const std::filesystem::
   return by_frame;
 }
 
-std::string NowUtc() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 std::filesystem::path SceneFile(const std::filesystem::path& dir) {
   try {
@@ -83,32 +76,19 @@ SurveyMap MapWithGroundTruth(const std::filesystem::path& dir, const Settings& s
   return mapper.Finish(seen, ids, options.routes);
 }
 
-struct TrackedFrame {
-  int64_t index;
-  double t_s;
-  std::vector<std::pair<uint64_t, Eigen::Vector2d>> points;  // id, pixel
-};
-
 SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings,
                       const CameraProfile& camera, const MapRunOptions& options,
                       const std::map<int64_t, std::vector<Detection>>& detections,
                       std::vector<std::string>& warnings) {
-  std::vector<TrackedFrame> tracked;
+  std::vector<TrackedView> tracked;
   SlamRunOptions slam_options;
   slam_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
                               const slam::Slam&) {
     if (options.progress) options.progress(frame.index + 1);
-    if (!result.has_pose || result.state != slam::TrackingState::kOk) return;
-    TrackedFrame f{frame.index, result.t_s, {}};
-    for (const slam::VisiblePoint& p : result.points) f.points.emplace_back(p.id, p.pixel);
-    tracked.push_back(std::move(f));
+    if (auto view = ViewOf(result)) tracked.push_back(std::move(*view));
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, slam_options);
   warnings.insert(warnings.end(), run.input_errors.begin(), run.input_errors.end());
-  // Everything in the final map's frame: poses that followed every later correction, points
-  // where the last bundle adjustment left them.
-  std::unordered_map<uint64_t, Eigen::Vector3d> position;
-  for (const auto& p : run.snapshot.points) position[p.id] = p.position_world;
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : run.frames) pose[p.t_s] = p.world_from_cam;
 
@@ -129,39 +109,11 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
     to_truth.linear() = fit->rotation;
     to_truth.translation() = fit->translation;
   }
-  SurveyMapper mapper(camera, settings.mapping);
-  int64_t skipped = 0;
-  for (const TrackedFrame& f : tracked) {
-    const auto found = pose.find(f.t_s);
-    if (found == pose.end()) {
-      ++skipped;
-      continue;
-    }
-    MapObservation observation;
-    observation.frame_index = f.index;
-    observation.t_s = f.t_s;
-    observation.world_from_cam = to_truth * found->second;
-    for (const auto& [id, pixel] : f.points) {
-      if (const auto p = position.find(id); p != position.end())
-        observation.points.push_back({id, to_truth * p->second, pixel});
-    }
-    if (observation.points.size() * 2 < f.points.size()) {  // a frame of another map
-      ++skipped;
-      continue;
-    }
-    if (const auto d = detections.find(f.index); d != detections.end())
-      observation.detections = d->second;
-    mapper.Add(observation);
-  }
-  if (skipped > 0)
-    warnings.push_back(fmt::format("{} tracked frames not in the exported map", skipped));
-  std::vector<Eigen::Vector3d> points;
-  std::vector<uint64_t> ids;
-  for (const auto& p : run.snapshot.points) {
-    points.push_back(to_truth * p.position_world);
-    ids.push_back(p.id);
-  }
-  return mapper.Finish(points, ids, options.routes);
+  ViewMapping mapped = MapTrackedViews(tracked, detections, run.snapshot, run.frames, to_truth, camera,
+                                       settings.mapping, options.routes);
+  if (mapped.views_skipped > 0)
+    warnings.push_back(fmt::format("{} tracked frames not in the exported map", mapped.views_skipped));
+  return std::move(mapped.map);
 }
 
 }  // namespace
@@ -194,6 +146,31 @@ MapFile PassagesAsMapFile(const SurveyMap& map) {
   for (const PassageReport& p : map.access.passages)
     file.passages.push_back({p.name, p.from_m, p.to_m, p.clear_width_m});
   return file;
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::string MapSummaryText(const SurveyMap& map) {
+  const auto stages = [](const char* name, const RefinementStages& s) {
+    return fmt::format("{:<7} raw {:>6}  valid {:>6}  merged {:>5}  reported {:>4}\n", name, s.raw, s.valid, s.merged,
+                       s.reported);
+  };
+  std::string text = fmt::format("frames {}  volumes {}  detections without map points {}\n", map.frames,
+                                 map.volumes.volumes, map.volumes.without_points);
+  text += stages("paper", map.paper.stages) + stages("amaius", map.amaius.stages);
+  for (const PassageReport& p : map.access.passages) {
+    text += fmt::format("passage {:<26} clear width {:.3f} m  {}\n", p.name, p.clear_width_m,
+                        p.verdicts.empty() ? "" : VerdictName(p.verdicts.front().verdict));
+  }
+  text += fmt::format("turning spaces {}  hazards {}\n", map.access.turning_spaces.size(), map.access.hazards.size());
+  return text;
 }
 
 MapRun RunMapping(const std::filesystem::path& dir, const Settings& settings,

@@ -45,6 +45,13 @@ std::vector<Route> ReadRoutes(const std::filesystem::path& file);
 // passages as routes (the setting of the mapping acceptance figures).
 MapRunOptions GroundTruthOptions(const std::filesystem::path& dir);
 
+// The time now, as the report's created_utc has it.
+std::string NowUtc();
+
+// What a map holds, as `amaius map` and `amaius survey` print it: the objects after each
+// refinement stage for both modes, the passages with their verdicts, turning spaces, hazards.
+std::string MapSummaryText(const SurveyMap& map);
+
 // Objects and passages as the evaluators read them.
 MapFile ObjectsAsMapFile(const Refinement& refinement);
 MapFile PassagesAsMapFile(const SurveyMap& map);

@@ -1,0 +1,146 @@
+// amaius survey: a live survey in the foreground. The drone's link feeds the pipeline (decoding,
+// SLAM, detectors, mapper); a status line says how it goes; on Ctrl-C, SIGTERM or --duration
+// the final map and every export are written.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "core/logging.h"
+#include "daemon/cli_common.h"
+#include "daemon/commands.h"
+#include "daemon/drone_links.h"
+#include "daemon/map_runner.h"
+#include "daemon/progress_line.h"
+#include "daemon/slam_runner.h"
+#include "daemon/survey_pipeline.h"
+#include "detect/model_files.h"
+
+namespace amaius {
+namespace {
+
+CommandLine SurveySpec() {
+  CommandLine cli("amaius survey --drone tello|bebop [--address IP] --out DIR [options]",
+                  "Surveys live from a drone: its video and telemetry go through the SLAM, the\n"
+                  "obstacle detector and the mapper as they arrive, with a status line (link,\n"
+                  "battery, tracked frames per second, tracking state, scale, objects, passages).\n"
+                  "On Ctrl-C, SIGTERM or --duration it writes the final map's exports (report.json,\n"
+                  "floorplan.svg/png, occupancy.pgm/yaml, map.ply, map.geojson) and the SLAM's\n"
+                  "trajectories into DIR. amaius only observes unless link.flight_control is on.");
+  cli.Option("drone", "NAME", "tello (default) or bebop")
+      .Option("address", "IP", "the drone's address (default tello.address or bebop.address)")
+      .Option("out", "DIR", "output folder (created)")
+      .Option("duration", "S", "stop after S seconds (default: until interrupted)")
+      .Flag("no-detector", "map without obstacle detection (free space and passages only)");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+std::string StatusLine(const LinkHealth& link, const SurveyStatus& status) {
+  std::string stages;
+  for (const StageStats& stage : status.stages) {
+    if (stage.dropped > 0) stages += fmt::format("  {} dropped {}", stage.name, stage.dropped);
+  }
+  return fmt::format("{}  battery {}  {:.1f} fps  {}  scale {:.3f}{}  {} objects  {} passages{}",
+                     link.connected ? "connected" : "waiting for the drone",
+                     status.battery_percent < 0 ? std::string("?") : fmt::format("{:.0f}%", status.battery_percent),
+                     status.tracked_fps, status.tracking, status.scale, status.metric ? " metric" : "",
+                     status.objects, status.passages, stages);
+}
+
+int Survey(const CommandLine& cli) {
+  if (!cli.Has("out")) throw UsageError("--out DIR is required");
+  const std::string drone = cli.Get("drone", "tello");
+  CheckDroneName(drone);
+  std::vector<std::string> overrides;
+  if (cli.Has("address")) overrides.push_back(drone + ".address=" + cli.Get("address"));
+  const CommonSetup setup = LoadCommon(cli, overrides);
+  const int duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
+  const std::filesystem::path out = cli.Get("out");
+  auto log = ModuleLogger("survey");
+
+  std::optional<ModelFiles> model;
+  CameraProfile camera;
+  try {
+    if (!cli.Has("no-detector")) model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
+    camera = LoadCameraProfile(ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir));
+    std::filesystem::create_directories(out);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+
+  SurveyPipeline pipeline(setup.settings, camera, model);
+  boost::asio::io_context io;
+  const std::unique_ptr<DroneLink> link = MakeDroneLink(io, drone, setup.settings);
+  link->OnTelemetry([&](const TelemetrySample& sample) { pipeline.AddTelemetry(sample); });
+  link->OnVideo([&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
+  boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+  signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
+  const bool terminal = ProgressLine::StderrIsTerminal();
+  boost::asio::steady_timer tick(io);
+  const auto start = std::chrono::steady_clock::now();
+  int64_t seconds = 0;
+  std::function<void()> every_second = [&] {
+    tick.expires_after(std::chrono::seconds(1));
+    tick.async_wait([&](const boost::system::error_code& error) {
+      if (error) return;
+      ++seconds;
+      const std::string line = StatusLine(link->health(), pipeline.status());
+      if (terminal) {
+        std::fprintf(stderr, "\r%s\033[K", line.c_str());
+      } else if (seconds % 5 == 0) {
+        log->info("{}", line);
+      }
+      if (duration_s > 0 && std::chrono::steady_clock::now() - start >= std::chrono::seconds(duration_s)) {
+        io.stop();
+        return;
+      }
+      every_second();
+    });
+  };
+  log->info("surveying from the {} at {}; results in {}", drone, DroneAddress(drone, setup.settings), out.string());
+  link->Connect();
+  every_second();
+  io.run();
+  if (terminal) std::fputc('\n', stderr);
+  const LinkHealth health = link->health();
+
+  log->info("stopping: building the final map");
+  const SurveyResult result = pipeline.Finish();
+  SurveyMetadata meta;
+  meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
+  meta.poses = "slam";
+  meta.detections = model ? setup.settings.detector.model : "none";
+  meta.created_utc = NowUtc();
+  try {
+    WriteSurvey(result.map, meta, setup.settings.mapping, out);
+    SlamRun slam;
+    slam.summary = result.slam;
+    slam.snapshot = result.snapshot;
+    slam.keyframes = result.keyframes;
+    slam.frames = result.frames;
+    WriteSlamOutputs(slam, out);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());  // a full disk or a folder that cannot be written
+  }
+  std::printf("link: %llu datagrams, %llu foreign, %llu malformed, %llu video units (%llu damaged or dropped)\n",
+              static_cast<unsigned long long>(health.datagrams_received),
+              static_cast<unsigned long long>(health.datagrams_foreign),
+              static_cast<unsigned long long>(health.datagrams_malformed),
+              static_cast<unsigned long long>(health.video_units),
+              static_cast<unsigned long long>(health.video_units_dropped));
+  std::printf("slam: %lld frames, %lld tracked, %zu keyframes, %zu points, %d maps\n",
+              static_cast<long long>(result.slam.frames), static_cast<long long>(result.slam.tracked),
+              result.slam.keyframes, result.slam.points, result.slam.maps);
+  std::fputs(MapSummaryText(result.map).c_str(), stdout);
+  std::printf("-> %s\n", out.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int SurveyCommand(const std::vector<std::string>& args) {
+  return RunGuarded("amaius survey", SurveySpec(), Survey, args);
+}
+
+}  // namespace amaius

@@ -1,0 +1,188 @@
+#include "daemon/survey_pipeline.h"
+
+#include "core/logging.h"
+#include "detect/yolo_detector.h"
+
+namespace amaius {
+namespace {
+
+double MsSince(Timestamp start) { return ToSeconds(Clock::Now() - start) * 1e3; }
+
+// A live SLAM keeps up instead of waiting for its mapper.
+SlamSettings LiveSlam(SlamSettings slam) {
+  slam.wait_for_mapping = false;
+  return slam;
+}
+
+}  // namespace
+
+SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model)
+    : settings_(settings), camera_(camera), slam_(LiveSlam(settings.slam), camera), detecting_(model.has_value()) {
+  decode_thread_ = std::thread([this] { Decode(); });
+  track_thread_ = std::thread([this] { Track(); });
+  map_thread_ = std::thread([this] { MapLoop(); });
+  if (model) {
+    const int workers = std::max(1, settings.detector.workers);
+    for (int i = 0; i < workers; ++i) detect_threads_.emplace_back([this, model] { Detect(*model); });
+  }
+}
+
+SurveyPipeline::~SurveyPipeline() {
+  if (!finishing_) Finish();
+}
+
+void SurveyPipeline::AddTelemetry(const TelemetrySample& sample) {
+  slam_.AddTelemetry(sample);
+  std::lock_guard lock(status_mutex_);
+  status_.battery_percent = sample.battery_percent;
+  ++status_.telemetry_samples;
+}
+
+void SurveyPipeline::AddVideo(std::span<const uint8_t> access_unit, Timestamp arrival) {
+  if (finishing_) return;
+  if (units_.PushDropOldest({{access_unit.begin(), access_unit.end()}, arrival})) decode_meter_.Dropped();
+}
+
+void SurveyPipeline::Decode() {
+  VideoDecoderOptions options = VideoDecoderOptions::From(settings_.video);
+  options.want_bgr = detecting_;
+  VideoDecoder decoder(options);
+  int64_t decoded = 0;
+  const auto on_frame = [&](Frame&& frame) {
+    ++decoded;
+    if (frames_.PushDropOldest(std::move(frame))) track_meter_.Dropped();
+  };
+  while (std::optional<Unit> unit = units_.Pop()) {
+    const Timestamp start = Clock::Now();
+    decoder.Feed(unit->bytes, unit->arrival, on_frame);
+    decoder.EndOfAccessUnit(on_frame);  // links deliver whole access units
+    decode_meter_.Done(MsSince(start));
+    std::lock_guard lock(status_mutex_);
+    status_.frames_decoded = decoded;
+  }
+  decoder.Flush(on_frame);
+  frames_.Close();
+}
+
+void SurveyPipeline::Track() {
+  const auto period = std::chrono::duration_cast<Timestamp>(std::chrono::duration<double>(settings_.survey.map_period_s));
+  Timestamp last_map = Clock::Now();
+  while (std::optional<Frame> frame = frames_.Pop()) {
+    if (frame->gray.cols != camera_.width_px || frame->gray.rows != camera_.height_px) {
+      track_meter_.Dropped();  // not this camera's frames: say so once in a while
+      ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked", frame->index,
+                                   frame->gray.cols, frame->gray.rows, camera_.width_px, camera_.height_px);
+      continue;
+    }
+    const Timestamp start = Clock::Now();
+    const slam::TrackResult result = slam_.Track(*frame);
+    track_meter_.Done(MsSince(start));
+    std::optional<TrackedView> view = ViewOf(result);
+    {
+      std::lock_guard lock(status_mutex_);
+      status_.tracking = result.state == slam::TrackingState::kOk     ? "tracking"
+                         : result.state == slam::TrackingState::kLost ? "lost"
+                                                                      : "initialising";
+      status_.metric = result.metric;
+      if (view) ++status_.frames_tracked;
+    }
+    if (view) {
+      {
+        std::lock_guard lock(views_mutex_);
+        views_.push_back(std::move(*view));
+      }
+      if (detecting_ && detect_.PushDropOldest(std::move(*frame))) detect_meter_.Dropped();
+    }
+    if (Clock::Now() - last_map >= period) {
+      last_map = Clock::Now();
+      const slam::SlamSummary summary = slam_.Summary();
+      {
+        std::lock_guard lock(status_mutex_);
+        status_.scale = summary.scale.empty() ? 1.0 : summary.scale.back().scale;
+      }
+      // Read here, between frames: the SLAM's state is only consistent on its own thread.
+      if (map_inputs_.PushDropOldest({slam_.map_snapshot(), slam_.FrameTrajectory()})) map_meter_.Dropped();
+    }
+  }
+  detect_.Close();
+  map_inputs_.Close();
+}
+
+void SurveyPipeline::Detect(const ModelFiles& model) {
+  YoloDetector detector(model, YoloOptions::From(settings_.detector));
+  while (std::optional<Frame> frame = detect_.Pop()) {
+    const Timestamp start = Clock::Now();
+    std::vector<Detection> detections = detector.Detect(*frame);
+    detect_meter_.Done(MsSince(start));
+    std::lock_guard lock(views_mutex_);
+    detections_[frame->index] = std::move(detections);
+  }
+}
+
+void SurveyPipeline::MapLoop() {
+  while (std::optional<MapInput> input = map_inputs_.Pop()) Rebuild(*input);
+}
+
+void SurveyPipeline::Rebuild(const MapInput& input) {
+  const Timestamp start = Clock::Now();
+  std::vector<TrackedView> views;
+  std::map<int64_t, std::vector<Detection>> detections;
+  {
+    std::lock_guard lock(views_mutex_);
+    views = views_;
+    detections = detections_;
+  }
+  auto map = std::make_shared<SurveyMap>(MapTrackedViews(views, detections, input.snapshot, input.frames,
+                                                         Eigen::Isometry3d::Identity(), camera_,
+                                                         settings_.mapping, {})
+                                             .map);
+  map_meter_.Done(MsSince(start));
+  std::lock_guard lock(status_mutex_);
+  status_.objects = map->objects().objects.size();
+  status_.passages = map->access.passages.size();
+  map_ = std::move(map);
+}
+
+SurveyStatus SurveyPipeline::status() {
+  std::lock_guard lock(status_mutex_);
+  const Timestamp now = Clock::Now();
+  const double period_s = ToSeconds(now - last_status_);
+  if (last_status_ != Timestamp{0} && period_s > 0) {
+    status_.tracked_fps = static_cast<double>(status_.frames_tracked - tracked_at_last_status_) / period_s;
+  }
+  last_status_ = now;
+  tracked_at_last_status_ = status_.frames_tracked;
+  SurveyStatus status = status_;
+  status.stages = {decode_meter_.Take(units_.Size()), track_meter_.Take(frames_.Size()),
+                   detect_meter_.Take(detect_.Size()), map_meter_.Take(map_inputs_.Size())};
+  return status;
+}
+
+std::shared_ptr<const SurveyMap> SurveyPipeline::map() const {
+  std::lock_guard lock(status_mutex_);
+  return map_;
+}
+
+SurveyResult SurveyPipeline::Finish() {
+  finishing_ = true;
+  units_.Close();
+  decode_thread_.join();
+  track_thread_.join();  // it closes the detector and mapper queues when done
+  for (std::thread& thread : detect_threads_) thread.join();
+  map_thread_.join();
+  slam_.Finish();
+  SurveyResult result;
+  result.slam = slam_.Summary();
+  result.snapshot = slam_.map_snapshot();
+  result.keyframes = result.snapshot.keyframes;
+  result.frames = slam_.FrameTrajectory();
+  std::lock_guard lock(views_mutex_);
+  ViewMapping mapped = MapTrackedViews(views_, detections_, result.snapshot, result.frames, Eigen::Isometry3d::Identity(),
+                                       camera_, settings_.mapping, {});
+  result.map = std::move(mapped.map);
+  result.views = static_cast<int64_t>(views_.size());
+  result.views_skipped = mapped.views_skipped;
+  return result;
+}
+
+}  // namespace amaius

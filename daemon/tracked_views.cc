@@ -1,0 +1,58 @@
+#include "daemon/tracked_views.h"
+
+#include <unordered_map>
+
+namespace amaius {
+
+std::optional<TrackedView> ViewOf(const slam::TrackResult& result) {
+  if (!result.has_pose || result.state != slam::TrackingState::kOk) return std::nullopt;
+  TrackedView view{result.frame_index, result.t_s, {}};
+  view.points.reserve(result.points.size());
+  for (const slam::VisiblePoint& p : result.points) view.points.emplace_back(p.id, p.pixel);
+  return view;
+}
+
+ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
+                            const std::map<int64_t, std::vector<Detection>>& detections,
+                            const slam::MapSnapshot& snapshot, const Trajectory& frames,
+                            const Eigen::Isometry3d& to_world, const CameraProfile& camera,
+                            const MappingSettings& settings, const std::vector<Route>& routes) {
+  std::unordered_map<uint64_t, Eigen::Vector3d> position;
+  for (const auto& p : snapshot.points) position[p.id] = p.position_world;
+  std::map<double, Eigen::Isometry3d> pose;
+  for (const StampedPose& p : frames) pose[p.t_s] = p.world_from_cam;
+
+  ViewMapping result;
+  SurveyMapper mapper(camera, settings);
+  for (const TrackedView& view : views) {
+    const auto found = pose.find(view.t_s);
+    if (found == pose.end()) {
+      ++result.views_skipped;
+      continue;
+    }
+    MapObservation observation;
+    observation.frame_index = view.index;
+    observation.t_s = view.t_s;
+    observation.world_from_cam = to_world * found->second;
+    for (const auto& [id, pixel] : view.points) {
+      if (const auto p = position.find(id); p != position.end())
+        observation.points.push_back({id, to_world * p->second, pixel});
+    }
+    if (observation.points.size() * 2 < view.points.size()) {  // a frame of another map
+      ++result.views_skipped;
+      continue;
+    }
+    if (const auto d = detections.find(view.index); d != detections.end()) observation.detections = d->second;
+    mapper.Add(observation);
+  }
+  std::vector<Eigen::Vector3d> points;
+  std::vector<uint64_t> ids;
+  for (const auto& p : snapshot.points) {
+    points.push_back(to_world * p.position_world);
+    ids.push_back(p.id);
+  }
+  result.map = mapper.Finish(points, ids, routes);
+  return result;
+}
+
+}  // namespace amaius
