@@ -23,6 +23,13 @@ amaius_test(record_replay_test
 target_compile_definitions(record_replay_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(record_replay_test amaius)
 
+amaius_test(survey_test
+  SOURCES survey_test.cc
+  DEPS amaius_sim
+  LABELS integration)
+target_compile_definitions(survey_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
+add_dependencies(survey_test amaius)
+
 # Independent npm clients against each emulator in its own network namespace (needs root;
 # skipped with a message otherwise).
 if(NOT AMAIUS_FUZZ AND NOT AMAIUS_SANITIZE)

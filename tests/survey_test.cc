@@ -1,0 +1,75 @@
+// amaius survey end to end over loopback, for each drone's emulator streaming a simulated flight:
+// the link, the SLAM, the detector and the mapper run live, and on --duration every export is
+// written and reads back.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+
+#include "core/settings.h"
+#include "core/tum_trajectory.h"
+#include "sim/scene.h"
+#include "sim/survey_render.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DroneCase {
+  std::string drone;
+  Drone sim_drone;
+  std::string camera;
+  std::string emulator_ports;  // amaius sim DRONE options
+  std::string link_ports;      // the matching settings of amaius survey
+};
+
+class Survey : public ::testing::TestWithParam<DroneCase> {};
+
+TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
+  const DroneCase& drone = GetParam();
+  const fs::path dir = fs::temp_directory_path() / ("amaius_survey_" + drone.drone);
+  fs::remove_all(dir);
+  const fs::path source = dir / "flight", out = dir / "out";
+  const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
+  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath(drone.camera, DefaultConfigDir())),
+               {.drone = drone.sim_drone, .duration_s = 16}, source);
+
+  const std::string amaius = AMAIUS_BINARY;
+  FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
+                          drone.emulator_ports + " --duration 22 --log-level warn 2>&1").c_str(), "r");
+  ASSERT_NE(emulator, nullptr);
+  const int status = std::system((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() +
+                                  " " + drone.link_ports + " --log-level warn > " + (dir / "survey.txt").string() +
+                                  " 2>&1").c_str());
+  pclose(emulator);
+  ASSERT_EQ(status, 0);
+
+  for (const char* file : {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm", "occupancy.yaml",
+                           "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const YAML::Node report = YAML::LoadFile((out / "report.json").string());
+  EXPECT_EQ(report["schema"].as<std::string>(), "amaius.report/1");
+  EXPECT_TRUE(report["objects"].IsSequence());
+  EXPECT_TRUE(report["passages"].IsSequence());
+  // The SLAM tracked the live stream: a good share of the 16 s at 30 fps (frames a busy stage
+  // could not take were dropped, latest wins).
+  const Trajectory frames = ReadTumTrajectory(out / "trajectory.txt");
+  EXPECT_GT(frames.size(), 100u);
+  const YAML::Node summary = YAML::LoadFile((out / "summary.yaml").string());
+  EXPECT_GE(summary["keyframes"].as<int>(), 5);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Drones, Survey,
+    ::testing::Values(DroneCase{"tello", Drone::kTello, "tello", "--port 33889 --state-port 33890 --video-port 33891",
+                                "--set tello.address=127.0.0.1 --set tello.command_port=33889 --set tello.state_port=33890 "
+                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3"},
+                      DroneCase{"bebop", Drone::kBebop, "bebop2", "--port 33944 --c2d-port 33945 --stream-port 33946",
+                                "--set bebop.address=127.0.0.1 --set bebop.discovery_port=33944 --set bebop.d2c_port=33948 "
+                                "--set bebop.stream_port=33949 --set bebop.control_port=33950"}),
+    [](const ::testing::TestParamInfo<DroneCase>& param) { return param.param.drone; });
+
+}  // namespace
+}  // namespace amaius
