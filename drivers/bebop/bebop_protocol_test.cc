@@ -230,6 +230,15 @@ TEST(Discovery, RejectsWhatIsNotAFlatObjectOrLacksItsPorts) {
   EXPECT_FALSE(ParseDiscoveryReply(std::string(5000, ' ') + "{}", error));
   EXPECT_FALSE(ParseFlatJson("{\"a\":\"unterminated}").error.empty());
   EXPECT_TRUE(ParseFlatJson("{}").error.empty());
+  EXPECT_FALSE(ParseFlatJson(R"({"a":"\u"zz"})").error.empty());  // \u wants four hex digits
+  EXPECT_EQ(ParseFlatJson(R"({"a":"\u00e9"})").members.at("a"), "\\u00e9");
+  // A request that parses formats to one that parses, however its names were escaped (found
+  // by the fuzzer: escaping had doubled a 3.6 kB request past the limit).
+  DiscoveryRequest wordy;
+  wordy.controller_name = std::string(3000, '"');
+  const auto cut = ParseDiscoveryRequest(FormatDiscoveryRequest(wordy), error);
+  ASSERT_TRUE(cut) << error;
+  EXPECT_EQ(cut->controller_name, std::string(256, '"'));
 }
 
 TEST(BebopNavdata, NedSpeedAndAttitudeBecomeAmaiusFrames) {

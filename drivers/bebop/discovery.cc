@@ -94,6 +94,9 @@ class FlatJsonParser {
           break;
         case 'u':  // kept as written: amaius only reads ports and names
           if (text_.size() - at_ < 4) return false;
+          for (size_t i = 0; i < 4; ++i) {
+            if (!std::isxdigit(static_cast<unsigned char>(text_[at_ + i]))) return false;
+          }
           out.append("\\u").append(text_.substr(at_, 4));
           at_ += 4;
           break;
@@ -137,9 +140,12 @@ bool ReadInt(const FlatJson& json, const char* key, int& value, int low, int hig
   return true;
 }
 
+// A JSON string of at most kMaxQuotedBytes of text, so that what parsed formats within the limit.
+constexpr size_t kMaxQuotedBytes = 256;
+
 std::string Quoted(const std::string& text) {
   std::string out = "\"";
-  for (const char c : text) {
+  for (const char c : std::string_view(text).substr(0, kMaxQuotedBytes)) {
     if (c == '"' || c == '\\') out.push_back('\\');
     if (static_cast<unsigned char>(c) >= 0x20) out.push_back(c);
   }

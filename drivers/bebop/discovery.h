@@ -39,6 +39,7 @@ struct DiscoveryReply {
 
 constexpr size_t kDiscoveryMaxBytes = 4096;
 
+// Names longer than 256 bytes are cut.
 std::string FormatDiscoveryRequest(const DiscoveryRequest& request);
 // Missing optional fields keep their defaults; a missing d2c_port or a port out of 1..65535 fails.
 std::optional<DiscoveryRequest> ParseDiscoveryRequest(std::string_view text, std::string& error);
