@@ -1,6 +1,6 @@
 amaius_library(amaius_core
   SOURCES camera_profile.cc coco_classes.cc config_reader.cc csv_file.cc detections_csv.cc labelled_boxes.cc
-          hungarian.cc logging.cc settings.cc telemetry_csv.cc tum_trajectory.cc umeyama.cc
+          flat_json.cc hungarian.cc logging.cc settings.cc telemetry_csv.cc tum_trajectory.cc umeyama.cc
   DEPS opencv_core Eigen3::Eigen yaml-cpp spdlog::spdlog Threads::Threads)
 target_compile_definitions(amaius_core PRIVATE AMAIUS_CONFIG_DIR="${AMAIUS_CONFIG_DIR}")
 

@@ -51,38 +51,41 @@ Eigen::Vector2d ToWgs84(const Eigen::Vector2d& xy_m, const MappingSettings& sett
           settings.origin_latitude_deg + north / kEarthRadiusM * 180 / M_PI};
 }
 
+std::string ObjectJson(const ObjectVolume& o, int64_t id) {
+  return fmt::format(
+      R"({{"id": {}, "class": "{}", "centre_m": {}, "size_m": {}, "yaw_rad": {:.4f}, "confidence": {:.3f}, )"
+      R"("observations": {}, "first_seen_s": {:.3f}, "last_seen_s": {:.3f}, "points": {}}})",
+      id, Escape(o.class_name), Vec(o.box.centre_m), Vec(o.box.size_m), o.box.yaw_rad, o.confidence, o.appearances,
+      o.first_seen_s, o.last_seen_s, o.point_ids.size());
+}
+
+std::string PassageJson(const PassageReport& p) {
+  std::vector<std::string> verdicts, limiters;
+  for (const auto& v : p.verdicts) {
+    verdicts.push_back(fmt::format(R"({{"profile": "{}", "verdict": "{}", "narrow_length_m": {:.3f}}})",
+                                   Escape(v.profile), VerdictName(v.verdict), v.narrow_length_m));
+  }
+  for (const auto& l : p.limiters) {
+    limiters.push_back(fmt::format(R"({{"object": {}, "width_gained_m": {:.3f}}})", l.object, l.width_gained_m));
+  }
+  return fmt::format(
+      R"({{"name": "{}", "declared": {}, "from_m": {}, "to_m": {}, "length_m": {:.3f}, "clear_width_m": {:.4f}, )"
+      R"("narrowest_m": {}, "verdicts": [{}], "limiting_objects": [{}]}})",
+      Escape(p.name), p.declared, Vec(p.from_m), Vec(p.to_m), p.length_m, p.clear_width_m, Vec(p.narrowest_m),
+      fmt::join(verdicts, ", "), fmt::join(limiters, ", "));
+}
+
+std::string HazardJson(const Hazard& h) {
+  return fmt::format(R"({{"object": {}, "kind": "protruding", "underside_m": {:.3f}, "protrusion_m": {:.3f}}})",
+                     h.object, h.underside_m, h.protrusion_m);
+}
+
 std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
                        const MappingSettings& settings) {
   std::vector<std::string> objects, passages, hazards, turning;
-  for (const ObjectVolume& o : map.objects().objects) {
-    objects.push_back(fmt::format(
-        R"({{"id": {}, "class": "{}", "centre_m": {}, "size_m": {}, "yaw_rad": {:.4f}, "confidence": {:.3f}, )"
-        R"("observations": {}, "first_seen_s": {:.3f}, "last_seen_s": {:.3f}, "points": {}}})",
-        o.id, Escape(o.class_name), Vec(o.box.centre_m), Vec(o.box.size_m), o.box.yaw_rad,
-        o.confidence, o.appearances, o.first_seen_s, o.last_seen_s, o.point_ids.size()));
-  }
-  for (const PassageReport& p : map.access.passages) {
-    std::vector<std::string> verdicts, limiters;
-    for (const auto& v : p.verdicts) {
-      verdicts.push_back(
-          fmt::format(R"({{"profile": "{}", "verdict": "{}", "narrow_length_m": {:.3f}}})",
-                      Escape(v.profile), VerdictName(v.verdict), v.narrow_length_m));
-    }
-    for (const auto& l : p.limiters) {
-      limiters.push_back(
-          fmt::format(R"({{"object": {}, "width_gained_m": {:.3f}}})", l.object, l.width_gained_m));
-    }
-    passages.push_back(fmt::format(
-        R"({{"name": "{}", "declared": {}, "from_m": {}, "to_m": {}, "length_m": {:.3f}, "clear_width_m": {:.4f}, )"
-        R"("narrowest_m": {}, "verdicts": [{}], "limiting_objects": [{}]}})",
-        Escape(p.name), p.declared, Vec(p.from_m), Vec(p.to_m), p.length_m, p.clear_width_m,
-        Vec(p.narrowest_m), fmt::join(verdicts, ", "), fmt::join(limiters, ", ")));
-  }
-  for (const Hazard& h : map.access.hazards) {
-    hazards.push_back(fmt::format(
-        R"({{"object": {}, "kind": "protruding", "underside_m": {:.3f}, "protrusion_m": {:.3f}}})",
-        h.object, h.underside_m, h.protrusion_m));
-  }
+  for (const ObjectVolume& o : map.objects().objects) objects.push_back(ObjectJson(o, o.id));
+  for (const PassageReport& p : map.access.passages) passages.push_back(PassageJson(p));
+  for (const Hazard& h : map.access.hazards) hazards.push_back(HazardJson(h));
   for (const TurningSpace& t : map.access.turning_spaces) {
     turning.push_back(fmt::format(R"({{"centre_m": {}, "clear_diameter_m": {:.3f}}})",
                                   Vec(t.centre_m), t.clear_diameter_m));

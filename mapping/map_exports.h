@@ -23,6 +23,12 @@ struct SurveyMetadata {
   std::string created_utc;
 };
 
+// One object, passage or hazard as report.json and the live protocol write it; id replaces
+// the object's own (the live map keeps ids stable across rebuilds).
+std::string ObjectJson(const ObjectVolume& object, int64_t id);
+std::string PassageJson(const PassageReport& passage);
+std::string HazardJson(const Hazard& hazard);
+
 std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
                        const MappingSettings& settings);
 std::string GeoJson(const SurveyMap& map, const MappingSettings& settings);

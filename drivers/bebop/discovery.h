@@ -3,20 +3,13 @@
 // numbers and strings; numbers may arrive quoted (node-bebop sends "d2c_port":"43210").
 #pragma once
 
-#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 
-namespace amaius {
+#include "core/flat_json.h"
 
-// A flat JSON object's members as text (strings unescaped, numbers and literals as written).
-// Nested objects or arrays, bad syntax, more than 64 members or input past 4096 bytes: error.
-struct FlatJson {
-  std::map<std::string, std::string> members;
-  std::string error;  // empty when it parsed
-};
-FlatJson ParseFlatJson(std::string_view text);
+namespace amaius {
 
 struct DiscoveryRequest {
   std::string controller_type = "computer";
