@@ -57,6 +57,16 @@ bebop:  # Parrot Bebop 2, ARSDK3 (ARNetworkAL over UDP, ARStream2 RTP video)
 survey:  # the live survey (amaius survey)
   map_period_s: 5.0         # the live map is rebuilt with the SLAM's latest poses this often
 
+server:  # the map-update server: TCP, JSON Lines (docs/protocol.md)
+  enabled: true
+  listen: 127.0.0.1         # an address other than loopback needs a token
+  port: 7420
+  token: ""                 # clients send {"type": "auth", "token": ...} first when set
+  max_clients: 64
+  client_queue_kb: 4096     # a client this far behind is dropped, with the reason logged
+  max_bad_lines: 10         # malformed requests before a client is disconnected
+  pose_rate_hz: 5           # pose lines per second
+
 sim:  # amaius sim render: how the simulated drone measures, films and detects
   velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)
   velocity_bias_m_s: 0.01       # standard deviation of a constant horizontal velocity bias

@@ -61,6 +61,17 @@ void Bind(ConfigReader& reader, BebopSettings& bebop) {
 
 void Bind(ConfigReader& reader, SurveySettings& survey) { reader.Read("map_period_s", survey.map_period_s, 0.5, 600.0); }
 
+void Bind(ConfigReader& reader, ServerSettings& server) {
+  reader.Read("enabled", server.enabled);
+  reader.Read("listen", server.listen);
+  reader.Read("port", server.port, 1, 65535);
+  reader.Read("token", server.token);
+  reader.Read("max_clients", server.max_clients, 1, 10000);
+  reader.Read("client_queue_kb", server.client_queue_kb, 16, 1 << 20);
+  reader.Read("max_bad_lines", server.max_bad_lines, 1, 10000);
+  reader.Read("pose_rate_hz", server.pose_rate_hz, 0.1, 100.0);
+}
+
 void Bind(ConfigReader& reader, TelloSettings& tello) {
   reader.Read("address", tello.address);
   reader.Read("command_port", tello.command_port, 1, 65535);
@@ -182,6 +193,7 @@ Settings BindSettings(YAML::Node root, const std::string& source,
   reader.Section("tello", [&](ConfigReader& r) { Bind(r, settings.tello); });
   reader.Section("bebop", [&](ConfigReader& r) { Bind(r, settings.bebop); });
   reader.Section("survey", [&](ConfigReader& r) { Bind(r, settings.survey); });
+  reader.Section("server", [&](ConfigReader& r) { Bind(r, settings.server); });
   reader.Section("sim", [&](ConfigReader& r) { Bind(r, settings.sim); });
   reader.Section("slam", [&](ConfigReader& r) { Bind(r, settings.slam); });
   reader.Section("mapping", [&](ConfigReader& r) { Bind(r, settings.mapping); });

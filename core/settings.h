@@ -81,6 +81,19 @@ struct SurveySettings {
   bool operator==(const SurveySettings&) const = default;
 };
 
+// The map-update server (TCP, JSON Lines: docs/protocol.md).
+struct ServerSettings {
+  bool enabled = true;
+  std::string listen = "127.0.0.1";  // elsewhere needs a token
+  int port = 7420;
+  std::string token;                 // clients send it first; required unless on loopback
+  int max_clients = 64;
+  int client_queue_kb = 4096;        // a client this far behind is dropped
+  int max_bad_lines = 10;            // malformed requests before a client is disconnected
+  double pose_rate_hz = 5;
+  bool operator==(const ServerSettings&) const = default;
+};
+
 // The simulator's sensor and detector models (amaius sim render).
 struct SimSettings {
   // Telemetry as the drone measures it, before the wire's rounding.
@@ -195,6 +208,7 @@ struct Settings {
   TelloSettings tello;
   BebopSettings bebop;
   SurveySettings survey;
+  ServerSettings server;
   SimSettings sim;
   SlamSettings slam;
   MappingSettings mapping;

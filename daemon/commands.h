@@ -15,5 +15,6 @@ int ReplayCommand(const std::vector<std::string>& args);
 int SlamCommand(const std::vector<std::string>& args);
 int MapCommand(const std::vector<std::string>& args);
 int SurveyCommand(const std::vector<std::string>& args);
+int ClientCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

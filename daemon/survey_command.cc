@@ -2,6 +2,7 @@
 // SLAM, detectors, mapper); a status line says how it goes; on Ctrl-C, SIGTERM or --duration
 // the final map and every export are written.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "daemon/commands.h"
 #include "daemon/drone_links.h"
 #include "daemon/map_runner.h"
+#include "daemon/map_server.h"
 #include "daemon/progress_line.h"
 #include "daemon/slam_runner.h"
 #include "daemon/survey_pipeline.h"
@@ -26,7 +28,8 @@ CommandLine SurveySpec() {
                   "battery, tracked frames per second, tracking state, scale, objects, passages).\n"
                   "On Ctrl-C, SIGTERM or --duration it writes the final map's exports (report.json,\n"
                   "floorplan.svg/png, occupancy.pgm/yaml, map.ply, map.geojson) and the SLAM's\n"
-                  "trajectories into DIR. amaius only observes unless link.flight_control is on.");
+                  "trajectories into DIR. Clients follow the map live on the map-update server\n"
+                  "(server.port, docs/protocol.md). amaius only observes unless link.flight_control is on.");
   cli.Option("drone", "NAME", "tello (default) or bebop")
       .Option("address", "IP", "the drone's address (default tello.address or bebop.address)")
       .Option("out", "DIR", "output folder (created)")
@@ -46,6 +49,20 @@ std::string StatusLine(const LinkHealth& link, const SurveyStatus& status) {
                      status.battery_percent < 0 ? std::string("?") : fmt::format("{:.0f}%", status.battery_percent),
                      status.tracked_fps, status.tracking, status.scale, status.metric ? " metric" : "",
                      status.objects, status.passages, stages);
+}
+
+std::string StatusJson(const LinkHealth& link, const SurveyStatus& status) {
+  std::vector<std::string> stages;
+  for (const StageStats& s : status.stages) {
+    stages.push_back(fmt::format(R"({{"name": "{}", "queue": {}, "done": {}, "dropped": {}, "mean_ms": {:.2f}, "max_ms": {:.2f}}})",
+                                 s.name, s.queue_depth, s.done, s.dropped, s.mean_ms, s.max_ms));
+  }
+  return fmt::format(
+      R"({{"link": {{"connected": {}, "last_packet_age_s": {:.2f}, "datagrams": {}, "malformed": {}, "foreign": {}, "video_units": {}, "video_dropped": {}}}, )"
+      R"("battery_percent": {:.0f}, "tracked_fps": {:.1f}, "tracking": "{}", "metric": {}, "scale": {:.4f}, "objects": {}, "passages": {}, "stages": [{}]}})",
+      link.connected, link.last_packet_age_s, link.datagrams_received, link.datagrams_malformed, link.datagrams_foreign,
+      link.video_units, link.video_units_dropped, status.battery_percent, status.tracked_fps, status.tracking,
+      status.metric, status.scale, status.objects, status.passages, fmt::join(stages, ", "));
 }
 
 int Survey(const CommandLine& cli) {
@@ -69,8 +86,34 @@ int Survey(const CommandLine& cli) {
     throw InputError(e.what());
   }
 
-  SurveyPipeline pipeline(setup.settings, camera, model);
   boost::asio::io_context io;
+  std::optional<MapServer> server;
+  if (setup.settings.server.enabled) {
+    try {
+      server.emplace(io, setup.settings.server);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+  }
+  SurveyHooks hooks;
+  if (server) {
+    hooks.on_map = [&](std::shared_ptr<const SurveyMap> map) { server->PublishMap(std::move(map)); };
+    hooks.on_pose = [&](double t_s, const Eigen::Isometry3d& pose) { server->PublishPose(t_s, pose); };
+  }
+  SurveyPipeline pipeline(setup.settings, camera, model, hooks);
+  SurveyMetadata meta;
+  meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
+  meta.poses = "slam";
+  meta.detections = model ? setup.settings.detector.model : "none";
+  if (server) {
+    server->SetReport([&]() -> std::string {
+      const auto map = pipeline.map();
+      if (!map) return "";
+      meta.created_utc = NowUtc();
+      return ReportJson(*map, meta, setup.settings.mapping);
+    });
+    server->Start();
+  }
   const std::unique_ptr<DroneLink> link = MakeDroneLink(io, drone, setup.settings);
   link->OnTelemetry([&](const TelemetrySample& sample) { pipeline.AddTelemetry(sample); });
   link->OnVideo([&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
@@ -85,7 +128,10 @@ int Survey(const CommandLine& cli) {
     tick.async_wait([&](const boost::system::error_code& error) {
       if (error) return;
       ++seconds;
-      const std::string line = StatusLine(link->health(), pipeline.status());
+      const LinkHealth health = link->health();
+      const SurveyStatus status = pipeline.status();
+      if (server) server->PublishStatus(StatusJson(health, status));
+      const std::string line = StatusLine(health, status);
       if (terminal) {
         std::fprintf(stderr, "\r%s\033[K", line.c_str());
       } else if (seconds % 5 == 0) {
@@ -106,11 +152,8 @@ int Survey(const CommandLine& cli) {
   const LinkHealth health = link->health();
 
   log->info("stopping: building the final map");
+  if (server) server->Stop();
   const SurveyResult result = pipeline.Finish();
-  SurveyMetadata meta;
-  meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
-  meta.poses = "slam";
-  meta.detections = model ? setup.settings.detector.model : "none";
   meta.created_utc = NowUtc();
   try {
     WriteSurvey(result.map, meta, setup.settings.mapping, out);

@@ -16,8 +16,13 @@ SlamSettings LiveSlam(SlamSettings slam) {
 
 }  // namespace
 
-SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model)
-    : settings_(settings), camera_(camera), slam_(LiveSlam(settings.slam), camera), detecting_(model.has_value()) {
+SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model,
+                               SurveyHooks hooks)
+    : settings_(settings),
+      camera_(camera),
+      hooks_(std::move(hooks)),
+      slam_(LiveSlam(settings.slam), camera),
+      detecting_(model.has_value()) {
   decode_thread_ = std::thread([this] { Decode(); });
   track_thread_ = std::thread([this] { Track(); });
   map_thread_ = std::thread([this] { MapLoop(); });
@@ -87,6 +92,7 @@ void SurveyPipeline::Track() {
       if (view) ++status_.frames_tracked;
     }
     if (view) {
+      if (hooks_.on_pose) hooks_.on_pose(result.t_s, result.world_from_cam);
       {
         std::lock_guard lock(views_mutex_);
         views_.push_back(std::move(*view));
@@ -137,6 +143,7 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
                                                          settings_.mapping, {})
                                              .map);
   map_meter_.Done(MsSince(start));
+  if (hooks_.on_map) hooks_.on_map(map);
   std::lock_guard lock(status_mutex_);
   status_.objects = map->objects().objects.size();
   status_.passages = map->access.passages.size();

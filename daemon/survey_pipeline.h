@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -47,10 +48,17 @@ struct SurveyResult {
   int64_t views = 0, views_skipped = 0;
 };
 
+// Called as the survey goes, from the pipeline's threads.
+struct SurveyHooks {
+  std::function<void(std::shared_ptr<const SurveyMap>)> on_map;            // each rebuild
+  std::function<void(double t_s, const Eigen::Isometry3d& world_from_cam)> on_pose;  // each tracked frame
+};
+
 class SurveyPipeline {
  public:
   // model: the detector's files, or empty to map without detections. Throws like YoloDetector.
-  SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model);
+  SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model,
+                 SurveyHooks hooks = {});
   ~SurveyPipeline();
   SurveyPipeline(const SurveyPipeline&) = delete;
   SurveyPipeline& operator=(const SurveyPipeline&) = delete;
@@ -88,6 +96,7 @@ class SurveyPipeline {
 
   Settings settings_;
   CameraProfile camera_;
+  SurveyHooks hooks_;
   slam::Slam slam_;
   BoundedQueue<Unit> units_{kUnitQueue};
   BoundedQueue<Frame> frames_{kFrameQueue};
