@@ -8,4 +8,4 @@ target_link_libraries(amaius PRIVATE amaius_cli)
 target_compile_options(amaius PRIVATE ${AMAIUS_WARNINGS})
 target_compile_definitions(amaius PRIVATE AMAIUS_VERSION="${PROJECT_VERSION}")
 
-amaius_test(cli_test SOURCES command_line_test.cc DEPS amaius_cli)
+amaius_test(cli_test SOURCES command_line_test.cc map_server_test.cc DEPS amaius_cli)

@@ -17,7 +17,7 @@ struct MapServer::Client {
   tcp::socket socket;
   asio::streambuf input;
   std::deque<std::string> queue;  // lines waiting to be sent
-  size_t queued_bytes = 0;
+  size_t queued_bytes = 0;        // queued and being written
   bool writing = false, authenticated = false, closed = false;
   int bad_lines = 0;
   std::string peer;
@@ -194,15 +194,22 @@ void MapServer::WriteNext(const std::shared_ptr<Client>& client) {
     client->writing = false;
     return;
   }
+  // Everything queued in one write: a client that reads keeps up with bursts.
   client->writing = true;
-  asio::async_write(client->socket, asio::buffer(client->queue.front()), [this, client](const boost::system::error_code& error, size_t) {
+  auto batch = std::make_shared<std::vector<std::string>>();
+  while (!client->queue.empty()) {
+    batch->push_back(std::move(client->queue.front()));
+    client->queue.pop_front();
+  }
+  std::vector<asio::const_buffer> buffers;
+  for (const std::string& line : *batch) buffers.push_back(asio::buffer(line));
+  asio::async_write(client->socket, buffers, [this, client, batch](const boost::system::error_code& error, size_t bytes) {
     if (client->closed) return;
     if (error) return Drop(client, error.message());
-    client->queued_bytes -= client->queue.front().size();
-    client->queue.pop_front();
+    client->queued_bytes -= bytes;
     {
       std::lock_guard lock(stats_mutex_);
-      ++stats_.lines_sent;
+      stats_.lines_sent += batch->size();
     }
     WriteNext(client);
   });

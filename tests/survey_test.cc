@@ -1,10 +1,14 @@
 // amaius survey end to end over loopback, for each drone's emulator streaming a simulated flight:
-// the link, the SLAM, the detector and the mapper run live, and on --duration every export is
-// written and reads back.
+// the link, the SLAM, the detector and the mapper run live, a client tails the map updates, and
+// on --duration every export is written and reads back.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <map>
+#include <thread>
 
 #include "core/settings.h"
 #include "core/tum_trajectory.h"
@@ -22,6 +26,7 @@ struct DroneCase {
   std::string camera;
   std::string emulator_ports;  // amaius sim DRONE options
   std::string link_ports;      // the matching settings of amaius survey
+  std::string server_port;
 };
 
 class Survey : public ::testing::TestWithParam<DroneCase> {};
@@ -39,11 +44,29 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
                           drone.emulator_ports + " --duration 22 --log-level warn 2>&1").c_str(), "r");
   ASSERT_NE(emulator, nullptr);
-  const int status = std::system((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() +
-                                  " " + drone.link_ports + " --log-level warn > " + (dir / "survey.txt").string() +
-                                  " 2>&1").c_str());
+  FILE* survey = popen((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() + " " +
+                        drone.link_ports + " --set server.port=" + drone.server_port + " --log-level warn > " +
+                        (dir / "survey.txt").string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(survey, nullptr);
+  // A client follows the map live while the survey runs.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const fs::path tail = dir / "tail.jsonl";
+  const int client_status = std::system((amaius + " client tail --connect 127.0.0.1:" + drone.server_port +
+                                         " --lines 30 > " + tail.string() + " 2>&1").c_str());
+  const int status = pclose(survey);
   pclose(emulator);
   ASSERT_EQ(status, 0);
+  ASSERT_EQ(client_status, 0);
+  std::ifstream lines(tail);
+  std::string line;
+  std::map<std::string, int> types;
+  while (std::getline(lines, line)) {
+    const size_t at = line.find(R"("type": ")");
+    if (at != std::string::npos) ++types[line.substr(at + 9, line.find('"', at + 9) - at - 9)];
+  }
+  EXPECT_EQ(types["hello"], 1);
+  EXPECT_EQ(types["snapshot"], 1);
+  EXPECT_GT(types["pose"] + types["status"], 10);
 
   for (const char* file : {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm", "occupancy.yaml",
                            "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
@@ -65,10 +88,10 @@ INSTANTIATE_TEST_SUITE_P(
     Drones, Survey,
     ::testing::Values(DroneCase{"tello", Drone::kTello, "tello", "--port 33889 --state-port 33890 --video-port 33891",
                                 "--set tello.address=127.0.0.1 --set tello.command_port=33889 --set tello.state_port=33890 "
-                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3"},
+                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3", "33900"},
                       DroneCase{"bebop", Drone::kBebop, "bebop2", "--port 33944 --c2d-port 33945 --stream-port 33946",
                                 "--set bebop.address=127.0.0.1 --set bebop.discovery_port=33944 --set bebop.d2c_port=33948 "
-                                "--set bebop.stream_port=33949 --set bebop.control_port=33950"}),
+                                "--set bebop.stream_port=33949 --set bebop.control_port=33950", "33901"}),
     [](const ::testing::TestParamInfo<DroneCase>& param) { return param.param.drone; });
 
 }  // namespace
