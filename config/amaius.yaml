@@ -66,6 +66,8 @@ server:  # the map-update server: TCP, JSON Lines (docs/protocol.md)
   client_queue_kb: 4096     # a client this far behind is dropped, with the reason logged
   max_bad_lines: 10         # malformed requests before a client is disconnected
   pose_rate_hz: 5           # pose lines per second
+  telemetry_to: []          # UDP telemetry datagrams to these HOST:PORT addresses ...
+  telemetry_rate_hz: 5      # ... this often
 
 sim:  # amaius sim render: how the simulated drone measures, films and detects
   velocity_noise_m_s: 0.03      # telemetry velocity noise (standard deviation)

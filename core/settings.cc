@@ -70,6 +70,8 @@ void Bind(ConfigReader& reader, ServerSettings& server) {
   reader.Read("client_queue_kb", server.client_queue_kb, 16, 1 << 20);
   reader.Read("max_bad_lines", server.max_bad_lines, 1, 10000);
   reader.Read("pose_rate_hz", server.pose_rate_hz, 0.1, 100.0);
+  reader.Read("telemetry_to", server.telemetry_to);
+  reader.Read("telemetry_rate_hz", server.telemetry_rate_hz, 0.1, 100.0);
 }
 
 void Bind(ConfigReader& reader, TelloSettings& tello) {

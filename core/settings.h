@@ -91,6 +91,9 @@ struct ServerSettings {
   int client_queue_kb = 4096;        // a client this far behind is dropped
   int max_bad_lines = 10;            // malformed requests before a client is disconnected
   double pose_rate_hz = 5;
+  // UDP telemetry datagrams (docs/protocol.md) to these HOST:PORT addresses, at this rate.
+  std::vector<std::string> telemetry_to;
+  double telemetry_rate_hz = 5;
   bool operator==(const ServerSettings&) const = default;
 };
 

@@ -16,14 +16,17 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
 CommandLine ClientSpec() {
-  CommandLine cli("amaius client [--connect HOST:PORT] [--token T] tail|snapshot|status|save DIR",
+  CommandLine cli("amaius client [--connect HOST:PORT] [--token T] tail|snapshot|status|save DIR\n"
+                  "       amaius client telemetry --listen PORT",
                   "Talks to a running survey's map-update server: tail prints every line as it comes,\n"
                   "snapshot the current map, status the next status line, save DIR writes the\n"
-                  "report (report.json) into DIR.");
-  cli.Positionals("ACTION [DIR]", "tail, snapshot, status, or save DIR", 1, 2)
+                  "report (report.json) into DIR. telemetry prints the UDP telemetry datagrams that\n"
+                  "arrive on PORT (a survey sends them to server.telemetry_to).");
+  cli.Positionals("ACTION [DIR]", "tail, snapshot, status, save DIR, or telemetry", 1, 2)
+      .Option("listen", "PORT", "telemetry: the UDP port to listen on")
       .Option("connect", "HOST:PORT", "the server (default 127.0.0.1:server.port)")
       .Option("token", "T", "the server's token, where it wants one")
-      .Option("lines", "N", "tail: stop after N lines");
+      .Option("lines", "N", "tail, telemetry: stop after N lines");
   AddCommonOptions(cli);
   return cli;
 }
@@ -36,9 +39,31 @@ std::string TypeOf(const std::string& line) {
   return end == std::string::npos ? "" : line.substr(start, end - start);
 }
 
+int Telemetry(const CommandLine& cli) {
+  if (!cli.Has("listen")) throw UsageError("telemetry needs --listen PORT");
+  const int port = cli.GetInt("listen", 0, 1, 65535);
+  const int64_t max_lines = cli.GetInt("lines", 0, 0, 1 << 30);
+  asio::io_context io;
+  asio::ip::udp::socket socket(io);
+  try {
+    socket.open(asio::ip::udp::v4());
+    socket.bind({asio::ip::address_v4::any(), static_cast<uint16_t>(port)});
+  } catch (const boost::system::system_error& e) {
+    throw InputError(fmt::format("cannot listen on UDP port {}: {}", port, e.what()));
+  }
+  std::array<char, 2048> datagram{};
+  for (int64_t lines = 0; max_lines == 0 || lines < max_lines; ++lines) {
+    const size_t size = socket.receive(asio::buffer(datagram));
+    std::printf("%.*s\n", static_cast<int>(size), datagram.data());
+    std::fflush(stdout);
+  }
+  return kExitOk;
+}
+
 int Client(const CommandLine& cli) {
   const CommonSetup setup = LoadCommon(cli);
   const std::string action = cli.positionals()[0];
+  if (action == "telemetry") return Telemetry(cli);
   if (action != "tail" && action != "snapshot" && action != "status" && action != "save") {
     throw UsageError("expected tail, snapshot, status or save DIR, got '" + action + "'");
   }

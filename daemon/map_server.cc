@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/flat_json.h"
+#include "daemon/telemetry_sender.h"
 
 namespace amaius {
 
@@ -245,8 +246,7 @@ void MapServer::PublishPose(double t_s, const Eigen::Isometry3d& world_from_cam)
     if (t_s - last_pose_t_s_ < 1.0 / settings_.pose_rate_hz) return;
     last_pose_t_s_ = t_s;
     const Eigen::Vector3d p = world_from_cam.translation();
-    const Eigen::Vector3d forward = world_from_cam.linear().col(2);  // the camera's optical axis
-    const double yaw_rad = std::atan2(forward.y(), forward.x());
+    const double yaw_rad = HeadingRad(world_from_cam);
     if (trajectory_.size() < kMaxTrajectory) trajectory_.push_back(fmt::format("[{:.3f}, {:.3f}, {:.3f}, {:.3f}]", t_s, p.x(), p.y(), p.z()));
     Broadcast(fmt::format(R"({{"type": "pose", "t_s": {:.3f}, "position_m": [{:.3f}, {:.3f}, {:.3f}], "yaw_rad": {:.4f}}})",
                           t_s, p.x(), p.y(), p.z(), yaw_rad));

@@ -5,7 +5,9 @@
 #include <fmt/ranges.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "core/logging.h"
 #include "daemon/cli_common.h"
@@ -16,6 +18,7 @@
 #include "daemon/progress_line.h"
 #include "daemon/slam_runner.h"
 #include "daemon/survey_pipeline.h"
+#include "daemon/telemetry_sender.h"
 #include "detect/model_files.h"
 
 namespace amaius {
@@ -95,11 +98,19 @@ int Survey(const CommandLine& cli) {
       throw InputError(e.what());
     }
   }
+  std::mutex pose_mutex;
+  TelemetryReport latest;  // the pose part, kept by the tracking thread
   SurveyHooks hooks;
-  if (server) {
-    hooks.on_map = [&](std::shared_ptr<const SurveyMap> map) { server->PublishMap(std::move(map)); };
-    hooks.on_pose = [&](double t_s, const Eigen::Isometry3d& pose) { server->PublishPose(t_s, pose); };
-  }
+  hooks.on_map = [&](std::shared_ptr<const SurveyMap> map) {
+    if (server) server->PublishMap(std::move(map));
+  };
+  hooks.on_pose = [&](double t_s, const Eigen::Isometry3d& pose) {
+    if (server) server->PublishPose(t_s, pose);
+    std::lock_guard lock(pose_mutex);
+    latest.t_s = t_s;
+    latest.position_m = pose.translation();
+    latest.yaw_rad = HeadingRad(pose);
+  };
   SurveyPipeline pipeline(setup.settings, camera, model, hooks);
   SurveyMetadata meta;
   meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
@@ -115,6 +126,29 @@ int Survey(const CommandLine& cli) {
     server->Start();
   }
   const std::unique_ptr<DroneLink> link = MakeDroneLink(io, drone, setup.settings);
+  std::optional<TelemetrySender> telemetry;
+  if (!setup.settings.server.telemetry_to.empty()) {
+    try {
+      telemetry.emplace(io, setup.settings.server.telemetry_to, setup.settings.server.telemetry_rate_hz, [&] {
+        TelemetryReport report;
+        {
+          std::lock_guard lock(pose_mutex);
+          report = latest;
+        }
+        const SurveyStatus status = pipeline.Peek();
+        report.tracking = status.tracking;
+        report.link = link->health();
+        report.battery_percent = status.battery_percent;
+        report.objects = status.objects;
+        report.passages = status.passages;
+        report.frames_tracked = status.frames_tracked;
+        return report;
+      });
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    telemetry->Start();
+  }
   link->OnTelemetry([&](const TelemetrySample& sample) { pipeline.AddTelemetry(sample); });
   link->OnVideo([&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
@@ -153,6 +187,7 @@ int Survey(const CommandLine& cli) {
 
   log->info("stopping: building the final map");
   if (server) server->Stop();
+  if (telemetry) telemetry->Stop();
   const SurveyResult result = pipeline.Finish();
   meta.created_utc = NowUtc();
   try {

@@ -90,6 +90,12 @@ void SurveyPipeline::Track() {
                                                                       : "initialising";
       status_.metric = result.metric;
       if (view) ++status_.frames_tracked;
+      const double window_s = ToSeconds(Clock::Now() - fps_window_start_);
+      if (window_s >= 1.0) {  // tracked frames per second over about the last second
+        status_.tracked_fps = static_cast<double>(status_.frames_tracked - tracked_at_fps_window_) / window_s;
+        tracked_at_fps_window_ = status_.frames_tracked;
+        fps_window_start_ = Clock::Now();
+      }
     }
     if (view) {
       if (hooks_.on_pose) hooks_.on_pose(result.t_s, result.world_from_cam);
@@ -150,16 +156,13 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
   map_ = std::move(map);
 }
 
-SurveyStatus SurveyPipeline::status() {
+SurveyStatus SurveyPipeline::Peek() const {
   std::lock_guard lock(status_mutex_);
-  const Timestamp now = Clock::Now();
-  const double period_s = ToSeconds(now - last_status_);
-  if (last_status_ != Timestamp{0} && period_s > 0) {
-    status_.tracked_fps = static_cast<double>(status_.frames_tracked - tracked_at_last_status_) / period_s;
-  }
-  last_status_ = now;
-  tracked_at_last_status_ = status_.frames_tracked;
-  SurveyStatus status = status_;
+  return status_;
+}
+
+SurveyStatus SurveyPipeline::status() {
+  SurveyStatus status = Peek();
   status.stages = {decode_meter_.Take(units_.Size()), track_meter_.Take(frames_.Size()),
                    detect_meter_.Take(detect_.Size()), map_meter_.Take(map_inputs_.Size())};
   return status;

@@ -67,7 +67,10 @@ class SurveyPipeline {
   void AddTelemetry(const TelemetrySample& sample);
   void AddVideo(std::span<const uint8_t> access_unit, Timestamp arrival);
 
+  // The status with the stages' figures since the previous call (for the one status reporter).
   SurveyStatus status();
+  // The status without the stages, for any number of readers.
+  SurveyStatus Peek() const;
   // The latest map (empty before the first rebuild).
   std::shared_ptr<const SurveyMap> map() const;
 
@@ -112,8 +115,8 @@ class SurveyPipeline {
   mutable std::mutex status_mutex_;
   SurveyStatus status_;
   std::shared_ptr<const SurveyMap> map_;
-  int64_t tracked_at_last_status_ = 0;
-  Timestamp last_status_{0};
+  int64_t tracked_at_fps_window_ = 0;
+  Timestamp fps_window_start_{0};
 
   std::atomic<bool> finishing_{false};
   std::thread decode_thread_, track_thread_, map_thread_;

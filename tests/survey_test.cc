@@ -1,6 +1,6 @@
 // amaius survey end to end over loopback, for each drone's emulator streaming a simulated flight:
-// the link, the SLAM, the detector and the mapper run live, a client tails the map updates, and
-// on --duration every export is written and reads back.
+// the link, the SLAM, the detector and the mapper run live, a client tails the map updates,
+// another listens to the UDP telemetry, and on --duration every export is written and reads back.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -27,6 +27,7 @@ struct DroneCase {
   std::string emulator_ports;  // amaius sim DRONE options
   std::string link_ports;      // the matching settings of amaius survey
   std::string server_port;
+  std::string telemetry_port;
 };
 
 class Survey : public ::testing::TestWithParam<DroneCase> {};
@@ -44,8 +45,14 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
                           drone.emulator_ports + " --duration 22 --log-level warn 2>&1").c_str(), "r");
   ASSERT_NE(emulator, nullptr);
+  // And a lightweight client listens to its UDP telemetry.
+  const fs::path datagrams = dir / "telemetry.jsonl";
+  FILE* listener = popen((amaius + " client telemetry --listen " + drone.telemetry_port + " --lines 10 > " +
+                          datagrams.string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(listener, nullptr);
   FILE* survey = popen((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() + " " +
-                        drone.link_ports + " --set server.port=" + drone.server_port + " --log-level warn > " +
+                        drone.link_ports + " --set server.port=" + drone.server_port +
+                        " --set server.telemetry_to=[127.0.0.1:" + drone.telemetry_port + "] --log-level warn > " +
                         (dir / "survey.txt").string() + " 2>&1").c_str(), "r");
   ASSERT_NE(survey, nullptr);
   // A client follows the map live while the survey runs.
@@ -55,6 +62,13 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
                                          " --lines 30 > " + tail.string() + " 2>&1").c_str());
   const int status = pclose(survey);
   pclose(emulator);
+  EXPECT_EQ(pclose(listener), 0);
+  std::ifstream telemetry(datagrams);
+  int telemetry_lines = 0;
+  for (std::string datagram; std::getline(telemetry, datagram); ++telemetry_lines) {
+    EXPECT_NE(datagram.find(R"("link": {"connected": )"), std::string::npos) << datagram;
+  }
+  EXPECT_EQ(telemetry_lines, 10);
   ASSERT_EQ(status, 0);
   ASSERT_EQ(client_status, 0);
   std::ifstream lines(tail);
@@ -88,10 +102,10 @@ INSTANTIATE_TEST_SUITE_P(
     Drones, Survey,
     ::testing::Values(DroneCase{"tello", Drone::kTello, "tello", "--port 33889 --state-port 33890 --video-port 33891",
                                 "--set tello.address=127.0.0.1 --set tello.command_port=33889 --set tello.state_port=33890 "
-                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3", "33900"},
+                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3", "33900", "33910"},
                       DroneCase{"bebop", Drone::kBebop, "bebop2", "--port 33944 --c2d-port 33945 --stream-port 33946",
                                 "--set bebop.address=127.0.0.1 --set bebop.discovery_port=33944 --set bebop.d2c_port=33948 "
-                                "--set bebop.stream_port=33949 --set bebop.control_port=33950", "33901"}),
+                                "--set bebop.stream_port=33949 --set bebop.control_port=33950", "33901", "33911"}),
     [](const ::testing::TestParamInfo<DroneCase>& param) { return param.param.drone; });
 
 }  // namespace
