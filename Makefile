@@ -6,7 +6,7 @@ FUZZ_SECONDS_LONG  ?= 300
 
 CMAKE_FLAGS = -G Ninja -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps models build demo test sanitize fuzz bench lint clean
+.PHONY: all deps models build demo test sanitize fuzz bench lint install clean
 
 all: build
 
@@ -54,6 +54,10 @@ bench: build models
 	$(BUILD)/bench/slam_accuracy_bench
 	$(BUILD)/bench/mapping_bench
 	$(BUILD)/bench/mapping_accuracy_bench
+
+# The binaries, the amaiusd service unit, /etc/amaius/amaius.yaml and the docs (as root).
+install: build models
+	cmake --install $(BUILD)
 
 # clang-tidy with the project's .clang-tidy over every source file of ours.
 lint: build

@@ -54,8 +54,10 @@ bebop:  # Parrot Bebop 2, ARSDK3 (ARNetworkAL over UDP, ARStream2 RTP video)
   pcmd_period_s: 0.05       # stick commands while flight control is on (the drone wants 25-50 ms)
   lost_after_s: 5.0         # silence that marks the link lost; it reconnects when the drone returns
 
-survey:  # the live survey (amaius survey)
+survey:  # the live survey (amaius survey, amaiusd)
   map_period_s: 5.0         # the live map is rebuilt with the SLAM's latest poses this often
+  drone: tello              # amaiusd's drone: tello or bebop
+  out_dir: ""               # amaiusd's surveys, one folder each; empty: $STATE_DIRECTORY, else ./surveys
 
 server:  # the map-update server: TCP, JSON Lines (docs/protocol.md)
   enabled: true

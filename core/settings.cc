@@ -59,7 +59,11 @@ void Bind(ConfigReader& reader, BebopSettings& bebop) {
   reader.Read("lost_after_s", bebop.lost_after_s, 0.1, 60.0);
 }
 
-void Bind(ConfigReader& reader, SurveySettings& survey) { reader.Read("map_period_s", survey.map_period_s, 0.5, 600.0); }
+void Bind(ConfigReader& reader, SurveySettings& survey) {
+  reader.Read("map_period_s", survey.map_period_s, 0.5, 600.0);
+  reader.ReadChoice("drone", survey.drone, {"tello", "bebop"});
+  reader.Read("out_dir", survey.out_dir);
+}
 
 void Bind(ConfigReader& reader, ServerSettings& server) {
   reader.Read("enabled", server.enabled);

@@ -78,6 +78,8 @@ struct BebopSettings {
 // The live survey (amaius survey, amaiusd).
 struct SurveySettings {
   double map_period_s = 5.0;  // the live map is rebuilt with the SLAM's latest poses this often
+  std::string drone = "tello";  // amaiusd's drone: tello or bebop
+  std::string out_dir;          // amaiusd's surveys; empty: $STATE_DIRECTORY, else ./surveys
   bool operator==(const SurveySettings&) const = default;
 };
 

@@ -17,7 +17,9 @@
 #include "daemon/map_server.h"
 #include "daemon/progress_line.h"
 #include "daemon/slam_runner.h"
+#include "daemon/sd_notify.h"
 #include "daemon/survey_pipeline.h"
+#include "daemon/survey_run.h"
 #include "daemon/telemetry_sender.h"
 #include "detect/model_files.h"
 
@@ -68,21 +70,19 @@ std::string StatusJson(const LinkHealth& link, const SurveyStatus& status) {
       status.metric, status.scale, status.objects, status.passages, fmt::join(stages, ", "));
 }
 
-int Survey(const CommandLine& cli) {
-  if (!cli.Has("out")) throw UsageError("--out DIR is required");
-  const std::string drone = cli.Get("drone", "tello");
+}  // namespace
+
+int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
+  const std::string& drone = run.drone;
   CheckDroneName(drone);
-  std::vector<std::string> overrides;
-  if (cli.Has("address")) overrides.push_back(drone + ".address=" + cli.Get("address"));
-  const CommonSetup setup = LoadCommon(cli, overrides);
-  const int duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
-  const std::filesystem::path out = cli.Get("out");
+  const std::filesystem::path& out = run.out;
+  const int duration_s = run.duration_s;
   auto log = ModuleLogger("survey");
 
   std::optional<ModelFiles> model;
   CameraProfile camera;
   try {
-    if (!cli.Has("no-detector")) model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
+    if (run.detector) model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
     camera = LoadCameraProfile(ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir));
     std::filesystem::create_directories(out);
   } catch (const std::runtime_error& e) {
@@ -153,7 +153,26 @@ int Survey(const CommandLine& cli) {
   link->OnVideo([&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
-  const bool terminal = ProgressLine::StderrIsTerminal();
+  boost::asio::signal_set hangup(io, SIGHUP);
+  std::function<void()> await_hangup = [&] {
+    hangup.async_wait([&](const boost::system::error_code& error, int) {
+      if (error) return;
+      if (run.reload) run.reload();
+      await_hangup();
+    });
+  };
+  await_hangup();
+  boost::asio::steady_timer watchdog(io);
+  std::function<void()> feed_watchdog = [&] {
+    const auto period = WatchdogPeriod();
+    if (!run.service || !period) return;
+    SdNotify("WATCHDOG=1");
+    watchdog.expires_after(*period);
+    watchdog.async_wait([&](const boost::system::error_code& error) {
+      if (!error) feed_watchdog();
+    });
+  };
+  const bool terminal = !run.service && ProgressLine::StderrIsTerminal();
   boost::asio::steady_timer tick(io);
   const auto start = std::chrono::steady_clock::now();
   int64_t seconds = 0;
@@ -166,6 +185,7 @@ int Survey(const CommandLine& cli) {
       const SurveyStatus status = pipeline.status();
       if (server) server->PublishStatus(StatusJson(health, status));
       const std::string line = StatusLine(health, status);
+      if (run.service) SdNotify("STATUS=" + line);
       if (terminal) {
         std::fprintf(stderr, "\r%s\033[K", line.c_str());
       } else if (seconds % 5 == 0) {
@@ -181,7 +201,10 @@ int Survey(const CommandLine& cli) {
   log->info("surveying from the {} at {}; results in {}", drone, DroneAddress(drone, setup.settings), out.string());
   link->Connect();
   every_second();
+  if (run.service) SdNotify("READY=1\nSTATUS=waiting for the drone");
+  feed_watchdog();
   io.run();
+  if (run.service) SdNotify("STOPPING=1\nSTATUS=writing the final map");
   if (terminal) std::fputc('\n', stderr);
   const LinkHealth health = link->health();
 
@@ -213,6 +236,22 @@ int Survey(const CommandLine& cli) {
   std::fputs(MapSummaryText(result.map).c_str(), stdout);
   std::printf("-> %s\n", out.string().c_str());
   return kExitOk;
+}
+
+namespace {
+
+int Survey(const CommandLine& cli) {
+  if (!cli.Has("out")) throw UsageError("--out DIR is required");
+  SurveyRun run;
+  run.drone = cli.Get("drone", "tello");
+  CheckDroneName(run.drone);
+  std::vector<std::string> overrides;
+  if (cli.Has("address")) overrides.push_back(run.drone + ".address=" + cli.Get("address"));
+  const CommonSetup setup = LoadCommon(cli, overrides);
+  run.duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
+  run.out = cli.Get("out");
+  run.detector = !cli.Has("no-detector");
+  return RunSurvey(setup, run);
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ amaius_test(survey_test
 target_compile_definitions(survey_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(survey_test amaius)
 
+add_test(NAME Systemd.UnitVerifies
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/systemd_unit_test.sh ${CMAKE_BINARY_DIR}/systemd/amaiusd.service
+                 $<TARGET_FILE:amaiusd> ${CMAKE_CURRENT_BINARY_DIR}/systemd)
+set_tests_properties(Systemd.UnitVerifies PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+
 # Independent npm clients against each emulator in its own network namespace (needs root;
 # skipped with a message otherwise).
 if(NOT AMAIUS_FUZZ AND NOT AMAIUS_SANITIZE)

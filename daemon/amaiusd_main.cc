@@ -1,0 +1,60 @@
+// amaiusd: the survey service. It surveys from the configured drone (survey.drone) into a new
+// folder of survey.out_dir (or systemd's $STATE_DIRECTORY) until SIGTERM, tells the service
+// manager how it goes (sd_notify), reloads its logging settings on SIGHUP, and writes every
+// export when stopped.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/logging.h"
+#include "daemon/cli_common.h"
+#include "daemon/map_runner.h"
+#include "daemon/survey_run.h"
+
+namespace amaius {
+namespace {
+
+CommandLine DaemonSpec() {
+  CommandLine cli("amaiusd [--config FILE] [--set SECTION.KEY=VALUE]...",
+                  "The amaius survey service: surveys from survey.drone, serves the live map\n"
+                  "(server.*), and writes each survey's exports into a new folder of survey.out_dir.");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+std::filesystem::path SurveysFolder(const Settings& settings) {
+  if (!settings.survey.out_dir.empty()) return settings.survey.out_dir;
+  if (const char* state = std::getenv("STATE_DIRECTORY")) return state;
+  return "surveys";
+}
+
+int Daemon(const CommandLine& cli) {
+  const CommonSetup setup = LoadCommon(cli);
+  SurveyRun run;
+  run.drone = setup.settings.survey.drone;
+  run.service = true;
+  std::string stamp = NowUtc();
+  for (char& c : stamp) {
+    if (c == ':') c = '-';
+  }
+  run.out = SurveysFolder(setup.settings) / stamp;
+  run.reload = [&cli] {
+    auto log = ModuleLogger("amaiusd");
+    try {
+      const CommonSetup reloaded = LoadCommon(cli);  // logging is applied as it loads
+      log->info("settings reloaded: log level {}; other changes apply at the next start", reloaded.settings.log.level);
+    } catch (const std::exception& e) {
+      log->error("reload refused, the running settings stay: {}", e.what());
+    }
+  };
+  return RunSurvey(setup, run);
+}
+
+}  // namespace
+}  // namespace amaius
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  return amaius::RunGuarded("amaiusd", amaius::DaemonSpec(), amaius::Daemon, args);
+}
