@@ -123,7 +123,9 @@ class FlatJsonParser {
 
 }  // namespace
 
-FlatJson ParseFlatJson(std::string_view text, size_t max_bytes) { return FlatJsonParser(text, max_bytes).Parse(); }
+FlatJson ParseFlatJson(std::string_view text, size_t max_bytes) {
+  return FlatJsonParser(text, max_bytes).Parse();
+}
 
 std::string JsonString(std::string_view text, size_t max_bytes) {
   std::string out = "\"";

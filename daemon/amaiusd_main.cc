@@ -16,9 +16,10 @@ namespace amaius {
 namespace {
 
 CommandLine DaemonSpec() {
-  CommandLine cli("amaiusd [--config FILE] [--set SECTION.KEY=VALUE]...",
-                  "The amaius survey service: surveys from survey.drone, serves the live map\n"
-                  "(server.*), and writes each survey's exports into a new folder of survey.out_dir.");
+  CommandLine cli(
+      "amaiusd [--config FILE] [--set SECTION.KEY=VALUE]...",
+      "The amaius survey service: surveys from survey.drone, serves the live map\n"
+      "(server.*), and writes each survey's exports into a new folder of survey.out_dir.");
   AddCommonOptions(cli);
   return cli;
 }
@@ -43,7 +44,8 @@ int Daemon(const CommandLine& cli) {
     auto log = ModuleLogger("amaiusd");
     try {
       const CommonSetup reloaded = LoadCommon(cli);  // logging is applied as it loads
-      log->info("settings reloaded: log level {}; other changes apply at the next start", reloaded.settings.log.level);
+      log->info("settings reloaded: log level {}; other changes apply at the next start",
+                reloaded.settings.log.level);
     } catch (const std::exception& e) {
       log->error("reload refused, the running settings stay: {}", e.what());
     }

@@ -16,12 +16,13 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
 CommandLine ClientSpec() {
-  CommandLine cli("amaius client [--connect HOST:PORT] [--token T] tail|snapshot|status|save DIR\n"
-                  "       amaius client telemetry --listen PORT",
-                  "Talks to a running survey's map-update server: tail prints every line as it comes,\n"
-                  "snapshot the current map, status the next status line, save DIR writes the\n"
-                  "report (report.json) into DIR. telemetry prints the UDP telemetry datagrams that\n"
-                  "arrive on PORT (a survey sends them to server.telemetry_to).");
+  CommandLine cli(
+      "amaius client [--connect HOST:PORT] [--token T] tail|snapshot|status|save DIR\n"
+      "       amaius client telemetry --listen PORT",
+      "Talks to a running survey's map-update server: tail prints every line as it comes,\n"
+      "snapshot the current map, status the next status line, save DIR writes the\n"
+      "report (report.json) into DIR. telemetry prints the UDP telemetry datagrams that\n"
+      "arrive on PORT (a survey sends them to server.telemetry_to).");
   cli.Positionals("ACTION [DIR]", "tail, snapshot, status, save DIR, or telemetry", 1, 2)
       .Option("listen", "PORT", "telemetry: the UDP port to listen on")
       .Option("connect", "HOST:PORT", "the server (default 127.0.0.1:server.port)")
@@ -67,12 +68,14 @@ int Client(const CommandLine& cli) {
   if (action != "tail" && action != "snapshot" && action != "status" && action != "save") {
     throw UsageError("expected tail, snapshot, status or save DIR, got '" + action + "'");
   }
-  if (action == "save" && cli.positionals().size() != 2) throw UsageError("save needs a folder: save DIR");
+  if (action == "save" && cli.positionals().size() != 2)
+    throw UsageError("save needs a folder: save DIR");
   std::string host = "127.0.0.1", port = std::to_string(setup.settings.server.port);
   if (cli.Has("connect")) {
     const std::string target = cli.Get("connect");
     const size_t colon = target.rfind(':');
-    if (colon == std::string::npos) throw UsageError("--connect: expected HOST:PORT, got '" + target + "'");
+    if (colon == std::string::npos)
+      throw UsageError("--connect: expected HOST:PORT, got '" + target + "'");
     host = target.substr(0, colon);
     port = target.substr(colon + 1);
   }
@@ -85,8 +88,11 @@ int Client(const CommandLine& cli) {
   } catch (const boost::system::system_error& e) {
     throw InputError(fmt::format("cannot reach the server at {}:{}: {}", host, port, e.what()));
   }
-  const auto send = [&](const std::string& line) { asio::write(socket, asio::buffer(line + "\n")); };
-  if (cli.Has("token")) send(fmt::format(R"({{"type": "auth", "token": {}}})", JsonString(cli.Get("token"))));
+  const auto send = [&](const std::string& line) {
+    asio::write(socket, asio::buffer(line + "\n"));
+  };
+  if (cli.Has("token"))
+    send(fmt::format(R"({{"type": "auth", "token": {}}})", JsonString(cli.Get("token"))));
   if (action == "save") send(R"({"type": "export"})");
 
   asio::streambuf input;
@@ -95,7 +101,8 @@ int Client(const CommandLine& cli) {
   while (true) {
     const size_t size = asio::read_until(socket, input, '\n', error);
     if (error) break;
-    std::string line(asio::buffers_begin(input.data()), asio::buffers_begin(input.data()) + static_cast<long>(size));
+    std::string line(asio::buffers_begin(input.data()),
+                     asio::buffers_begin(input.data()) + static_cast<long>(size));
     input.consume(size);
     line.pop_back();
     const std::string type = TypeOf(line);
@@ -115,7 +122,8 @@ int Client(const CommandLine& cli) {
       const size_t start = line.find(R"("report": )");
       const std::filesystem::path dir = cli.positionals()[1];
       std::filesystem::create_directories(dir);
-      std::ofstream(dir / "report.json") << line.substr(start + 10, line.size() - start - 11) << "\n";
+      std::ofstream(dir / "report.json")
+          << line.substr(start + 10, line.size() - start - 11) << "\n";
       std::printf("report -> %s\n", (dir / "report.json").string().c_str());
       return kExitOk;
     }

@@ -12,7 +12,8 @@ namespace amaius {
 
 // tello or bebop; throws UsageError for another name.
 void CheckDroneName(const std::string& drone);
-std::unique_ptr<DroneLink> MakeDroneLink(boost::asio::io_context& io, const std::string& drone, const Settings& settings);
+std::unique_ptr<DroneLink> MakeDroneLink(boost::asio::io_context& io, const std::string& drone,
+                                         const Settings& settings);
 std::string DroneCameraProfile(const std::string& drone);
 std::string DroneAddress(const std::string& drone, const Settings& settings);
 

@@ -13,7 +13,8 @@ namespace amaius {
 namespace {
 
 bool Moved(const ObjectVolume& a, const ObjectVolume& b) {
-  return (a.box.centre_m - b.box.centre_m).norm() > 0.01 || (a.box.size_m - b.box.size_m).norm() > 0.01 ||
+  return (a.box.centre_m - b.box.centre_m).norm() > 0.01 ||
+         (a.box.size_m - b.box.size_m).norm() > 0.01 ||
          std::abs(a.box.yaw_rad - b.box.yaw_rad) > 0.01 || a.appearances != b.appearances ||
          std::abs(a.confidence - b.confidence) > 0.01;
 }
@@ -43,13 +44,16 @@ std::vector<std::string> MapDeltas::Update(const SurveyMap& map) {
     } else {
       matched[best] = true;
       if (Moved(objects_[best].object, object)) {
-        lines.push_back(fmt::format(R"({{"type": "object", "op": "updated", "object": {}}})", json));
+        lines.push_back(
+            fmt::format(R"({{"type": "object", "op": "updated", "object": {}}})", json));
       }
     }
     next.push_back({id, object, json});
   }
   for (size_t i = 0; i < objects_.size(); ++i) {
-    if (!matched[i]) lines.push_back(fmt::format(R"({{"type": "object", "op": "removed", "id": {}}})", objects_[i].id));
+    if (!matched[i])
+      lines.push_back(
+          fmt::format(R"({{"type": "object", "op": "removed", "id": {}}})", objects_[i].id));
   }
   objects_ = std::move(next);
 
@@ -57,18 +61,25 @@ std::vector<std::string> MapDeltas::Update(const SurveyMap& map) {
   for (const PassageReport& p : map.access.passages) {
     const std::string verdict = p.verdicts.empty() ? "" : VerdictName(p.verdicts.front().verdict);
     KnownPassage now{p.name, verdict, p.clear_width_m, PassageJson(p)};
-    const auto before = std::find_if(passages_.begin(), passages_.end(), [&](const KnownPassage& k) { return k.name == p.name; });
+    const auto before = std::find_if(passages_.begin(), passages_.end(),
+                                     [&](const KnownPassage& k) { return k.name == p.name; });
     if (before == passages_.end()) {
-      lines.push_back(fmt::format(R"({{"type": "passage", "op": "added", "passage": {}}})", now.json));
-    } else if (before->verdict != verdict || std::abs(before->clear_width_m - p.clear_width_m) > 0.01) {
-      lines.push_back(fmt::format(R"({{"type": "passage", "op": "changed", "was": "{}", "passage": {}}})",
-                                  before->verdict, now.json));
+      lines.push_back(
+          fmt::format(R"({{"type": "passage", "op": "added", "passage": {}}})", now.json));
+    } else if (before->verdict != verdict ||
+               std::abs(before->clear_width_m - p.clear_width_m) > 0.01) {
+      lines.push_back(
+          fmt::format(R"({{"type": "passage", "op": "changed", "was": "{}", "passage": {}}})",
+                      before->verdict, now.json));
     }
     passages.push_back(std::move(now));
   }
   for (const KnownPassage& p : passages_) {
-    const bool kept = std::any_of(passages.begin(), passages.end(), [&](const KnownPassage& k) { return k.name == p.name; });
-    if (!kept) lines.push_back(fmt::format(R"({{"type": "passage", "op": "removed", "name": {}}})", JsonString(p.name)));
+    const bool kept = std::any_of(passages.begin(), passages.end(),
+                                  [&](const KnownPassage& k) { return k.name == p.name; });
+    if (!kept)
+      lines.push_back(
+          fmt::format(R"({{"type": "passage", "op": "removed", "name": {}}})", JsonString(p.name)));
   }
   passages_ = std::move(passages);
 

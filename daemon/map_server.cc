@@ -28,7 +28,8 @@ MapServer::MapServer(asio::io_context& io, const ServerSettings& settings)
     : io_(io), settings_(settings), log_(ModuleLogger("server")), acceptor_(io) {
   const asio::ip::address address = asio::ip::make_address(settings.listen);
   if (!address.is_loopback() && settings.token.empty()) {
-    throw std::runtime_error(fmt::format("server.listen is {}, not loopback: set server.token", settings.listen));
+    throw std::runtime_error(
+        fmt::format("server.listen is {}, not loopback: set server.token", settings.listen));
   }
   const tcp::endpoint endpoint(address, static_cast<uint16_t>(settings.port));
   try {
@@ -37,7 +38,8 @@ MapServer::MapServer(asio::io_context& io, const ServerSettings& settings)
     acceptor_.bind(endpoint);
     acceptor_.listen();
   } catch (const boost::system::system_error& e) {
-    throw std::runtime_error(fmt::format("cannot listen on {}:{}: {}", settings.listen, settings.port, e.what()));
+    throw std::runtime_error(
+        fmt::format("cannot listen on {}:{}: {}", settings.listen, settings.port, e.what()));
   }
   port_ = acceptor_.local_endpoint().port();
 }
@@ -77,7 +79,9 @@ ServerStats MapServer::stats() const {
 }
 
 void MapServer::SetReport(std::function<std::string()> report_json) {
-  asio::post(io_, [this, report_json = std::move(report_json)]() mutable { report_ = std::move(report_json); });
+  asio::post(io_, [this, report_json = std::move(report_json)]() mutable {
+    report_ = std::move(report_json);
+  });
 }
 
 void MapServer::Accept() {
@@ -89,11 +93,14 @@ void MapServer::Accept() {
     client->peer = fmt::format("{}:{}", peer.address().to_string(), peer.port());
     if (clients_.size() >= static_cast<size_t>(settings_.max_clients)) {
       // Told why, then closed: a refused client costs one short write.
-      const auto line = std::make_shared<std::string>(R"({"type": "error", "reason": "too many clients"})" "\n");
-      asio::async_write(client->socket, asio::buffer(*line), [client, line](const boost::system::error_code&, size_t) {
-        boost::system::error_code closing;
-        client->socket.close(closing);
-      });
+      const auto line =
+          std::make_shared<std::string>(R"({"type": "error", "reason": "too many clients"})"
+                                        "\n");
+      asio::async_write(client->socket, asio::buffer(*line),
+                        [client, line](const boost::system::error_code&, size_t) {
+                          boost::system::error_code closing;
+                          client->socket.close(closing);
+                        });
       std::lock_guard lock(stats_mutex_);
       ++stats_.refused;
     } else {
@@ -118,22 +125,28 @@ void MapServer::Welcome(const std::shared_ptr<Client>& client) {
 }
 
 std::string MapServer::Snapshot() const {
-  return fmt::format(R"({{"type": "snapshot", "objects": [{}], "passages": [{}], "hazards": [{}], "trajectory": [{}], "status": {}}})",
-                     deltas_.ObjectsJson(), deltas_.PassagesJson(), deltas_.HazardsJson(),
-                     fmt::join(trajectory_, ", "), status_);
+  return fmt::format(
+      R"({{"type": "snapshot", "objects": [{}], "passages": [{}], "hazards": [{}], "trajectory": [{}], "status": {}}})",
+      deltas_.ObjectsJson(), deltas_.PassagesJson(), deltas_.HazardsJson(),
+      fmt::join(trajectory_, ", "), status_);
 }
 
 void MapServer::Read(const std::shared_ptr<Client>& client) {
-  asio::async_read_until(client->socket, client->input, '\n', [this, client](const boost::system::error_code& error, size_t size) {
-    if (client->closed) return;
-    if (error == asio::error::not_found) return Drop(client, fmt::format("a request longer than {} bytes", kMaxLineBytes));
-    if (error) return Drop(client, error == asio::error::eof ? "disconnected" : error.message());
-    std::string line(asio::buffers_begin(client->input.data()), asio::buffers_begin(client->input.data()) + static_cast<long>(size));
-    client->input.consume(size);
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-    if (!line.empty()) Handle(client, line);
-    if (!client->closed) Read(client);
-  });
+  asio::async_read_until(
+      client->socket, client->input, '\n',
+      [this, client](const boost::system::error_code& error, size_t size) {
+        if (client->closed) return;
+        if (error == asio::error::not_found)
+          return Drop(client, fmt::format("a request longer than {} bytes", kMaxLineBytes));
+        if (error)
+          return Drop(client, error == asio::error::eof ? "disconnected" : error.message());
+        std::string line(asio::buffers_begin(client->input.data()),
+                         asio::buffers_begin(client->input.data()) + static_cast<long>(size));
+        client->input.consume(size);
+        while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+        if (!line.empty()) Handle(client, line);
+        if (!client->closed) Read(client);
+      });
 }
 
 void MapServer::Handle(const std::shared_ptr<Client>& client, const std::string& line) {
@@ -144,14 +157,16 @@ void MapServer::Handle(const std::shared_ptr<Client>& client, const std::string&
       std::lock_guard lock(stats_mutex_);
       ++stats_.bad_lines;
     }
-    if (++client->bad_lines >= settings_.max_bad_lines) return Drop(client, "too many bad requests");
+    if (++client->bad_lines >= settings_.max_bad_lines)
+      return Drop(client, "too many bad requests");
     Send(client, fmt::format(R"({{"type": "error", "reason": {}}})", JsonString(reason)));
   };
   if (!request.error.empty()) return bad("not a JSON object: " + request.error);
   if (type == request.members.end()) return bad("no \"type\"");
   if (!client->authenticated) {
     const auto token = request.members.find("token");
-    if (type->second != "auth" || token == request.members.end() || token->second != settings_.token) {
+    if (type->second != "auth" || token == request.members.end() ||
+        token->second != settings_.token) {
       {
         std::lock_guard lock(stats_mutex_);
         ++stats_.refused;
@@ -204,22 +219,24 @@ void MapServer::WriteNext(const std::shared_ptr<Client>& client) {
   }
   std::vector<asio::const_buffer> buffers;
   for (const std::string& line : *batch) buffers.push_back(asio::buffer(line));
-  asio::async_write(client->socket, buffers, [this, client, batch](const boost::system::error_code& error, size_t bytes) {
-    if (client->closed) return;
-    if (error) return Drop(client, error.message());
-    client->queued_bytes -= bytes;
-    {
-      std::lock_guard lock(stats_mutex_);
-      stats_.lines_sent += batch->size();
-    }
-    WriteNext(client);
-  });
+  asio::async_write(client->socket, buffers,
+                    [this, client, batch](const boost::system::error_code& error, size_t bytes) {
+                      if (client->closed) return;
+                      if (error) return Drop(client, error.message());
+                      client->queued_bytes -= bytes;
+                      {
+                        std::lock_guard lock(stats_mutex_);
+                        stats_.lines_sent += batch->size();
+                      }
+                      WriteNext(client);
+                    });
 }
 
 void MapServer::Drop(const std::shared_ptr<Client>& client, const std::string& reason) {
   if (client->closed) return;
   client->closed = true;
-  log_->info("client {} {}", client->peer, reason == "disconnected" ? "left" : "dropped: " + reason);
+  log_->info("client {} {}", client->peer,
+             reason == "disconnected" ? "left" : "dropped: " + reason);
   boost::system::error_code ignored;
   client->socket.close(ignored);
   clients_.erase(client);
@@ -247,9 +264,12 @@ void MapServer::PublishPose(double t_s, const Eigen::Isometry3d& world_from_cam)
     last_pose_t_s_ = t_s;
     const Eigen::Vector3d p = world_from_cam.translation();
     const double yaw_rad = HeadingRad(world_from_cam);
-    if (trajectory_.size() < kMaxTrajectory) trajectory_.push_back(fmt::format("[{:.3f}, {:.3f}, {:.3f}, {:.3f}]", t_s, p.x(), p.y(), p.z()));
-    Broadcast(fmt::format(R"({{"type": "pose", "t_s": {:.3f}, "position_m": [{:.3f}, {:.3f}, {:.3f}], "yaw_rad": {:.4f}}})",
-                          t_s, p.x(), p.y(), p.z(), yaw_rad));
+    if (trajectory_.size() < kMaxTrajectory)
+      trajectory_.push_back(
+          fmt::format("[{:.3f}, {:.3f}, {:.3f}, {:.3f}]", t_s, p.x(), p.y(), p.z()));
+    Broadcast(fmt::format(
+        R"({{"type": "pose", "t_s": {:.3f}, "position_m": [{:.3f}, {:.3f}, {:.3f}], "yaw_rad": {:.4f}}})",
+        t_s, p.x(), p.y(), p.z(), yaw_rad));
   });
 }
 

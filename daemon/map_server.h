@@ -23,10 +23,10 @@
 namespace amaius {
 
 struct ServerStats {
-  size_t clients = 0;             // connected now
-  uint64_t connections = 0;       // accepted since the start
-  uint64_t refused = 0;           // over the connection limit or a wrong token
-  uint64_t dropped_slow = 0;      // their send queue overflowed
+  size_t clients = 0;         // connected now
+  uint64_t connections = 0;   // accepted since the start
+  uint64_t refused = 0;       // over the connection limit or a wrong token
+  uint64_t dropped_slow = 0;  // their send queue overflowed
   uint64_t bad_lines = 0;
   uint64_t lines_sent = 0;
 };

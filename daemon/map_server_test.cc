@@ -15,12 +15,15 @@ using tcp = asio::ip::tcp;
 // A blocking client reading whole lines.
 class LineClient {
  public:
-  explicit LineClient(uint16_t port) : socket_(io_) { socket_.connect({asio::ip::make_address("127.0.0.1"), port}); }
+  explicit LineClient(uint16_t port) : socket_(io_) {
+    socket_.connect({asio::ip::make_address("127.0.0.1"), port});
+  }
   std::string Line() {
     boost::system::error_code error;
     const size_t size = asio::read_until(socket_, input_, '\n', error);
     if (error) return "EOF";
-    std::string line(asio::buffers_begin(input_.data()), asio::buffers_begin(input_.data()) + static_cast<long>(size) - 1);
+    std::string line(asio::buffers_begin(input_.data()),
+                     asio::buffers_begin(input_.data()) + static_cast<long>(size) - 1);
     input_.consume(size);
     return line;
   }
@@ -70,7 +73,8 @@ class MapServerTest : public ::testing::Test {
     if (thread_.joinable()) thread_.join();
   }
   void WaitForClients(size_t n) {
-    for (int i = 0; i < 500 && server_->stats().clients != n; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 500 && server_->stats().clients != n; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ASSERT_EQ(server_->stats().clients, n);
   }
 
@@ -109,7 +113,8 @@ TEST_F(MapServerTest, FiftyClientsGetTheSnapshotThenTheSameDeltas) {
     EXPECT_NE(updated.find(R"("id": 1,)"), std::string::npos) << updated;  // its id kept
     EXPECT_NE(client->Next("object").find(R"("op": "added")"), std::string::npos);
     EXPECT_NE(client->Next("passage").find(R"("was": "pass")"), std::string::npos);
-    EXPECT_NE(client->Next("pose").find(R"("position_m": [0.000, 0.000, 0.000])"), std::string::npos);
+    EXPECT_NE(client->Next("pose").find(R"("position_m": [0.000, 0.000, 0.000])"),
+              std::string::npos);
   }
   // A later map without the table: removed.
   server_->PublishMap(MapWithAChairAt(2.2));
@@ -131,7 +136,8 @@ TEST_F(MapServerTest, AClientThatNeverReadsIsDroppedAndTheOthersGoOn) {
     server_->PublishStatus(R"({"padding": ")" + padding + R"("})");
     if (i % 10 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // 10 MB/s
   }
-  for (int i = 0; i < 500 && server_->stats().dropped_slow == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && server_->stats().dropped_slow == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(server_->stats().dropped_slow, 1u);
   WaitForClients(1);  // the reader is still there
   done = true;
@@ -186,9 +192,11 @@ TEST_F(MapServerTest, AnswersAnExportWithTheReportOnOneLine) {
   client.Next("snapshot");
   client.Send(R"({"type": "export"})");
   EXPECT_NE(client.Next("error").find("no map yet"), std::string::npos);
-  server_->SetReport([] { return std::string("{\"schema\": \"amaius.report/1\",\n \"objects\": []}\n"); });
+  server_->SetReport(
+      [] { return std::string("{\"schema\": \"amaius.report/1\",\n \"objects\": []}\n"); });
   client.Send(R"({"type": "export"})");
-  EXPECT_EQ(client.Next("export"), R"({"type": "export", "report": {"schema": "amaius.report/1",  "objects": []} })");
+  EXPECT_EQ(client.Next("export"),
+            R"({"type": "export", "report": {"schema": "amaius.report/1",  "objects": []} })");
 }
 
 }  // namespace

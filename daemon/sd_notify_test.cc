@@ -16,7 +16,9 @@ namespace {
 TEST(SdNotify, SendsStateToTheNotifySocketAndNothingWithoutOne) {
   unsetenv("NOTIFY_SOCKET");
   EXPECT_FALSE(SdNotify("READY=1"));
-  const std::string path = (std::filesystem::temp_directory_path() / ("amaius_notify_" + std::to_string(getpid()))).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("amaius_notify_" + std::to_string(getpid())))
+          .string();
   std::filesystem::remove(path);
   const int fd = socket(AF_UNIX, SOCK_DGRAM, 0);
   ASSERT_GE(fd, 0);
@@ -28,7 +30,8 @@ TEST(SdNotify, SendsStateToTheNotifySocketAndNothingWithoutOne) {
   EXPECT_TRUE(SdNotify("READY=1\nSTATUS=surveying"));
   char buffer[128] = {};
   const ssize_t size = recv(fd, buffer, sizeof(buffer), 0);
-  EXPECT_EQ(std::string(buffer, static_cast<size_t>(std::max<ssize_t>(size, 0))), "READY=1\nSTATUS=surveying");
+  EXPECT_EQ(std::string(buffer, static_cast<size_t>(std::max<ssize_t>(size, 0))),
+            "READY=1\nSTATUS=surveying");
   close(fd);
   std::filesystem::remove(path);
   unsetenv("NOTIFY_SOCKET");

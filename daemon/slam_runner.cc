@@ -40,12 +40,7 @@ class Feeder {
 
   SlamRun Finish() {
     slam_.Finish();
-    SlamRun run;
-    run.summary = slam_.Summary();
-    run.snapshot = slam_.map_snapshot();
-    run.keyframes = run.snapshot.keyframes;
-    run.frames = slam_.FrameTrajectory();
-    return run;
+    return CollectSlamRun(slam_);
   }
 
  private:
@@ -70,6 +65,15 @@ Settings ForMode(Settings settings, const SlamRunOptions& options) {
 }
 
 }  // namespace
+
+SlamRun CollectSlamRun(const slam::Slam& slam) {
+  SlamRun run;
+  run.summary = slam.Summary();
+  run.snapshot = slam.map_snapshot();
+  run.keyframes = run.snapshot.keyframes;
+  run.frames = slam.FrameTrajectory();
+  return run;
+}
 
 CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
                               const std::filesystem::path& config_dir) {

@@ -28,6 +28,10 @@ struct SlamRun {
   std::vector<std::string> input_errors;  // unreadable recording rows
 };
 
+// What the SLAM holds once finished: summary, map snapshot, keyframe and frame trajectories.
+// Call after Slam::Finish.
+SlamRun CollectSlamRun(const slam::Slam& slam);
+
 // The camera profile a recording names in its meta.yaml (else settings.camera.profile).
 // Throws std::runtime_error.
 CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,

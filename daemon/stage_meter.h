@@ -34,8 +34,12 @@ class StageMeter {
   // The figures, and a new period for the time per item.
   StageStats Take(size_t queue_depth) {
     std::lock_guard lock(mutex_);
-    StageStats stats{name_, queue_depth, done_, dropped_,
-                     period_items_ == 0 ? 0.0 : period_ms_ / static_cast<double>(period_items_), period_max_ms_};
+    StageStats stats{name_,
+                     queue_depth,
+                     done_,
+                     dropped_,
+                     period_items_ == 0 ? 0.0 : period_ms_ / static_cast<double>(period_items_),
+                     period_max_ms_};
     period_items_ = 0;
     period_ms_ = period_max_ms_ = 0;
     return stats;

@@ -16,8 +16,8 @@
 #include "daemon/map_runner.h"
 #include "daemon/map_server.h"
 #include "daemon/progress_line.h"
-#include "daemon/slam_runner.h"
 #include "daemon/sd_notify.h"
+#include "daemon/slam_runner.h"
 #include "daemon/survey_pipeline.h"
 #include "daemon/survey_run.h"
 #include "daemon/telemetry_sender.h"
@@ -27,14 +27,15 @@ namespace amaius {
 namespace {
 
 CommandLine SurveySpec() {
-  CommandLine cli("amaius survey --drone tello|bebop [--address IP] --out DIR [options]",
-                  "Surveys live from a drone: its video and telemetry go through the SLAM, the\n"
-                  "obstacle detector and the mapper as they arrive, with a status line (link,\n"
-                  "battery, tracked frames per second, tracking state, scale, objects, passages).\n"
-                  "On Ctrl-C, SIGTERM or --duration it writes the final map's exports (report.json,\n"
-                  "floorplan.svg/png, occupancy.pgm/yaml, map.ply, map.geojson) and the SLAM's\n"
-                  "trajectories into DIR. Clients follow the map live on the map-update server\n"
-                  "(server.port, docs/protocol.md). amaius only observes unless link.flight_control is on.");
+  CommandLine cli(
+      "amaius survey --drone tello|bebop [--address IP] --out DIR [options]",
+      "Surveys live from a drone: its video and telemetry go through the SLAM, the\n"
+      "obstacle detector and the mapper as they arrive, with a status line (link,\n"
+      "battery, tracked frames per second, tracking state, scale, objects, passages).\n"
+      "On Ctrl-C, SIGTERM or --duration it writes the final map's exports (report.json,\n"
+      "floorplan.svg/png, occupancy.pgm/yaml, map.ply, map.geojson) and the SLAM's\n"
+      "trajectories into DIR. Clients follow the map live on the map-update server\n"
+      "(server.port, docs/protocol.md). amaius only observes unless link.flight_control is on.");
   cli.Option("drone", "NAME", "tello (default) or bebop")
       .Option("address", "IP", "the drone's address (default tello.address or bebop.address)")
       .Option("out", "DIR", "output folder (created)")
@@ -51,23 +52,26 @@ std::string StatusLine(const LinkHealth& link, const SurveyStatus& status) {
   }
   return fmt::format("{}  battery {}  {:.1f} fps  {}  scale {:.3f}{}  {} objects  {} passages{}",
                      link.connected ? "connected" : "waiting for the drone",
-                     status.battery_percent < 0 ? std::string("?") : fmt::format("{:.0f}%", status.battery_percent),
-                     status.tracked_fps, status.tracking, status.scale, status.metric ? " metric" : "",
-                     status.objects, status.passages, stages);
+                     status.battery_percent < 0 ? std::string("?")
+                                                : fmt::format("{:.0f}%", status.battery_percent),
+                     status.tracked_fps, status.tracking, status.scale,
+                     status.metric ? " metric" : "", status.objects, status.passages, stages);
 }
 
 std::string StatusJson(const LinkHealth& link, const SurveyStatus& status) {
   std::vector<std::string> stages;
   for (const StageStats& s : status.stages) {
-    stages.push_back(fmt::format(R"({{"name": "{}", "queue": {}, "done": {}, "dropped": {}, "mean_ms": {:.2f}, "max_ms": {:.2f}}})",
-                                 s.name, s.queue_depth, s.done, s.dropped, s.mean_ms, s.max_ms));
+    stages.push_back(fmt::format(
+        R"({{"name": "{}", "queue": {}, "done": {}, "dropped": {}, "mean_ms": {:.2f}, "max_ms": {:.2f}}})",
+        s.name, s.queue_depth, s.done, s.dropped, s.mean_ms, s.max_ms));
   }
   return fmt::format(
       R"({{"link": {{"connected": {}, "last_packet_age_s": {:.2f}, "datagrams": {}, "malformed": {}, "foreign": {}, "video_units": {}, "video_dropped": {}}}, )"
       R"("battery_percent": {:.0f}, "tracked_fps": {:.1f}, "tracking": "{}", "metric": {}, "scale": {:.4f}, "objects": {}, "passages": {}, "stages": [{}]}})",
-      link.connected, link.last_packet_age_s, link.datagrams_received, link.datagrams_malformed, link.datagrams_foreign,
-      link.video_units, link.video_units_dropped, status.battery_percent, status.tracked_fps, status.tracking,
-      status.metric, status.scale, status.objects, status.passages, fmt::join(stages, ", "));
+      link.connected, link.last_packet_age_s, link.datagrams_received, link.datagrams_malformed,
+      link.datagrams_foreign, link.video_units, link.video_units_dropped, status.battery_percent,
+      status.tracked_fps, status.tracking, status.metric, status.scale, status.objects,
+      status.passages, fmt::join(stages, ", "));
 }
 
 }  // namespace
@@ -82,8 +86,10 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   std::optional<ModelFiles> model;
   CameraProfile camera;
   try {
-    if (run.detector) model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
-    camera = LoadCameraProfile(ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir));
+    if (run.detector)
+      model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
+    camera =
+        LoadCameraProfile(ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir));
     std::filesystem::create_directories(out);
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
@@ -129,28 +135,30 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   std::optional<TelemetrySender> telemetry;
   if (!setup.settings.server.telemetry_to.empty()) {
     try {
-      telemetry.emplace(io, setup.settings.server.telemetry_to, setup.settings.server.telemetry_rate_hz, [&] {
-        TelemetryReport report;
-        {
-          std::lock_guard lock(pose_mutex);
-          report = latest;
-        }
-        const SurveyStatus status = pipeline.Peek();
-        report.tracking = status.tracking;
-        report.link = link->health();
-        report.battery_percent = status.battery_percent;
-        report.objects = status.objects;
-        report.passages = status.passages;
-        report.frames_tracked = status.frames_tracked;
-        return report;
-      });
+      telemetry.emplace(io, setup.settings.server.telemetry_to,
+                        setup.settings.server.telemetry_rate_hz, [&] {
+                          TelemetryReport report;
+                          {
+                            std::lock_guard lock(pose_mutex);
+                            report = latest;
+                          }
+                          const SurveyStatus status = pipeline.Peek();
+                          report.tracking = status.tracking;
+                          report.link = link->health();
+                          report.battery_percent = status.battery_percent;
+                          report.objects = status.objects;
+                          report.passages = status.passages;
+                          report.frames_tracked = status.frames_tracked;
+                          return report;
+                        });
     } catch (const std::runtime_error& e) {
       throw InputError(e.what());
     }
     telemetry->Start();
   }
   link->OnTelemetry([&](const TelemetrySample& sample) { pipeline.AddTelemetry(sample); });
-  link->OnVideo([&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
+  link->OnVideo(
+      [&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code&, int) { io.stop(); });
   boost::asio::signal_set hangup(io, SIGHUP);
@@ -191,14 +199,16 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
       } else if (seconds % 5 == 0) {
         log->info("{}", line);
       }
-      if (duration_s > 0 && std::chrono::steady_clock::now() - start >= std::chrono::seconds(duration_s)) {
+      if (duration_s > 0 &&
+          std::chrono::steady_clock::now() - start >= std::chrono::seconds(duration_s)) {
         io.stop();
         return;
       }
       every_second();
     });
   };
-  log->info("surveying from the {} at {}; results in {}", drone, DroneAddress(drone, setup.settings), out.string());
+  log->info("surveying from the {} at {}; results in {}", drone,
+            DroneAddress(drone, setup.settings), out.string());
   link->Connect();
   every_second();
   if (run.service) SdNotify("READY=1\nSTATUS=waiting for the drone");
@@ -215,24 +225,22 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   meta.created_utc = NowUtc();
   try {
     WriteSurvey(result.map, meta, setup.settings.mapping, out);
-    SlamRun slam;
-    slam.summary = result.slam;
-    slam.snapshot = result.snapshot;
-    slam.keyframes = result.keyframes;
-    slam.frames = result.frames;
-    WriteSlamOutputs(slam, out);
+    WriteSlamOutputs(result.slam, out);
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());  // a full disk or a folder that cannot be written
   }
-  std::printf("link: %llu datagrams, %llu foreign, %llu malformed, %llu video units (%llu damaged or dropped)\n",
-              static_cast<unsigned long long>(health.datagrams_received),
-              static_cast<unsigned long long>(health.datagrams_foreign),
-              static_cast<unsigned long long>(health.datagrams_malformed),
-              static_cast<unsigned long long>(health.video_units),
-              static_cast<unsigned long long>(health.video_units_dropped));
+  std::printf(
+      "link: %llu datagrams, %llu foreign, %llu malformed, %llu video units (%llu damaged or "
+      "dropped)\n",
+      static_cast<unsigned long long>(health.datagrams_received),
+      static_cast<unsigned long long>(health.datagrams_foreign),
+      static_cast<unsigned long long>(health.datagrams_malformed),
+      static_cast<unsigned long long>(health.video_units),
+      static_cast<unsigned long long>(health.video_units_dropped));
   std::printf("slam: %lld frames, %lld tracked, %zu keyframes, %zu points, %d maps\n",
-              static_cast<long long>(result.slam.frames), static_cast<long long>(result.slam.tracked),
-              result.slam.keyframes, result.slam.points, result.slam.maps);
+              static_cast<long long>(result.slam.summary.frames),
+              static_cast<long long>(result.slam.summary.tracked), result.slam.summary.keyframes,
+              result.slam.summary.points, result.slam.summary.maps);
   std::fputs(MapSummaryText(result.map).c_str(), stdout);
   std::printf("-> %s\n", out.string().c_str());
   return kExitOk;

@@ -16,8 +16,8 @@ SlamSettings LiveSlam(SlamSettings slam) {
 
 }  // namespace
 
-SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model,
-                               SurveyHooks hooks)
+SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera,
+                               std::optional<ModelFiles> model, SurveyHooks hooks)
     : settings_(settings),
       camera_(camera),
       hooks_(std::move(hooks)),
@@ -28,7 +28,8 @@ SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& ca
   map_thread_ = std::thread([this] { MapLoop(); });
   if (model) {
     const int workers = std::max(1, settings.detector.workers);
-    for (int i = 0; i < workers; ++i) detect_threads_.emplace_back([this, model] { Detect(*model); });
+    for (int i = 0; i < workers; ++i)
+      detect_threads_.emplace_back([this, model] { Detect(*model); });
   }
 }
 
@@ -45,7 +46,8 @@ void SurveyPipeline::AddTelemetry(const TelemetrySample& sample) {
 
 void SurveyPipeline::AddVideo(std::span<const uint8_t> access_unit, Timestamp arrival) {
   if (finishing_) return;
-  if (units_.PushDropOldest({{access_unit.begin(), access_unit.end()}, arrival})) decode_meter_.Dropped();
+  if (units_.PushDropOldest({{access_unit.begin(), access_unit.end()}, arrival}))
+    decode_meter_.Dropped();
 }
 
 void SurveyPipeline::Decode() {
@@ -70,13 +72,15 @@ void SurveyPipeline::Decode() {
 }
 
 void SurveyPipeline::Track() {
-  const auto period = std::chrono::duration_cast<Timestamp>(std::chrono::duration<double>(settings_.survey.map_period_s));
+  const auto period = std::chrono::duration_cast<Timestamp>(
+      std::chrono::duration<double>(settings_.survey.map_period_s));
   Timestamp last_map = Clock::Now();
   while (std::optional<Frame> frame = frames_.Pop()) {
     if (frame->gray.cols != camera_.width_px || frame->gray.rows != camera_.height_px) {
       track_meter_.Dropped();  // not this camera's frames: say so once in a while
-      ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked", frame->index,
-                                   frame->gray.cols, frame->gray.rows, camera_.width_px, camera_.height_px);
+      ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked",
+                                   frame->index, frame->gray.cols, frame->gray.rows,
+                                   camera_.width_px, camera_.height_px);
       continue;
     }
     const Timestamp start = Clock::Now();
@@ -92,7 +96,8 @@ void SurveyPipeline::Track() {
       if (view) ++status_.frames_tracked;
       const double window_s = ToSeconds(Clock::Now() - fps_window_start_);
       if (window_s >= 1.0) {  // tracked frames per second over about the last second
-        status_.tracked_fps = static_cast<double>(status_.frames_tracked - tracked_at_fps_window_) / window_s;
+        status_.tracked_fps =
+            static_cast<double>(status_.frames_tracked - tracked_at_fps_window_) / window_s;
         tracked_at_fps_window_ = status_.frames_tracked;
         fps_window_start_ = Clock::Now();
       }
@@ -113,7 +118,8 @@ void SurveyPipeline::Track() {
         status_.scale = summary.scale.empty() ? 1.0 : summary.scale.back().scale;
       }
       // Read here, between frames: the SLAM's state is only consistent on its own thread.
-      if (map_inputs_.PushDropOldest({slam_.map_snapshot(), slam_.FrameTrajectory()})) map_meter_.Dropped();
+      if (map_inputs_.PushDropOldest({slam_.map_snapshot(), slam_.FrameTrajectory()}))
+        map_meter_.Dropped();
     }
   }
   detect_.Close();
@@ -144,10 +150,10 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
     views = views_;
     detections = detections_;
   }
-  auto map = std::make_shared<SurveyMap>(MapTrackedViews(views, detections, input.snapshot, input.frames,
-                                                         Eigen::Isometry3d::Identity(), camera_,
-                                                         settings_.mapping, {})
-                                             .map);
+  auto map = std::make_shared<SurveyMap>(
+      MapTrackedViews(views, detections, input.snapshot, input.frames,
+                      Eigen::Isometry3d::Identity(), camera_, settings_.mapping, {})
+          .map);
   map_meter_.Done(MsSince(start));
   if (hooks_.on_map) hooks_.on_map(map);
   std::lock_guard lock(status_mutex_);
@@ -182,13 +188,11 @@ SurveyResult SurveyPipeline::Finish() {
   map_thread_.join();
   slam_.Finish();
   SurveyResult result;
-  result.slam = slam_.Summary();
-  result.snapshot = slam_.map_snapshot();
-  result.keyframes = result.snapshot.keyframes;
-  result.frames = slam_.FrameTrajectory();
+  result.slam = CollectSlamRun(slam_);
   std::lock_guard lock(views_mutex_);
-  ViewMapping mapped = MapTrackedViews(views_, detections_, result.snapshot, result.frames, Eigen::Isometry3d::Identity(),
-                                       camera_, settings_.mapping, {});
+  ViewMapping mapped =
+      MapTrackedViews(views_, detections_, result.slam.snapshot, result.slam.frames,
+                      Eigen::Isometry3d::Identity(), camera_, settings_.mapping, {});
   result.map = std::move(mapped.map);
   result.views = static_cast<int64_t>(views_.size());
   result.views_skipped = mapped.views_skipped;

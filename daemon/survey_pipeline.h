@@ -20,6 +20,7 @@
 #include "core/bounded_queue.h"
 #include "core/camera_profile.h"
 #include "core/settings.h"
+#include "daemon/slam_runner.h"
 #include "daemon/stage_meter.h"
 #include "daemon/tracked_views.h"
 #include "detect/model_files.h"
@@ -30,35 +31,34 @@ namespace amaius {
 
 struct SurveyStatus {
   int64_t frames_decoded = 0, frames_tracked = 0;
-  double tracked_fps = 0;                  // over the last status period
-  std::string tracking = "waiting";        // waiting, initialising, tracking, lost
+  double tracked_fps = 0;            // over the last status period
+  std::string tracking = "waiting";  // waiting, initialising, tracking, lost
   bool metric = false;
-  double scale = 1;                        // the SLAM's scale correction so far
-  size_t objects = 0, passages = 0;        // in the latest map
-  double battery_percent = -1;             // -1 before the first telemetry
+  double scale = 1;                  // the SLAM's scale correction so far
+  size_t objects = 0, passages = 0;  // in the latest map
+  double battery_percent = -1;       // -1 before the first telemetry
   int64_t telemetry_samples = 0;
   std::vector<StageStats> stages;
 };
 
 struct SurveyResult {
-  slam::SlamSummary slam;
-  slam::MapSnapshot snapshot;
-  Trajectory keyframes, frames;
+  SlamRun slam;
   SurveyMap map;
   int64_t views = 0, views_skipped = 0;
 };
 
 // Called as the survey goes, from the pipeline's threads.
 struct SurveyHooks {
-  std::function<void(std::shared_ptr<const SurveyMap>)> on_map;            // each rebuild
-  std::function<void(double t_s, const Eigen::Isometry3d& world_from_cam)> on_pose;  // each tracked frame
+  std::function<void(std::shared_ptr<const SurveyMap>)> on_map;  // each rebuild
+  std::function<void(double t_s, const Eigen::Isometry3d& world_from_cam)>
+      on_pose;  // each tracked frame
 };
 
 class SurveyPipeline {
  public:
   // model: the detector's files, or empty to map without detections. Throws like YoloDetector.
-  SurveyPipeline(const Settings& settings, const CameraProfile& camera, std::optional<ModelFiles> model,
-                 SurveyHooks hooks = {});
+  SurveyPipeline(const Settings& settings, const CameraProfile& camera,
+                 std::optional<ModelFiles> model, SurveyHooks hooks = {});
   ~SurveyPipeline();
   SurveyPipeline(const SurveyPipeline&) = delete;
   SurveyPipeline& operator=(const SurveyPipeline&) = delete;
@@ -77,9 +77,9 @@ class SurveyPipeline {
   // Stops taking input, lets every stage finish what it holds, and builds the final map.
   SurveyResult Finish();
 
-  static constexpr size_t kUnitQueue = 120;   // access units waiting to be decoded (4 s)
-  static constexpr size_t kFrameQueue = 2;    // decoded frames waiting for tracking
-  static constexpr size_t kDetectQueue = 2;   // tracked frames waiting for a detector
+  static constexpr size_t kUnitQueue = 120;  // access units waiting to be decoded (4 s)
+  static constexpr size_t kFrameQueue = 2;   // decoded frames waiting for tracking
+  static constexpr size_t kDetectQueue = 2;  // tracked frames waiting for a detector
 
  private:
   struct Unit {
@@ -105,7 +105,8 @@ class SurveyPipeline {
   BoundedQueue<Frame> frames_{kFrameQueue};
   BoundedQueue<Frame> detect_{kDetectQueue};
   BoundedQueue<MapInput> map_inputs_{1};
-  StageMeter decode_meter_{"decode"}, track_meter_{"track"}, detect_meter_{"detect"}, map_meter_{"map"};
+  StageMeter decode_meter_{"decode"}, track_meter_{"track"}, detect_meter_{"detect"},
+      map_meter_{"map"};
   bool detecting_ = false;
 
   mutable std::mutex views_mutex_;  // views_, detections_

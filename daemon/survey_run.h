@@ -14,9 +14,9 @@ namespace amaius {
 struct SurveyRun {
   std::string drone = "tello";
   std::filesystem::path out;
-  int duration_s = 0;     // 0: until a signal
+  int duration_s = 0;  // 0: until a signal
   bool detector = true;
-  bool service = false;   // tell the service manager (READY, STATUS, WATCHDOG, STOPPING)
+  bool service = false;          // tell the service manager (READY, STATUS, WATCHDOG, STOPPING)
   std::function<void()> reload;  // on SIGHUP
 };
 

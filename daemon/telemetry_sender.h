@@ -35,8 +35,8 @@ std::string TelemetryDatagram(const TelemetryReport& report, uint64_t seq);
 class TelemetrySender {
  public:
   // Throws std::runtime_error for an address that is not HOST:PORT.
-  TelemetrySender(boost::asio::io_context& io, const std::vector<std::string>& destinations, double rate_hz,
-                  std::function<TelemetryReport()> report);
+  TelemetrySender(boost::asio::io_context& io, const std::vector<std::string>& destinations,
+                  double rate_hz, std::function<TelemetryReport()> report);
   void Start();
   void Stop();
   uint64_t sent() const { return seq_; }

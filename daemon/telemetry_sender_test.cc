@@ -15,7 +15,8 @@ using udp = asio::ip::udp;
 
 TEST(TelemetrySender, SendsCompactDatagramsToEachDestination) {
   asio::io_context io;
-  udp::socket a(io, {asio::ip::make_address("127.0.0.1"), 0}), b(io, {asio::ip::make_address("127.0.0.1"), 0});
+  udp::socket a(io, {asio::ip::make_address("127.0.0.1"), 0}),
+      b(io, {asio::ip::make_address("127.0.0.1"), 0});
   const std::vector<std::string> to = {fmt::format("127.0.0.1:{}", a.local_endpoint().port()),
                                        fmt::format("127.0.0.1:{}", b.local_endpoint().port())};
   TelemetrySender sender(io, to, 50, [] {

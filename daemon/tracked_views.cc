@@ -42,7 +42,8 @@ ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
       ++result.views_skipped;
       continue;
     }
-    if (const auto d = detections.find(view.index); d != detections.end()) observation.detections = d->second;
+    if (const auto d = detections.find(view.index); d != detections.end())
+      observation.detections = d->second;
     mapper.Add(observation);
   }
   std::vector<Eigen::Vector3d> points;

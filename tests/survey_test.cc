@@ -43,23 +43,32 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
 
   const std::string amaius = AMAIUS_BINARY;
   FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
-                          drone.emulator_ports + " --duration 22 --log-level warn 2>&1").c_str(), "r");
+                          drone.emulator_ports + " --duration 22 --log-level warn 2>&1")
+                             .c_str(),
+                         "r");
   ASSERT_NE(emulator, nullptr);
   // And a lightweight client listens to its UDP telemetry.
   const fs::path datagrams = dir / "telemetry.jsonl";
-  FILE* listener = popen((amaius + " client telemetry --listen " + drone.telemetry_port + " --lines 10 > " +
-                          datagrams.string() + " 2>&1").c_str(), "r");
+  FILE* listener = popen((amaius + " client telemetry --listen " + drone.telemetry_port +
+                          " --lines 10 > " + datagrams.string() + " 2>&1")
+                             .c_str(),
+                         "r");
   ASSERT_NE(listener, nullptr);
-  FILE* survey = popen((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() + " " +
-                        drone.link_ports + " --set server.port=" + drone.server_port +
-                        " --set server.telemetry_to=[127.0.0.1:" + drone.telemetry_port + "] --log-level warn > " +
-                        (dir / "survey.txt").string() + " 2>&1").c_str(), "r");
+  FILE* survey =
+      popen((amaius + " survey --drone " + drone.drone + " --duration 16 --out " + out.string() +
+             " " + drone.link_ports + " --set server.port=" + drone.server_port +
+             " --set server.telemetry_to=[127.0.0.1:" + drone.telemetry_port +
+             "] --log-level warn > " + (dir / "survey.txt").string() + " 2>&1")
+                .c_str(),
+            "r");
   ASSERT_NE(survey, nullptr);
   // A client follows the map live while the survey runs.
   std::this_thread::sleep_for(std::chrono::seconds(3));
   const fs::path tail = dir / "tail.jsonl";
-  const int client_status = std::system((amaius + " client tail --connect 127.0.0.1:" + drone.server_port +
-                                         " --lines 30 > " + tail.string() + " 2>&1").c_str());
+  const int client_status =
+      std::system((amaius + " client tail --connect 127.0.0.1:" + drone.server_port +
+                   " --lines 30 > " + tail.string() + " 2>&1")
+                      .c_str());
   const int status = pclose(survey);
   pclose(emulator);
   EXPECT_EQ(pclose(listener), 0);
@@ -82,8 +91,9 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   EXPECT_EQ(types["snapshot"], 1);
   EXPECT_GT(types["pose"] + types["status"], 10);
 
-  for (const char* file : {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm", "occupancy.yaml",
-                           "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
+  for (const char* file :
+       {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm", "occupancy.yaml",
+        "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   const YAML::Node report = YAML::LoadFile((out / "report.json").string());
@@ -100,12 +110,18 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
 
 INSTANTIATE_TEST_SUITE_P(
     Drones, Survey,
-    ::testing::Values(DroneCase{"tello", Drone::kTello, "tello", "--port 33889 --state-port 33890 --video-port 33891",
-                                "--set tello.address=127.0.0.1 --set tello.command_port=33889 --set tello.state_port=33890 "
-                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3", "33900", "33910"},
-                      DroneCase{"bebop", Drone::kBebop, "bebop2", "--port 33944 --c2d-port 33945 --stream-port 33946",
-                                "--set bebop.address=127.0.0.1 --set bebop.discovery_port=33944 --set bebop.d2c_port=33948 "
-                                "--set bebop.stream_port=33949 --set bebop.control_port=33950", "33901", "33911"}),
+    ::testing::Values(DroneCase{"tello", Drone::kTello, "tello",
+                                "--port 33889 --state-port 33890 --video-port 33891",
+                                "--set tello.address=127.0.0.1 --set tello.command_port=33889 "
+                                "--set tello.state_port=33890 "
+                                "--set tello.video_port=33891 --set tello.reply_timeout_s=0.3",
+                                "33900", "33910"},
+                      DroneCase{"bebop", Drone::kBebop, "bebop2",
+                                "--port 33944 --c2d-port 33945 --stream-port 33946",
+                                "--set bebop.address=127.0.0.1 --set bebop.discovery_port=33944 "
+                                "--set bebop.d2c_port=33948 "
+                                "--set bebop.stream_port=33949 --set bebop.control_port=33950",
+                                "33901", "33911"}),
     [](const ::testing::TestParamInfo<DroneCase>& param) { return param.param.drone; });
 
 }  // namespace
