@@ -115,6 +115,8 @@ CommandLine TelloSpec() {
                   "after streamon, the recording's video in 1460-byte datagrams at its frame rate.\n"
                   "Runs until Ctrl-C or --duration.");
   cli.Option("recording", "DIR", "a recording folder to stream (amaius sim render); default: hover, no video")
+      .Option("video", "FILE", "or an H.264 file to stream (.h264, .mp4) ...")
+      .Option("trajectory", "TUM", "... with telemetry from its camera's trajectory (TUM, z up)")
       .Option("address", "IP", "address to listen on (default 127.0.0.1; 192.168.10.1 as a real Tello)")
       .Option("port", "N", "command port (default 8889)")
       .Option("state-port", "N", "the controller's state port (default 8890)")
@@ -131,6 +133,8 @@ CommandLine BebopSpec() {
                   "acknowledgements, navdata at 5 Hz and, after VideoEnable, the recording's video as RTP\n"
                   "at its frame rate. Runs until Ctrl-C or --duration.");
   cli.Option("recording", "DIR", "a recording folder to stream (amaius sim render --drone bebop); default: hover")
+      .Option("video", "FILE", "or an H.264 file to stream (.h264, .mp4) ...")
+      .Option("trajectory", "TUM", "... with telemetry from its camera's trajectory (TUM, z up)")
       .Option("address", "IP", "address to listen on (default 127.0.0.1; 192.168.42.1 as a real Bebop)")
       .Option("port", "N", "discovery port (default 44444)")
       .Option("c2d-port", "N", "the port it takes ARNetwork frames on, told in the handshake (default 54321)")
@@ -163,6 +167,8 @@ int Tello(const CommandLine& cli) {
   options.controller_state_port = cli.GetInt("state-port", 8890, 1, 65535);
   options.controller_video_port = cli.GetInt("video-port", 11111, 1, 65535);
   options.recording = cli.Get("recording");
+  options.video = cli.Get("video");
+  options.trajectory = cli.Get("trajectory");
   options.faults = ReadFaults(cli);
   boost::asio::io_context io;
   std::optional<TelloEmulator> emulator;
@@ -190,6 +196,8 @@ int Bebop(const CommandLine& cli) {
   options.stream_port = cli.GetInt("stream-port", 5004, 1, 65535);
   options.control_port = options.stream_port + 1;
   options.recording = cli.Get("recording");
+  options.video = cli.Get("video");
+  options.trajectory = cli.Get("trajectory");
   options.faults = ReadFaults(cli);
   boost::asio::io_context io;
   std::optional<BebopEmulator> emulator;

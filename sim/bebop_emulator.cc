@@ -46,7 +46,7 @@ BebopEmulator::BebopEmulator(asio::io_context& io, const BebopEmulatorOptions& o
       video_timer_(io),
       buffer_(65536),
       control_buffer_(2048),
-      flight_(options.recording),
+      flight_(EmulatedFlight::Load(options.recording, options.video, options.trajectory, Drone::kBebop)),
       faults_(io, options.faults, options.seed),
       events_(io, bebop_buffer::kEvent, 0.15, 5, [this](std::span<const uint8_t> datagram) {
         faults_.Send(network_socket_, controller_, datagram);

@@ -31,6 +31,7 @@ struct BebopEmulatorOptions {
   int stream_port = 5004;  // RTP comes from here
   int control_port = 5005;
   int max_packet_bytes = 1400;      // of RTP packets
+  std::filesystem::path video, trajectory;  // or an H.264 file and its camera's TUM trajectory
   std::filesystem::path recording;  // as for the Tello emulator; empty: hover, no video
   EmulatorFaults faults;
   uint64_t seed = 1;

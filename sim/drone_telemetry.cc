@@ -12,6 +12,12 @@ double TelemetryRateHz(Drone drone) { return drone == Drone::kTello ? 10.0 : 5.0
 std::vector<TelemetrySample> SimulateTelemetry(const Flight& flight, Drone drone,
                                                const TelemetryNoise& noise, double duration_s,
                                                uint64_t seed) {
+  return SimulateTelemetry([&](double t_s) { return flight.At(t_s); }, drone, noise, duration_s, seed);
+}
+
+std::vector<TelemetrySample> SimulateTelemetry(const std::function<BodyState(double)>& state_at, Drone drone,
+                                               const TelemetryNoise& noise, double duration_s,
+                                               uint64_t seed) {
   std::mt19937_64 rng(seed * 7919 + 17);
   std::normal_distribution<double> normal(0, 1);
   std::exponential_distribution<double> delay(noise.stamp_jitter_s > 0 ? 1.0 / noise.stamp_jitter_s : 1e9);
@@ -20,7 +26,7 @@ std::vector<TelemetrySample> SimulateTelemetry(const Flight& flight, Drone drone
   const double period_s = 1.0 / TelemetryRateHz(drone);
   for (int k = 0; k * period_s <= duration_s; ++k) {
     const double t_s = k * period_s;
-    const BodyState body = flight.At(t_s);
+    const BodyState body = state_at(t_s);
     const Eigen::Matrix3d yaw_frame = Eigen::AngleAxisd(body.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d v = yaw_frame.transpose() * body.velocity_world_m_s + bias;
     TelemetrySample sample;

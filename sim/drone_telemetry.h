@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/settings.h"
@@ -30,6 +31,10 @@ struct TelemetryNoise {
 double TelemetryRateHz(Drone drone);
 
 std::vector<TelemetrySample> SimulateTelemetry(const Flight& flight, Drone drone,
+                                               const TelemetryNoise& noise, double duration_s,
+                                               uint64_t seed);
+// The same for any motion: state_at(t_s) for t_s in [0, duration_s].
+std::vector<TelemetrySample> SimulateTelemetry(const std::function<BodyState(double)>& state_at, Drone drone,
                                                const TelemetryNoise& noise, double duration_s,
                                                uint64_t seed);
 

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/camera_profile.h"
+#include "core/settings.h"
+#include "core/tum_trajectory.h"
 #include "drivers/recording/recording.h"
+#include "drivers/video/video_file_reader.h"
 
 namespace amaius {
 
@@ -20,6 +24,70 @@ EmulatedFlight::EmulatedFlight(const std::filesystem::path& recording_dir) {
       recording.telemetry.empty() ? Timestamp{0} : recording.telemetry.front().t;
   for (TelemetrySample& sample : recording.telemetry) sample.t -= start;
   telemetry_ = std::move(recording.telemetry);
+}
+
+namespace {
+
+// The body's state at t_s along a camera trajectory: position and attitude interpolated,
+// velocity by central differences.
+BodyState StateAlong(const Trajectory& trajectory, const Eigen::Isometry3d& cam_from_body, double t_s) {
+  const auto pose_at = [&](double t) {
+    const auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                                        [](const StampedPose& p, double value) { return p.t_s < value; });
+    if (after == trajectory.begin()) return trajectory.front().world_from_cam * cam_from_body;
+    if (after == trajectory.end()) return trajectory.back().world_from_cam * cam_from_body;
+    const StampedPose& a = *(after - 1);
+    const StampedPose& b = *after;
+    const double f = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = Eigen::Quaterniond(a.world_from_cam.linear())
+                        .slerp(f, Eigen::Quaterniond(b.world_from_cam.linear()))
+                        .toRotationMatrix();
+    pose.translation() = (1 - f) * a.world_from_cam.translation() + f * b.world_from_cam.translation();
+    return pose * cam_from_body;
+  };
+  constexpr double kStepS = 0.05;
+  BodyState state;
+  state.t_s = t_s;
+  state.world_from_body = pose_at(t_s);
+  state.velocity_world_m_s = (pose_at(t_s + kStepS).translation() - pose_at(t_s - kStepS).translation()) / (2 * kStepS);
+  const Eigen::Matrix3d r = state.world_from_body.linear();  // Rz(yaw) Ry(pitch) Rx(roll)
+  state.yaw_rad = std::atan2(r(1, 0), r(0, 0));
+  state.pitch_rad = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  state.roll_rad = std::atan2(r(2, 1), r(2, 2));
+  return state;
+}
+
+}  // namespace
+
+EmulatedFlight::EmulatedFlight(const std::filesystem::path& video, const std::filesystem::path& trajectory_file,
+                               Drone drone, const Eigen::Isometry3d& body_from_cam) {
+  VideoFileReader reader(video);
+  while (std::optional<std::vector<uint8_t>> unit = reader.NextAccessUnit()) frames_.emplace_back(unit->begin(), unit->end());
+  if (frames_.empty()) throw std::runtime_error(video.string() + ": no video access units");
+  if (reader.fps() > 0) fps_ = reader.fps();
+  if (trajectory_file.empty()) return;
+  Trajectory trajectory = ReadTumTrajectory(trajectory_file);
+  if (trajectory.size() < 2) throw std::runtime_error(trajectory_file.string() + ": fewer than two poses");
+  const double start_s = trajectory.front().t_s;
+  for (StampedPose& pose : trajectory) pose.t_s -= start_s;
+  const Eigen::Isometry3d cam_from_body = body_from_cam.inverse();
+  // As the drone reports it: its rate and wire rounding, without the simulator's sensor noise.
+  const TelemetryNoise exact{0, 0, 0, 0, 0};
+  telemetry_ = SimulateTelemetry([&](double t_s) { return StateAlong(trajectory, cam_from_body, t_s); }, drone, exact,
+                                 trajectory.back().t_s, 1);
+}
+
+EmulatedFlight EmulatedFlight::Load(const std::filesystem::path& recording, const std::filesystem::path& video,
+                                    const std::filesystem::path& trajectory, Drone drone) {
+  if (!recording.empty()) return EmulatedFlight(recording);
+  if (video.empty()) {
+    if (!trajectory.empty()) throw std::runtime_error("a trajectory needs its video (--video)");
+    return EmulatedFlight();
+  }
+  const CameraProfile camera =
+      LoadCameraProfile(ResolveCameraProfilePath(drone == Drone::kTello ? "tello" : "bebop2", DefaultConfigDir()));
+  return EmulatedFlight(video, trajectory, drone, camera.body_from_cam);
 }
 
 TelemetrySample EmulatedFlight::SampleAt(double t_s) const {

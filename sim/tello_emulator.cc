@@ -21,7 +21,7 @@ TelloEmulator::TelloEmulator(asio::io_context& io, const TelloEmulatorOptions& o
       video_socket_(io, udp::endpoint(asio::ip::make_address(options.address), 0)),
       state_timer_(io),
       video_timer_(io),
-      flight_(options.recording),
+      flight_(EmulatedFlight::Load(options.recording, options.video, options.trajectory, Drone::kTello)),
       faults_(io, options.faults, options.seed) {}
 
 void TelloEmulator::Start() {

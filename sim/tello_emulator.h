@@ -22,6 +22,7 @@ struct TelloEmulatorOptions {
   int command_port = 8889;
   int controller_state_port = 8890;
   int controller_video_port = 11111;
+  std::filesystem::path video, trajectory;  // or an H.264 file and its camera's TUM trajectory
   std::filesystem::path recording;  // video.h264 + video_index.csv + telemetry.csv; empty: hover
   EmulatorFaults faults;
   uint64_t seed = 1;

@@ -12,6 +12,7 @@
 
 #include "core/settings.h"
 #include "core/telemetry_csv.h"
+#include "core/tum_trajectory.h"
 #include "drivers/recording/recording.h"
 #include "drivers/tello/tello_link.h"
 #include "drivers/video/video_decoder.h"
@@ -45,12 +46,17 @@ std::vector<std::string> RecordedFrames() {
 
 class TelloLinkTest : public ::testing::Test {
  protected:
-  void Start(const EmulatorFaults& faults, bool flight_control, int port_base) {
+  void Start(const EmulatorFaults& faults, bool flight_control, int port_base, bool from_video_file = false) {
     TelloEmulatorOptions emulator_options;
     emulator_options.command_port = port_base;
     emulator_options.controller_state_port = port_base + 1;
     emulator_options.controller_video_port = port_base + 2;
-    emulator_options.recording = Recording();
+    if (from_video_file) {
+      emulator_options.video = Recording() / "video.h264";
+      emulator_options.trajectory = Recording() / "groundtruth.txt";
+    } else {
+      emulator_options.recording = Recording();
+    }
     emulator_options.faults = faults;
     emulator_ = std::make_unique<TelloEmulator>(io_, emulator_options);
     TelloSettings settings;
@@ -123,6 +129,30 @@ TEST_F(TelloLinkTest, HandshakesAndDeliversTelemetryAndEveryFrameExactly) {
   }
   EXPECT_GE(frames_.load(), static_cast<int>(recorded.size()) - 1);  // the last waits for its successor
   EXPECT_EQ(link_->health().datagrams_malformed, 0u);
+}
+
+TEST_F(TelloLinkTest, StreamsAnH264FileWithTelemetryFromItsTrajectory) {
+  Start({}, false, 29489, /*from_video_file=*/true);
+  const std::vector<std::string> recorded = RecordedFrames();
+  ASSERT_TRUE(WaitFor([&] {
+    std::lock_guard lock(mutex_);
+    return units_.size() >= recorded.size() && telemetry_.size() >= 10;
+  }, 20.0));
+  std::lock_guard lock(mutex_);
+  for (size_t i = 0; i < recorded.size(); ++i) {
+    ASSERT_EQ(std::string(units_[i].begin(), units_[i].end()), recorded[i]) << "access unit " << i;
+  }
+  // The telemetry follows the camera's true path: its heights are the trajectory's.
+  const Trajectory truth = ReadTumTrajectory(Recording() / "groundtruth.txt");
+  double low = 1e9, high = -1e9;
+  for (const StampedPose& pose : truth) {
+    low = std::min(low, pose.world_from_cam.translation().z());
+    high = std::max(high, pose.world_from_cam.translation().z());
+  }
+  for (const TelemetrySample& sample : telemetry_) {
+    EXPECT_GT(sample.height_m, low - 0.1);  // the body sits a few centimetres from the camera
+    EXPECT_LT(sample.height_m, high + 0.1);
+  }
 }
 
 TEST_F(TelloLinkTest, AnswersCommandsWithTypedResults) {

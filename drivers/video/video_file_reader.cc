@@ -63,7 +63,7 @@ void VideoFileReader::FeedPacket(const AVPacket& packet) {
                 [&](Frame&& frame) { ready_.push_back(std::move(frame)); });
 }
 
-bool VideoFileReader::ReadPacket() {
+bool VideoFileReader::ReadPacket(const std::function<void(const AVPacket&)>& sink) {
   const int error = av_read_frame(format_, packet_.get());
   if (error < 0) return false;
   if (packet_->stream_index != stream_index_) {
@@ -71,21 +71,31 @@ bool VideoFileReader::ReadPacket() {
     return true;
   }
   if (to_annex_b_ == nullptr) {
-    FeedPacket(*packet_);
+    sink(*packet_);
     av_packet_unref(packet_.get());
     return true;
   }
   if (av_bsf_send_packet(to_annex_b_, packet_.get()) < 0) av_packet_unref(packet_.get());
   while (av_bsf_receive_packet(to_annex_b_, packet_.get()) == 0) {
-    FeedPacket(*packet_);
+    sink(*packet_);
     av_packet_unref(packet_.get());
   }
   return true;
 }
 
+std::optional<std::vector<uint8_t>> VideoFileReader::NextAccessUnit() {
+  const auto keep = [&](const AVPacket& packet) { units_.emplace_back(packet.data, packet.data + packet.size); };
+  while (units_.empty() && ReadPacket(keep)) {
+  }
+  if (units_.empty()) return std::nullopt;
+  std::vector<uint8_t> unit = std::move(units_.front());
+  units_.pop_front();
+  return unit;
+}
+
 std::optional<Frame> VideoFileReader::Next() {
   while (ready_.empty() && !at_end_) {
-    if (!ReadPacket()) {
+    if (!ReadPacket([&](const AVPacket& packet) { FeedPacket(packet); })) {
       at_end_ = true;
       decoder_.Flush([&](Frame&& frame) { ready_.push_back(std::move(frame)); });
     }

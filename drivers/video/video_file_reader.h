@@ -4,6 +4,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <filesystem>
 #include <optional>
 
@@ -23,6 +24,8 @@ class VideoFileReader {
 
   // The next decoded frame, or nullopt at the end of the file.
   std::optional<Frame> Next();
+  // Or, instead of frames, the file's access units as Annex-B bytes, undecoded.
+  std::optional<std::vector<uint8_t>> NextAccessUnit();
 
   int width_px() const { return width_px_; }
   int height_px() const { return height_px_; }
@@ -32,7 +35,8 @@ class VideoFileReader {
   const VideoDecoderStats& decoder_stats() const { return decoder_.stats(); }
 
  private:
-  bool ReadPacket();  // false at the end of the file
+  // Reads one packet of the video stream (as Annex-B) into sink; false at the end of the file.
+  bool ReadPacket(const std::function<void(const AVPacket&)>& sink);
   void FeedPacket(const AVPacket& packet);
 
   std::filesystem::path path_;
@@ -43,6 +47,7 @@ class VideoFileReader {
   VideoDecoder decoder_;
   AvPacketPtr packet_;
   std::deque<Frame> ready_;
+  std::deque<std::vector<uint8_t>> units_;  // read by NextAccessUnit, not yet handed out
   int64_t packets_read_ = 0;
   bool at_end_ = false;
   int width_px_ = 0;
