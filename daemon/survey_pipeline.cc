@@ -77,10 +77,12 @@ void SurveyPipeline::Track() {
   Timestamp last_map = Clock::Now();
   while (std::optional<Frame> frame = frames_.Pop()) {
     if (frame->gray.cols != camera_.width_px || frame->gray.rows != camera_.height_px) {
-      track_meter_.Dropped();  // not this camera's frames: say so once in a while
-      ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked",
-                                   frame->index, frame->gray.cols, frame->gray.rows,
-                                   camera_.width_px, camera_.height_px);
+      // Not this camera's frames: counted as dropped, said once.
+      if (wrong_size_frames_++ == 0) {
+        ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked", frame->index,
+                                     frame->gray.cols, frame->gray.rows, camera_.width_px, camera_.height_px);
+      }
+      track_meter_.Dropped();
       continue;
     }
     const Timestamp start = Clock::Now();

@@ -108,6 +108,7 @@ class SurveyPipeline {
   StageMeter decode_meter_{"decode"}, track_meter_{"track"}, detect_meter_{"detect"},
       map_meter_{"map"};
   bool detecting_ = false;
+  int64_t wrong_size_frames_ = 0;  // frames not of the camera's size (tracking thread)
 
   mutable std::mutex views_mutex_;  // views_, detections_
   std::vector<TrackedView> views_;
