@@ -217,8 +217,11 @@ TEST_F(BebopLinkTest, SurvivesLossDuplicationReorderingAndGarbage) {
   EXPECT_TRUE(health.connected);
   EXPECT_GT(health.datagrams_malformed, 0u);
   EXPECT_GT(health.video_units_dropped, 0u);  // losses did hurt ...
+  // RTCP reports keep coming. (Their cumulative loss is RFC 3550's expected minus received, and
+  // duplicates count as received: with as many copies as losses it hovers near zero, so the
+  // loss counts are checked in the unit tests, not here.)
   ASSERT_TRUE(WaitFor([&] { return emulator_->stats().receiver_reports >= 2; }, 5.0));
-  EXPECT_GT(emulator_->stats().last_report.cumulative_lost, 0);  // the drone hears of the losses
+  EXPECT_GT(emulator_->stats().last_report.extended_highest_sequence, 100u);
   const RtpStats video = link_->video_stats();
   EXPECT_GT(video.reordered, 0u);  // put back in order ...
   EXPECT_GT(video.late, 0u);       // ... duplicates dropped
