@@ -36,6 +36,7 @@ enable_testing()
 
 add_subdirectory(core)
 add_subdirectory(drivers)
+add_subdirectory(journal)
 # The fuzz build (clang) needs only the parsers of outside bytes.
 if(NOT AMAIUS_FUZZ)
   add_subdirectory(slam)

@@ -58,6 +58,10 @@ survey:  # the live survey (amaius survey, amaiusd)
   map_period_s: 5.0         # the live map is rebuilt with the SLAM's latest poses this often
   drone: tello              # amaiusd's drone: tello or bebop
   out_dir: ""               # amaiusd's surveys, one folder each; empty: $STATE_DIRECTORY, else ./surveys
+  journal: true             # the crash-safe journal, journal.amj in the survey's folder (amaius finalize)
+  journal_flush_s: 1.0      # written to the disk at least this often (at most 1 s)
+  journal_state_s: 1.0      # the SLAM's poses and points journaled this often
+  journal_sync: true        # fdatasync each flush: survives a power cut, not only a crash
 
 server:  # the map-update server: TCP, JSON Lines (docs/protocol.md)
   enabled: true

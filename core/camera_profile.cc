@@ -17,13 +17,15 @@ std::filesystem::path ResolveCameraProfilePath(const std::string& profile,
   return config_dir / "cameras" / (profile + ".yaml");
 }
 
-CameraProfile LoadCameraProfile(const std::filesystem::path& file) {
+namespace {
+
+CameraProfile BindCameraProfile(const YAML::Node& node, const std::string& source) {
   CameraProfile camera;
   std::vector<double> distortion(camera.distortion.begin(), camera.distortion.end());
   std::vector<double> rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};
   std::vector<double> translation_m{0, 0, 0};
 
-  ConfigReader reader(LoadYamlFile(file), file.string());
+  ConfigReader reader(node, source);
   reader.Read("name", camera.name);
   reader.Read("width_px", camera.width_px, 16, 8192);
   reader.Read("height_px", camera.height_px, 16, 8192);
@@ -51,6 +53,16 @@ CameraProfile LoadCameraProfile(const std::filesystem::path& file) {
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(rotation.data());
   camera.body_from_cam.translation() = Eigen::Vector3d(translation_m.data());
   return camera;
+}
+
+}  // namespace
+
+CameraProfile LoadCameraProfile(const std::filesystem::path& file) {
+  return BindCameraProfile(LoadYamlFile(file), file.string());
+}
+
+CameraProfile ParseCameraProfile(const std::string& text, const std::string& source) {
+  return BindCameraProfile(ParseYaml(text, source), source);
 }
 
 CameraProfile LoadCameraFile(const std::filesystem::path& file) {

@@ -29,6 +29,8 @@ std::filesystem::path ResolveCameraProfilePath(const std::string& profile,
 
 // Loads and validates a profile file. Throws ConfigError.
 CameraProfile LoadCameraProfile(const std::filesystem::path& file);
+// The same from a profile's YAML text; source names it in messages.
+CameraProfile ParseCameraProfile(const std::string& text, const std::string& source);
 
 // A profile file (.yaml) or plain intrinsics text: "key value" pairs for width, height, fx,
 // fy, cx, cy and optionally k1 k2 p1 p2 k3, any number per line, '#' comments (the form

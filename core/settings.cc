@@ -63,6 +63,10 @@ void Bind(ConfigReader& reader, SurveySettings& survey) {
   reader.Read("map_period_s", survey.map_period_s, 0.5, 600.0);
   reader.ReadChoice("drone", survey.drone, {"tello", "bebop"});
   reader.Read("out_dir", survey.out_dir);
+  reader.Read("journal", survey.journal);
+  reader.Read("journal_flush_s", survey.journal_flush_s, 0.05, 1.0);
+  reader.Read("journal_state_s", survey.journal_state_s, 0.05, 60.0);
+  reader.Read("journal_sync", survey.journal_sync);
 }
 
 void Bind(ConfigReader& reader, ServerSettings& server) {

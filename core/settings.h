@@ -80,6 +80,10 @@ struct SurveySettings {
   double map_period_s = 5.0;  // the live map is rebuilt with the SLAM's latest poses this often
   std::string drone = "tello";  // amaiusd's drone: tello or bebop
   std::string out_dir;          // amaiusd's surveys; empty: $STATE_DIRECTORY, else ./surveys
+  bool journal = true;          // the crash-safe journal (journal.amj in the survey's folder)
+  double journal_flush_s = 1.0;  // written to the disk at least this often
+  double journal_state_s = 1.0;  // the SLAM's poses and points journaled this often
+  bool journal_sync = true;     // fdatasync each flush (survives a power cut, not only a crash)
   bool operator==(const SurveySettings&) const = default;
 };
 

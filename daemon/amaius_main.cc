@@ -23,6 +23,7 @@ constexpr const char* kHelp =
     "  map      obstacles and the accessibility map of a recording\n"
     "  survey   a live survey from a drone: the map as it flies, its exports at the end\n"
     "  client   a client of a running survey's map-update server\n"
+    "  finalize a survey's exports recovered from its journal after a crash\n"
     "\n"
     "Every command takes --help, --config FILE, --set KEY=VALUE, --log-level LEVEL and\n"
     "--log-file FILE. Exit status: 0 success, 2 bad usage or input, 1 other failure.\n";
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   if (args[0] == "map") return amaius::MapCommand(rest);
   if (args[0] == "survey") return amaius::SurveyCommand(rest);
   if (args[0] == "client") return amaius::ClientCommand(rest);
+  if (args[0] == "finalize") return amaius::FinalizeCommand(rest);
   std::fprintf(stderr, "amaius: unknown command '%s' (see amaius --help)\n", args[0].c_str());
   return amaius::kExitBadInput;
 }

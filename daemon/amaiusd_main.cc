@@ -1,7 +1,8 @@
-// amaiusd: the survey service. It surveys from the configured drone (survey.drone) into a new
-// folder of survey.out_dir (or systemd's $STATE_DIRECTORY) until SIGTERM, tells the service
-// manager how it goes (sd_notify), reloads its logging settings on SIGHUP, and writes every
-// export when stopped.
+// amaiusd: the survey service. On start it recovers any survey a crash left unfinished (from
+// its journal); then it surveys from the configured drone (survey.drone) into a new folder of
+// survey.out_dir (or systemd's $STATE_DIRECTORY) until SIGTERM, tells the service manager how
+// it goes (sd_notify), reloads its logging settings on SIGHUP, and writes every export when
+// stopped.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "core/logging.h"
 #include "daemon/cli_common.h"
 #include "daemon/map_runner.h"
+#include "daemon/survey_recovery.h"
 #include "daemon/survey_run.h"
 
 namespace amaius {
@@ -30,8 +32,26 @@ std::filesystem::path SurveysFolder(const Settings& settings) {
   return "surveys";
 }
 
+// Surveys that a crash left without their exports get them from their journals; a journal that
+// cannot be recovered is logged and left as it is.
+void FinalizeUnfinished(const std::filesystem::path& surveys) {
+  auto log = ModuleLogger("amaiusd");
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(surveys, error)) {
+    if (!entry.is_directory() || !NeedsFinalizing(entry.path())) continue;
+    log->warn("{}: the survey did not finish; recovering it from its journal", entry.path().string());
+    try {
+      const FinalizeReport report = FinalizeSurvey(entry.path());
+      log->info("{}: recovered\n{}", entry.path().string(), FinalizeSummary(report));
+    } catch (const std::exception& e) {
+      log->error("{}: cannot be recovered: {}", entry.path().string(), e.what());
+    }
+  }
+}
+
 int Daemon(const CommandLine& cli) {
   const CommonSetup setup = LoadCommon(cli);
+  FinalizeUnfinished(SurveysFolder(setup.settings));
   SurveyRun run;
   run.drone = setup.settings.survey.drone;
   run.service = true;

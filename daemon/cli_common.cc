@@ -29,6 +29,8 @@ CommonSetup LoadCommon(const CommandLine& cli, std::vector<std::string> override
   CommonSetup setup;
   setup.settings = LoadSettings(file, overrides);
   setup.config_dir = file.empty() ? DefaultConfigDir() : file.parent_path();
+  setup.config_file = file;
+  setup.overrides = overrides;
   ConfigureLogging(setup.settings.log);
   return setup;
 }

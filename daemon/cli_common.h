@@ -26,7 +26,9 @@ void AddCommonOptions(CommandLine& cli);
 
 struct CommonSetup {
   Settings settings;
-  std::filesystem::path config_dir;  // where camera profiles are looked up
+  std::filesystem::path config_dir;   // where camera profiles are looked up
+  std::filesystem::path config_file;  // empty: the defaults
+  std::vector<std::string> overrides;  // applied after it, in order
 };
 
 // Loads --config (default: the shipped config/amaius.yaml), applies the command's overrides then

@@ -16,5 +16,6 @@ int SlamCommand(const std::vector<std::string>& args);
 int MapCommand(const std::vector<std::string>& args);
 int SurveyCommand(const std::vector<std::string>& args);
 int ClientCommand(const std::vector<std::string>& args);
+int FinalizeCommand(const std::vector<std::string>& args);
 
 }  // namespace amaius

@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include "core/logging.h"
 #include "daemon/cli_common.h"
@@ -18,7 +20,9 @@
 #include "daemon/progress_line.h"
 #include "daemon/sd_notify.h"
 #include "daemon/slam_runner.h"
+#include "daemon/survey_journal.h"
 #include "daemon/survey_pipeline.h"
+#include "daemon/survey_recovery.h"
 #include "daemon/survey_run.h"
 #include "daemon/telemetry_sender.h"
 #include "detect/model_files.h"
@@ -74,6 +78,29 @@ std::string StatusJson(const LinkHealth& link, const SurveyStatus& status) {
       status.passages, fmt::join(stages, ", "));
 }
 
+std::string FileText(const std::filesystem::path& path) {
+  if (path.empty()) return "";
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot read it for the journal");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What the journal's first record holds: enough to rebuild the survey without this process.
+journal::SurveyRecord JournalHeader(const CommonSetup& setup, const std::string& drone,
+                                    const std::filesystem::path& camera_file, const SurveyMetadata& meta) {
+  return {drone,
+          meta.source,
+          meta.detections,
+          NowUtc(),
+          FileText(setup.config_file),
+          setup.config_file.empty() ? std::string("defaults") : setup.config_file.string(),
+          setup.overrides,
+          FileText(camera_file),
+          camera_file.string()};
+}
+
 }  // namespace
 
 int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
@@ -85,12 +112,27 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
 
   std::optional<ModelFiles> model;
   CameraProfile camera;
+  const std::filesystem::path camera_file =
+      ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir);
+  SurveyMetadata meta;
+  meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
+  meta.poses = "slam";
+  std::unique_ptr<SurveyJournal> journal;
   try {
     if (run.detector)
       model = FindModel(setup.settings.detector.model, setup.settings.detector.model_dir);
-    camera =
-        LoadCameraProfile(ResolveCameraProfilePath(DroneCameraProfile(drone), setup.config_dir));
+    meta.detections = model ? setup.settings.detector.model : "none";
+    camera = LoadCameraProfile(camera_file);
     std::filesystem::create_directories(out);
+    if (setup.settings.survey.journal) {
+      if (NeedsFinalizing(out))
+        throw InputError(fmt::format("{} holds the journal of a survey that did not finish: amaius finalize {} "
+                                     "writes its exports; survey into another folder",
+                                     out.string(), out.string()));
+      std::filesystem::remove(out / kJournalFile);  // a finished survey's, its exports written
+      journal = std::make_unique<SurveyJournal>(out / kJournalFile, setup.settings.survey,
+                                                JournalHeader(setup, drone, camera_file, meta));
+    }
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
@@ -108,20 +150,30 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   TelemetryReport latest;  // the pose part, kept by the tracking thread
   SurveyHooks hooks;
   hooks.on_map = [&](std::shared_ptr<const SurveyMap> map) {
+    if (journal) {
+      std::lock_guard lock(pose_mutex);
+      journal->Objects(*map, latest.t_s);
+    }
     if (server) server->PublishMap(std::move(map));
   };
-  hooks.on_pose = [&](double t_s, const Eigen::Isometry3d& pose) {
-    if (server) server->PublishPose(t_s, pose);
+  hooks.on_view = [&](const TrackedView& view, const Eigen::Isometry3d& pose) {
+    if (journal) journal->View(view, pose);
+    if (server) server->PublishPose(view.t_s, pose);
     std::lock_guard lock(pose_mutex);
-    latest.t_s = t_s;
+    latest.t_s = view.t_s;
     latest.position_m = pose.translation();
     latest.yaw_rad = HeadingRad(pose);
   };
+  if (journal) {
+    hooks.on_detections = [&](int64_t frame, const std::vector<Detection>& detections) {
+      journal->Detections(frame, detections);
+    };
+    hooks.on_state = [&](slam::MapSnapshot snapshot, Trajectory frames, const slam::SlamSummary& summary) {
+      journal->MapState(std::move(snapshot), std::move(frames), summary);
+    };
+    hooks.state_period_s = setup.settings.survey.journal_state_s;
+  }
   SurveyPipeline pipeline(setup.settings, camera, model, hooks);
-  SurveyMetadata meta;
-  meta.source = fmt::format("{} at {}", drone, DroneAddress(drone, setup.settings));
-  meta.poses = "slam";
-  meta.detections = model ? setup.settings.detector.model : "none";
   if (server) {
     server->SetReport([&]() -> std::string {
       const auto map = pipeline.map();
@@ -156,7 +208,10 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
     }
     telemetry->Start();
   }
-  link->OnTelemetry([&](const TelemetrySample& sample) { pipeline.AddTelemetry(sample); });
+  link->OnTelemetry([&](const TelemetrySample& sample) {
+    if (journal) journal->Telemetry(sample);
+    pipeline.AddTelemetry(sample);
+  });
   link->OnVideo(
       [&](std::span<const uint8_t> unit, Timestamp arrival) { pipeline.AddVideo(unit, arrival); });
   boost::asio::signal_set signals(io, SIGINT, SIGTERM);
@@ -227,7 +282,17 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
     WriteSurvey(result.map, meta, setup.settings.mapping, out);
     WriteSlamOutputs(result.slam, out);
   } catch (const std::runtime_error& e) {
-    throw InputError(e.what());  // a full disk or a folder that cannot be written
+    // A full disk or a folder that cannot be written: the journal stays for amaius finalize.
+    throw InputError(e.what());
+  }
+  if (journal) {
+    journal->End("finished");
+    const journal::JournalStats stats = journal->stats();
+    std::printf("journal: %llu records, %llu bytes, %llu writes (%llu failed), %.1f ms per write at most\n",
+                static_cast<unsigned long long>(stats.records),
+                static_cast<unsigned long long>(stats.bytes_written),
+                static_cast<unsigned long long>(stats.flushes),
+                static_cast<unsigned long long>(stats.failed_flushes), stats.flush_ms_max);
   }
   std::printf(
       "link: %llu datagrams, %llu foreign, %llu malformed, %llu video units (%llu damaged or "

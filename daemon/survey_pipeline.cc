@@ -72,9 +72,9 @@ void SurveyPipeline::Decode() {
 }
 
 void SurveyPipeline::Track() {
-  const auto period = std::chrono::duration_cast<Timestamp>(
-      std::chrono::duration<double>(settings_.survey.map_period_s));
-  Timestamp last_map = Clock::Now();
+  const Timestamp map_period = FromSeconds(settings_.survey.map_period_s);
+  const Timestamp state_period = FromSeconds(hooks_.state_period_s);
+  Timestamp last_map = Clock::Now(), last_state = Clock::Now();
   while (std::optional<Frame> frame = frames_.Pop()) {
     if (frame->gray.cols != camera_.width_px || frame->gray.rows != camera_.height_px) {
       // Not this camera's frames: counted as dropped, said once.
@@ -105,14 +105,18 @@ void SurveyPipeline::Track() {
       }
     }
     if (view) {
-      if (hooks_.on_pose) hooks_.on_pose(result.t_s, result.world_from_cam);
+      if (hooks_.on_view) hooks_.on_view(*view, result.world_from_cam);
       {
         std::lock_guard lock(views_mutex_);
         views_.push_back(std::move(*view));
       }
       if (detecting_ && detect_.PushDropOldest(std::move(*frame))) detect_meter_.Dropped();
     }
-    if (Clock::Now() - last_map >= period) {
+    if (hooks_.on_state && Clock::Now() - last_state >= state_period) {
+      last_state = Clock::Now();
+      hooks_.on_state(slam_.map_snapshot(), slam_.FrameTrajectory(), slam_.Summary());
+    }
+    if (Clock::Now() - last_map >= map_period) {
       last_map = Clock::Now();
       const slam::SlamSummary summary = slam_.Summary();
       {
@@ -134,6 +138,7 @@ void SurveyPipeline::Detect(const ModelFiles& model) {
     const Timestamp start = Clock::Now();
     std::vector<Detection> detections = detector.Detect(*frame);
     detect_meter_.Done(MsSince(start));
+    if (hooks_.on_detections) hooks_.on_detections(frame->index, detections);
     std::lock_guard lock(views_mutex_);
     detections_[frame->index] = std::move(detections);
   }

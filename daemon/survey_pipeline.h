@@ -50,8 +50,12 @@ struct SurveyResult {
 // Called as the survey goes, from the pipeline's threads.
 struct SurveyHooks {
   std::function<void(std::shared_ptr<const SurveyMap>)> on_map;  // each rebuild
-  std::function<void(double t_s, const Eigen::Isometry3d& world_from_cam)>
-      on_pose;  // each tracked frame
+  // Each tracked frame: its view and pose.
+  std::function<void(const TrackedView&, const Eigen::Isometry3d& world_from_cam)> on_view;
+  std::function<void(int64_t frame_index, const std::vector<Detection>&)> on_detections;
+  // The SLAM's state every state_period_s, read between frames.
+  std::function<void(slam::MapSnapshot, Trajectory frames, const slam::SlamSummary&)> on_state;
+  double state_period_s = 1.0;
 };
 
 class SurveyPipeline {

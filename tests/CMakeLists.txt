@@ -25,7 +25,7 @@ add_dependencies(record_replay_test amaius)
 
 amaius_test(survey_test
   SOURCES survey_test.cc
-  DEPS amaius_sim
+  DEPS amaius_sim amaius_journal
   LABELS integration)
 target_compile_definitions(survey_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(survey_test amaius)
@@ -60,3 +60,11 @@ amaius_test(mapping_flight_test
   SOURCES mapping_flight_test.cc
   DEPS amaius_cli amaius_sim
   LABELS integration)
+
+amaius_test(crash_recovery_test
+  SOURCES crash_recovery_test.cc
+  DEPS amaius_sim amaius_journal yaml-cpp
+  LABELS integration)
+target_compile_definitions(crash_recovery_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>"
+                           AMAIUSD_BINARY="$<TARGET_FILE:amaiusd>")
+add_dependencies(crash_recovery_test amaius amaiusd)

@@ -91,6 +91,24 @@ TEST(Cli, BadSettingsExitWithTwoAndSayWhere) {
   EXPECT_THAT(from_flag.output, HasSubstr("command line: detector.nms_iou_threshold"));
 }
 
+TEST(Cli, FinalizeSaysWhatIsWrongWithTheJournal) {
+  const fs::path dir = Scratch() / "finalize";
+  fs::create_directories(dir);
+  fs::remove(dir / "journal.amj");
+  Result result = Amaius("finalize " + dir.string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.output, HasSubstr("journal.amj: no journal there"));
+  std::ofstream(dir / "journal.amj") << "not a journal";
+  result = Amaius("finalize " + dir.string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.output, HasSubstr("not an amaius journal"));
+  std::ofstream(dir / "journal.amj", std::ios::binary) << std::string("AMAIUSJ\x01", 8);
+  result = Amaius("finalize " + dir.string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.output, HasSubstr("does not begin with its survey record"));
+  EXPECT_FALSE(fs::exists(dir / "report.json"));
+}
+
 TEST(Cli, MissingModelListsThePathsTried) {
   const Result result = Amaius("detect --images . --model yolov9-imaginary");
   EXPECT_EQ(result.status, 2);

@@ -12,6 +12,7 @@
 
 #include "core/settings.h"
 #include "core/tum_trajectory.h"
+#include "journal/journal_replay.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
 
@@ -106,6 +107,14 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   EXPECT_GT(frames.size(), 100u);
   const YAML::Node summary = YAML::LoadFile((out / "summary.yaml").string());
   EXPECT_GE(summary["keyframes"].as<int>(), 5);
+  // The journal of a survey that stopped cleanly ends with its end record.
+  const journal::JournalContents journal = journal::ReadJournal(out / "journal.amj");
+  ASSERT_TRUE(journal.end);
+  EXPECT_EQ(journal.end->how, "finished");
+  EXPECT_TRUE(journal.stop_reason.empty());
+  EXPECT_GT(journal.views.size(), 100u);
+  ASSERT_TRUE(journal.survey);
+  EXPECT_EQ(journal.survey->drone, drone.drone);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,0 +1,49 @@
+// A survey rebuilt from its journal after a crash: the settings and camera it ran with, its
+// tracked views placed with the poses and points of the last state record (views after it with
+// their own tracked poses), mapped with their detections as the live survey's final map is.
+// Used by `amaius finalize DIR` and by amaiusd on start for a survey a crash left unfinished.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/camera_profile.h"
+#include "core/settings.h"
+#include "daemon/slam_runner.h"
+#include "journal/journal_replay.h"
+#include "mapping/map_exports.h"
+#include "mapping/survey_mapper.h"
+
+namespace amaius {
+
+inline constexpr const char* kJournalFile = "journal.amj";
+
+struct RecoveredSurvey {
+  Settings settings;
+  CameraProfile camera;
+  SurveyMetadata meta;
+  SlamRun slam;
+  SurveyMap map;
+  int64_t views = 0, views_skipped = 0;
+};
+
+// Throws std::runtime_error (ConfigError) when the journal lacks its survey record or what it
+// recorded cannot be read.
+RecoveredSurvey RecoverSurvey(const journal::JournalContents& journal);
+
+// True when dir holds a journal without its end record (a survey that did not finish).
+bool NeedsFinalizing(const std::filesystem::path& dir);
+
+struct FinalizeReport {
+  journal::JournalContents journal;  // as read
+  RecoveredSurvey survey;
+};
+
+// Reads dir's journal, writes every export, the trajectories and telemetry.csv into dir, cuts
+// off a torn end and appends the end record ("recovered"). Throws std::runtime_error.
+FinalizeReport FinalizeSurvey(const std::filesystem::path& dir);
+
+// What finalize found and wrote, for its output and the log.
+std::string FinalizeSummary(const FinalizeReport& report);
+
+}  // namespace amaius
