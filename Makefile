@@ -22,14 +22,10 @@ $(BUILD)/build.ninja:
 build: deps $(BUILD)/build.ninja
 	ninja -C $(BUILD) -j$(JOBS)
 
-# The main job on the built-in input: a clip made from the Darknet sample photos, then YOLO.
+# The main job on the built-in input: a live survey of a simulated flight streamed by the Tello
+# emulator over loopback, its exports, and their evaluation against the flight's ground truth.
 demo: build models
-	mkdir -p out
-	$(BUILD)/daemon/amaius sim stills /usr/share/darknet/data/dog.jpg \
-	  /usr/share/darknet/data/person.jpg /usr/share/darknet/data/horses.jpg --out out/demo_clip.mp4
-	$(BUILD)/daemon/amaius detect --video out/demo_clip.mp4 --out out/detections.csv \
-	  --annotated out/annotated.mp4
-	@echo "demo: detections in out/detections.csv, annotated video in out/annotated.mp4"
+	scripts/demo $(BUILD) out/demo
 
 test: build models
 	cd $(BUILD) && ctest -j$(JOBS) --output-on-failure
@@ -54,6 +50,7 @@ bench: build models
 	$(BUILD)/bench/slam_accuracy_bench
 	$(BUILD)/bench/mapping_bench
 	$(BUILD)/bench/mapping_accuracy_bench
+	$(BUILD)/bench/survey_bench
 
 # The binaries, the amaiusd service unit, /etc/amaius/amaius.yaml and the docs (as root).
 install: build models

@@ -32,3 +32,10 @@ add_executable(mapping_accuracy_bench mapping_accuracy_bench.cc)
 target_link_libraries(mapping_accuracy_bench PRIVATE amaius_cli amaius_sim)
 target_compile_options(mapping_accuracy_bench PRIVATE ${AMAIUS_WARNINGS})
 target_compile_definitions(mapping_accuracy_bench PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(survey_bench survey_bench.cc)
+target_link_libraries(survey_bench PRIVATE amaius_cli amaius_sim)
+target_compile_options(survey_bench PRIVATE ${AMAIUS_WARNINGS})
+target_compile_definitions(survey_bench PRIVATE AMAIUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           AMAIUS_BINARY="$<TARGET_FILE:amaius>")
+add_dependencies(survey_bench amaius)

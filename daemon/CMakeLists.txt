@@ -1,6 +1,6 @@
 amaius_library(amaius_cli
   SOURCES cli_common.cc client_command.cc command_line.cc detect_command.cc drone_links.cc eval_command.cc link_commands.cc map_command.cc map_runner.cc
-          finalize_command.cc progress_line.cc sim_command.cc slam_command.cc map_deltas.cc map_server.cc sd_notify.cc telemetry_sender.cc slam_runner.cc survey_command.cc survey_journal.cc survey_pipeline.cc survey_recovery.cc tracked_views.cc
+          finalize_command.cc progress_line.cc sim_command.cc slam_command.cc map_deltas.cc map_server.cc sd_notify.cc telemetry_sender.cc slam_runner.cc survey_command.cc survey_journal.cc survey_eval.cc survey_pipeline.cc survey_recovery.cc tracked_views.cc
   DEPS amaius_core amaius_video amaius_detect amaius_slam amaius_mapping amaius_sim amaius_tello amaius_bebop amaius_recording amaius_journal opencv_imgcodecs)
 
 add_executable(amaius amaius_main.cc)

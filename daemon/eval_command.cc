@@ -4,6 +4,7 @@
 #include "core/tum_trajectory.h"
 #include "daemon/cli_common.h"
 #include "daemon/commands.h"
+#include "daemon/survey_eval.h"
 #include "sim/map_file.h"
 #include "sim/map_metrics.h"
 #include "sim/trajectory_metrics.h"
@@ -121,13 +122,41 @@ int Passages(const CommandLine& cli) {
   return Print(cli, EvaluatePassages(truth, estimate));
 }
 
+CommandLine SurveySpec() {
+  CommandLine cli("amaius eval survey --flight DIR --survey DIR [--json]",
+                  "A live survey of a simulator flight (the emulator streaming it) against the\n"
+                  "flight's ground truth: the trajectory's ATE after Sim(3) and SE(3) alignment,\n"
+                  "scale and gravity errors; then the survey's map in the ground truth's frame\n"
+                  "against objects.json (objects, and the flight's passages). Reads the survey's\n"
+                  "journal.");
+  cli.Option("flight", "DIR", "the simulator folder the emulator streamed")
+      .Option("survey", "DIR", "the survey's folder (amaius survey --out)")
+      .Flag("json", "print JSON instead of text");
+  AddCommonOptions(cli);
+  return cli;
+}
+
+int Survey(const CommandLine& cli) {
+  if (!cli.Has("flight") || !cli.Has("survey")) throw UsageError("--flight and --survey are required");
+  LoadCommon(cli);
+  SurveyEvaluation evaluation;
+  try {
+    evaluation = EvaluateSurvey(cli.Get("flight"), cli.Get("survey"));
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  return Print(cli, evaluation);
+}
+
 }  // namespace
 
 int EvalCommand(const std::vector<std::string>& args) {
   return RunSubcommand("amaius eval",
                        {{"traj", "trajectory error (ATE, RPE) against ground truth", TrajSpec, Traj},
                         {"objects", "object map precision, recall, IoU, duplicates", ObjectsSpec, Objects},
-                        {"passages", "clear-width errors and verdict confusion", PassagesSpec, Passages}},
+                        {"passages", "clear-width errors and verdict confusion", PassagesSpec, Passages},
+                        {"survey", "a live survey of a simulator flight against its ground truth", SurveySpec,
+                         Survey}},
                        args);
 }
 

@@ -277,6 +277,7 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   if (server) server->Stop();
   if (telemetry) telemetry->Stop();
   const SurveyResult result = pipeline.Finish();
+  if (journal) journal->MapState(result.slam.snapshot, result.slam.frames, result.slam.summary);
   meta.created_utc = NowUtc();
   try {
     WriteSurvey(result.map, meta, setup.settings.mapping, out);

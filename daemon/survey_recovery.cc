@@ -4,7 +4,6 @@
 
 #include "core/telemetry_csv.h"
 #include "daemon/map_runner.h"
-#include "daemon/tracked_views.h"
 #include "journal/journal_writer.h"
 
 namespace amaius {
@@ -31,36 +30,40 @@ slam::SlamSummary Summary(const journal::JournalContents& j) {
 
 }  // namespace
 
-RecoveredSurvey RecoverSurvey(const journal::JournalContents& j) {
+JournalSurvey SurveyFromJournal(const journal::JournalContents& j) {
   if (!j.survey) throw std::runtime_error("the journal does not begin with its survey record");
   const journal::SurveyRecord& survey = *j.survey;
-  RecoveredSurvey r;
-  r.settings = ParseSettings(survey.settings_yaml, survey.settings_source, survey.overrides);
-  r.camera = ParseCameraProfile(survey.camera_yaml, survey.camera_source);
-  r.meta = {survey.source, "slam", survey.detections, NowUtc()};
+  JournalSurvey s;
+  s.settings = ParseSettings(survey.settings_yaml, survey.settings_source, survey.overrides);
+  s.camera = ParseCameraProfile(survey.camera_yaml, survey.camera_source);
+  s.meta = {survey.source, "slam", survey.detections, NowUtc()};
 
-  r.slam.summary = Summary(j);
-  r.slam.snapshot.map_index = j.map_index;
-  r.slam.snapshot.metric = j.metric;
-  r.slam.snapshot.keyframes = j.keyframes;
+  s.slam.summary = Summary(j);
+  s.slam.snapshot.map_index = j.map_index;
+  s.slam.snapshot.metric = j.metric;
+  s.slam.snapshot.keyframes = j.keyframes;
   for (const auto& [id, p] : j.points)
-    r.slam.snapshot.points.push_back({id, p.position_world, p.observations});
-  r.slam.keyframes = j.keyframes;
+    s.slam.snapshot.points.push_back({id, p.position_world, p.observations});
+  s.slam.keyframes = j.keyframes;
   std::map<double, Eigen::Isometry3d> frames = j.frames;
-  std::vector<TrackedView> views;
-  views.reserve(j.views.size());
+  s.views.reserve(j.views.size());
   for (const journal::ViewRecord& v : j.views) {
     // Frames tracked after the last state record keep the pose they were tracked with.
     if (v.t_s > j.state_t_s) frames.emplace(v.t_s, v.world_from_cam);
-    views.push_back({v.frame_index, v.t_s, v.points});
+    s.views.push_back({v.frame_index, v.t_s, v.points});
   }
-  for (const auto& [t_s, pose] : frames) r.slam.frames.push_back({t_s, pose});
+  for (const auto& [t_s, pose] : frames) s.slam.frames.push_back({t_s, pose});
+  s.detections = j.detections;
+  return s;
+}
 
-  const ViewMapping mapped =
-      MapTrackedViews(views, j.detections, r.slam.snapshot, r.slam.frames,
-                      Eigen::Isometry3d::Identity(), r.camera, r.settings.mapping, {});
-  r.map = mapped.map;
-  r.views = static_cast<int64_t>(views.size());
+RecoveredSurvey RecoverSurvey(const journal::JournalContents& j) {
+  RecoveredSurvey r{SurveyFromJournal(j), {}, 0};
+  const JournalSurvey& s = r.survey;
+  ViewMapping mapped =
+      MapTrackedViews(s.views, s.detections, s.slam.snapshot, s.slam.frames,
+                      Eigen::Isometry3d::Identity(), s.camera, s.settings.mapping, {});
+  r.map = std::move(mapped.map);
   r.views_skipped = mapped.views_skipped;
   return r;
 }
@@ -79,9 +82,9 @@ FinalizeReport FinalizeSurvey(const std::filesystem::path& dir) {
   const auto path = dir / kJournalFile;
   FinalizeReport report{journal::ReadJournal(path), {}};
   report.survey = RecoverSurvey(report.journal);
-  const RecoveredSurvey& s = report.survey;
-  WriteSurvey(s.map, s.meta, s.settings.mapping, dir);
-  WriteSlamOutputs(s.slam, dir);
+  const RecoveredSurvey& r = report.survey;
+  WriteSurvey(r.map, r.survey.meta, r.survey.settings.mapping, dir);
+  WriteSlamOutputs(r.survey.slam, dir);
   TelemetryCsvWriter telemetry(dir / "telemetry.csv");
   for (const TelemetrySample& sample : report.journal.telemetry) telemetry.Write(sample);
   telemetry.Close();
@@ -97,7 +100,7 @@ FinalizeReport FinalizeSurvey(const std::filesystem::path& dir) {
 
 std::string FinalizeSummary(const FinalizeReport& report) {
   const journal::JournalContents& j = report.journal;
-  const RecoveredSurvey& s = report.survey;
+  const RecoveredSurvey& r = report.survey;
   std::string text =
       fmt::format("journal: {} records, {} bytes read{}\n", j.records, j.valid_bytes,
                   j.stop_reason.empty() ? std::string()
@@ -111,12 +114,12 @@ std::string FinalizeSummary(const FinalizeReport& report) {
       "recovered up to t = {:.1f} s: {} telemetry samples, {} views ({} not placed), {} frames "
       "with "
       "detections, {} keyframes, {} points\n",
-      j.state_t_s, j.telemetry.size(), s.views, s.views_skipped, j.detections.size(),
+      j.state_t_s, j.telemetry.size(), r.survey.views.size(), r.views_skipped, j.detections.size(),
       j.keyframes.size(), j.points.size());
   if (j.last_objects)
     text += fmt::format("the live map had {} objects at t = {:.1f} s\n",
                         j.last_objects->objects.size(), j.last_objects->t_s);
-  return text + MapSummaryText(s.map);
+  return text + MapSummaryText(r.map);
 }
 
 }  // namespace amaius

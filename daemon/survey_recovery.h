@@ -10,6 +10,7 @@
 #include "core/camera_profile.h"
 #include "core/settings.h"
 #include "daemon/slam_runner.h"
+#include "daemon/tracked_views.h"
 #include "journal/journal_replay.h"
 #include "mapping/map_exports.h"
 #include "mapping/survey_mapper.h"
@@ -18,17 +19,28 @@ namespace amaius {
 
 inline constexpr const char* kJournalFile = "journal.amj";
 
-struct RecoveredSurvey {
+// What a journal holds, as the survey had it: settings, camera, the SLAM's state, the views
+// (placed by the state's frame poses) and their detections.
+struct JournalSurvey {
   Settings settings;
   CameraProfile camera;
   SurveyMetadata meta;
   SlamRun slam;
-  SurveyMap map;
-  int64_t views = 0, views_skipped = 0;
+  std::vector<TrackedView> views;
+  std::map<int64_t, std::vector<Detection>> detections;
 };
 
 // Throws std::runtime_error (ConfigError) when the journal lacks its survey record or what it
 // recorded cannot be read.
+JournalSurvey SurveyFromJournal(const journal::JournalContents& journal);
+
+struct RecoveredSurvey {
+  JournalSurvey survey;
+  SurveyMap map;
+  int64_t views_skipped = 0;
+};
+
+// The survey mapped as the live survey's final map is. Throws like SurveyFromJournal.
 RecoveredSurvey RecoverSurvey(const journal::JournalContents& journal);
 
 // True when dir holds a journal without its end record (a survey that did not finish).

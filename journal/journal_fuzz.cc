@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <span>
 
+#include "journal/byte_codec.h"
 #include "journal/journal_replay.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
