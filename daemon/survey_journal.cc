@@ -5,12 +5,40 @@
 namespace amaius {
 namespace {
 
-std::array<float, 7> Floats(const Eigen::Isometry3d& pose) {
-  const Eigen::Quaterniond q(pose.rotation());
-  const Eigen::Vector3d& t = pose.translation();
-  return {static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z()),
-          static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
-          static_cast<float>(q.z())};
+constexpr double kToleranceM = 0.001, kToleranceRad = 0.001;
+
+bool Differ(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm() > kToleranceM ||
+         Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() > kToleranceRad;
+}
+
+// The similarity that carries the points as written onto where the SLAM has them now, fitted to
+// the points it explains to within 2 cm (local bundle adjustment moves some on their own); none
+// when the map as a whole did not move.
+std::optional<Similarity3> WholeMapCorrection(const std::unordered_map<uint64_t, Eigen::Vector3d>& written,
+                                              const std::vector<slam::MapSnapshot::Point>& now) {
+  std::vector<Eigen::Vector3d> before, after;
+  for (const slam::MapSnapshot::Point& p : now) {
+    if (const auto found = written.find(p.id); found != written.end()) {
+      before.push_back(found->second);
+      after.push_back(p.position_world);
+    }
+  }
+  constexpr size_t kMinPoints = 20;
+  if (before.size() < kMinPoints) return std::nullopt;
+  std::optional<Similarity3> fit = AlignUmeyama(before, after, true);
+  if (!fit) return std::nullopt;
+  std::vector<Eigen::Vector3d> explained_before, explained_after;
+  size_t moved = 0;
+  for (size_t i = 0; i < before.size(); ++i) {
+    if ((*fit * before[i] - after[i]).norm() < 0.02) {
+      explained_before.push_back(before[i]);
+      explained_after.push_back(after[i]);
+    }
+    if ((before[i] - after[i]).norm() > kToleranceM) ++moved;
+  }
+  if (moved * 2 < before.size() || explained_before.size() < kMinPoints) return std::nullopt;
+  return AlignUmeyama(explained_before, explained_after, true);
 }
 
 journal::SlamCounts Counts(const slam::SlamSummary& s) {
@@ -114,28 +142,37 @@ void SurveyJournal::WriteState(const State& state) {
   record.map_index = state.snapshot.map_index;
   record.metric = state.snapshot.metric;
 
-  std::unordered_map<uint64_t, std::array<float, 4>> points;
+  record.correction = WholeMapCorrection(written_points_, state.snapshot.points);
+  if (record.correction) {
+    for (auto& [id, p] : written_points_) p = *record.correction * p;
+    for (auto& [t_s, pose] : written_frames_) pose = journal::Corrected(*record.correction, pose);
+  }
+
+  std::unordered_map<uint64_t, Eigen::Vector3d> points;
   points.reserve(state.snapshot.points.size());
   for (const slam::MapSnapshot::Point& p : state.snapshot.points) {
-    const std::array<float, 4> now{
-        static_cast<float>(p.position_world.x()), static_cast<float>(p.position_world.y()),
-        static_cast<float>(p.position_world.z()), static_cast<float>(p.observations)};
     const auto before = written_points_.find(p.id);
-    if (before == written_points_.end() || before->second != now)
+    if (before == written_points_.end() || (before->second - p.position_world).norm() > kToleranceM) {
       record.points_set.push_back({p.id, p.position_world, p.observations});
-    points.emplace(p.id, now);
+      points.emplace(p.id, p.position_world.cast<float>().cast<double>());
+    } else {
+      points.emplace(p.id, before->second);
+    }
   }
   for (const auto& [id, _] : written_points_) {
     if (!points.count(id)) record.points_erased.push_back(id);
   }
   written_points_ = std::move(points);
 
-  std::map<double, Pose7> frames;
+  std::map<double, Eigen::Isometry3d> frames;
   for (const StampedPose& p : state.frames) {
-    const Pose7 now = Floats(p.world_from_cam);
     const auto before = written_frames_.find(p.t_s);
-    if (before == written_frames_.end() || before->second != now) record.frames_set.push_back(p);
-    frames.emplace(p.t_s, now);
+    if (before == written_frames_.end() || Differ(before->second, p.world_from_cam)) {
+      record.frames_set.push_back(p);
+      frames.emplace(p.t_s, p.world_from_cam);
+    } else {
+      frames.emplace(p.t_s, before->second);
+    }
   }
   for (const auto& [t_s, _] : written_frames_) {
     if (!frames.count(t_s)) record.frames_erased.push_back(t_s);

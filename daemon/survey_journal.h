@@ -1,7 +1,10 @@
 // The live survey's crash-safe journal (docs/journal.md): telemetry, tracked views, detections
 // and the live map's objects are appended as they come; the SLAM's state, handed over every
 // survey.journal_state_s, is turned into its changes since the last one on the journal's own
-// thread, which also writes everything to the disk every survey.journal_flush_s.
+// thread, which also writes everything to the disk every survey.journal_flush_s. A change that
+// moves the whole map (the SLAM's scale and gravity corrections) is written as one similarity;
+// points and poses are written again only where they then differ from what the journal holds
+// by more than 1 mm (or 0.06 deg), so a reader's state stays within that of the SLAM's.
 #pragma once
 
 #include <condition_variable>
@@ -55,10 +58,9 @@ class SurveyJournal {
   std::optional<State> pending_;
   bool stop_ = false;
 
-  // What the last state record left the journal's readers with (the journal's thread only).
-  using Pose7 = std::array<float, 7>;
-  std::unordered_map<uint64_t, std::array<float, 4>> written_points_;  // position, observations
-  std::map<double, Pose7> written_frames_;
+  // What the state records so far left the journal's readers with (the journal's thread only).
+  std::unordered_map<uint64_t, Eigen::Vector3d> written_points_;
+  std::map<double, Eigen::Isometry3d> written_frames_;
   size_t written_scale_ = 0;
   uint64_t drops_seen_ = 0;
   bool written_once_ = false;

@@ -160,9 +160,28 @@ DetectionsRecord GetDetections(ByteReader& r) {
   return d;
 }
 
+void Put(ByteWriter& w, const Similarity3& s) {
+  const Eigen::Quaterniond q(s.rotation);
+  for (const double v : {s.scale, q.w(), q.x(), q.y(), q.z(), s.translation.x(), s.translation.y(), s.translation.z()})
+    w.Put(v);
+}
+Similarity3 GetSimilarity(ByteReader& r) {
+  Similarity3 s;
+  s.scale = r.Get<double>();
+  const double qw = r.Get<double>(), qx = r.Get<double>(), qy = r.Get<double>(), qz = r.Get<double>();
+  const Eigen::Quaterniond q(qw, qx, qy, qz);
+  for (int i = 0; i < 3; ++i) s.translation[i] = r.Get<double>();
+  if (!(s.scale > 1e-6 && s.scale < 1e6) || !(q.norm() > 0.5 && q.norm() < 1.5) || !s.translation.allFinite())
+    throw JournalFormatError("a correction that is not a similarity");
+  s.rotation = q.normalized().toRotationMatrix();
+  return s;
+}
+
 void Put(ByteWriter& w, const MapStateRecord& m) {
   w.Put(m.t_s);
   w.Put(static_cast<uint8_t>(m.full));
+  w.Put(static_cast<uint8_t>(m.correction.has_value()));
+  if (m.correction) Put(w, *m.correction);
   w.Put(m.map_index);
   w.Put(static_cast<uint8_t>(m.metric));
   w.Put(static_cast<uint32_t>(m.points_set.size()));
@@ -194,6 +213,7 @@ MapStateRecord GetMapState(ByteReader& r) {
   MapStateRecord m;
   m.t_s = r.Get<double>();
   m.full = r.Get<uint8_t>() != 0;
+  if (r.Get<uint8_t>() != 0) m.correction = GetSimilarity(r);
   m.map_index = r.Get<int32_t>();
   m.metric = r.Get<uint8_t>() != 0;
   m.points_set.resize(r.GetCount(8 + 12 + 4));
@@ -273,6 +293,13 @@ Record Finished(ByteReader& reader, T record, RecordType type) {
 }
 
 }  // namespace
+
+Eigen::Isometry3d Corrected(const Similarity3& correction, const Eigen::Isometry3d& world_from_cam) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = correction.rotation * world_from_cam.linear();
+  pose.translation() = correction * world_from_cam.translation();
+  return pose;
+}
 
 std::pair<RecordType, std::string> Encode(const Record& record) {
   std::string payload;

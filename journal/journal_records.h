@@ -16,6 +16,7 @@
 #include "core/detection.h"
 #include "core/stamped_pose.h"
 #include "core/telemetry.h"
+#include "core/umeyama.h"
 #include "journal/record_file.h"
 
 namespace amaius::journal {
@@ -76,11 +77,14 @@ struct SlamCounts {
   int32_t maps = 1;
 };
 
-// The SLAM's state as changes since the previous state record (or all of it when full).
+// The SLAM's state as changes since the previous state record (or all of it when full): first
+// the correction (a similarity: the SLAM's scale and gravity corrections move the whole map)
+// applied to every point and frame pose held, then the points and poses set and erased.
 // Poses and positions are kept to float precision (micrometres over a building).
 struct MapStateRecord {
   double t_s = 0;     // the newest frame's time
   bool full = false;  // replaces the state rather than changing it
+  std::optional<Similarity3> correction;
   int32_t map_index = 0;
   bool metric = false;
   std::vector<MapPoint> points_set;
@@ -118,6 +122,9 @@ using Record = std::variant<SurveyRecord, TelemetrySample, ViewRecord, Detection
 
 // The record's type and its payload bytes.
 std::pair<RecordType, std::string> Encode(const Record& record);
+
+// A pose moved by a correction.
+Eigen::Isometry3d Corrected(const Similarity3& correction, const Eigen::Isometry3d& world_from_cam);
 
 // A record framed with its checksum, ready to append.
 std::string Framed(const Record& record);

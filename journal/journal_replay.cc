@@ -16,6 +16,10 @@ void Apply(JournalContents& c, MapStateRecord&& m) {
     c.points.clear();
     c.frames.clear();
   }
+  if (m.correction) {
+    for (auto& [id, p] : c.points) p.position_world = *m.correction * p.position_world;
+    for (auto& [t_s, pose] : c.frames) pose = Corrected(*m.correction, pose);
+  }
   c.state_t_s = m.t_s;
   c.map_index = m.map_index;
   c.metric = m.metric;
