@@ -73,6 +73,11 @@ class PoseClient {
     std::lock_guard lock(mutex_);
     return latencies_ms_;
   }
+  // The live map's rebuild time, as the last status reported it.
+  double map_rebuild_ms() {
+    std::lock_guard lock(mutex_);
+    return map_rebuild_ms_;
+  }
 
  private:
   void Run(int port) {
@@ -101,6 +106,12 @@ class PoseClient {
       pending.append(buffer, static_cast<size_t>(n));
       for (size_t end; (end = pending.find('\n')) != std::string::npos; pending.erase(0, end + 1)) {
         const std::string line = pending.substr(0, end);
+        if (const size_t map = line.find(R"({"name": "map")"); map != std::string::npos) {
+          const size_t mean = line.find(R"("mean_ms": )", map);
+          const double ms = mean == std::string::npos ? 0 : std::atof(line.c_str() + mean + 11);
+          std::lock_guard lock(mutex_);
+          if (ms > 0) map_rebuild_ms_ = ms;
+        }
         if (line.find(R"("type": "pose")") == std::string::npos) continue;
         const size_t at = line.find(R"("t_s": )");
         if (at == std::string::npos) continue;
@@ -113,6 +124,7 @@ class PoseClient {
   std::atomic<bool> stop_{false};
   std::mutex mutex_;
   std::vector<double> latencies_ms_;
+  double map_rebuild_ms_ = 0;
   std::thread thread_;
 };
 
@@ -170,9 +182,9 @@ int Run() {
     std::printf(
         "survey_live_tello_960x720_30fps seconds=%d pose_updates=%zu "
         "frame_to_update_latency_p50_ms=%.1f "
-        "p95_ms=%.1f decoded_frames=%lld tracked_fps=%.1f\n",
+        "p95_ms=%.1f decoded_frames=%lld tracked_fps=%.1f map_rebuild_ms_at_end=%.0f\n",
         seconds, latencies.size(), Quantile(latencies, 0.5), Quantile(latencies, 0.95), frames,
-        static_cast<double>(tracked) / seconds);
+        static_cast<double>(tracked) / seconds, client.map_rebuild_ms());
   }
   kill(emulator, SIGTERM);
   waitpid(emulator, nullptr, 0);

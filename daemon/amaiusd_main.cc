@@ -1,7 +1,7 @@
 // amaiusd: the survey service. On start it recovers any survey a crash left unfinished (from
 // its journal); then it surveys from the configured drone (survey.drone) into a new folder of
 // survey.out_dir (or systemd's $STATE_DIRECTORY) until SIGTERM, tells the service manager how
-// it goes (sd_notify), reloads its logging settings on SIGHUP, and writes every export when
+// it goes (sd_notify), reloads its logging and mapping settings on SIGHUP, and writes every export when
 // stopped.
 #include <fmt/format.h>
 
@@ -60,16 +60,7 @@ int Daemon(const CommandLine& cli) {
     if (c == ':') c = '-';
   }
   run.out = SurveysFolder(setup.settings) / stamp;
-  run.reload = [&cli] {
-    auto log = ModuleLogger("amaiusd");
-    try {
-      const CommonSetup reloaded = LoadCommon(cli);  // logging is applied as it loads
-      log->info("settings reloaded: log level {}; other changes apply at the next start",
-                reloaded.settings.log.level);
-    } catch (const std::exception& e) {
-      log->error("reload refused, the running settings stay: {}", e.what());
-    }
-  };
+  run.reload = [&cli] { return LoadCommon(cli); };
   return RunSurvey(setup, run);
 }
 

@@ -80,12 +80,12 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
                       const CameraProfile& camera, const MapRunOptions& options,
                       const std::map<int64_t, std::vector<Detection>>& detections,
                       std::vector<std::string>& warnings) {
-  std::vector<TrackedView> tracked;
+  ViewList tracked;
   SlamRunOptions slam_options;
   slam_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
                               const slam::Slam&) {
     if (options.progress) options.progress(frame.index + 1);
-    if (auto view = ViewOf(result)) tracked.push_back(std::move(*view));
+    if (auto view = ViewOf(result)) tracked.push_back(std::make_shared<const TrackedView>(std::move(*view)));
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, slam_options);
   warnings.insert(warnings.end(), run.input_errors.begin(), run.input_errors.end());

@@ -39,7 +39,8 @@ CommandLine SurveySpec() {
       "On Ctrl-C, SIGTERM or --duration it writes the final map's exports (report.json,\n"
       "floorplan.svg/png, occupancy.pgm/yaml, map.ply, map.geojson) and the SLAM's\n"
       "trajectories into DIR. Clients follow the map live on the map-update server\n"
-      "(server.port, docs/protocol.md). amaius only observes unless link.flight_control is on.");
+      "(server.port, docs/protocol.md). SIGHUP reloads the logging and mapping settings.\n"
+      "amaius only observes unless link.flight_control is on.");
   cli.Option("drone", "NAME", "tello (default) or bebop")
       .Option("address", "IP", "the drone's address (default tello.address or bebop.address)")
       .Option("out", "DIR", "output folder (created)")
@@ -174,12 +175,13 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
     hooks.state_period_s = setup.settings.survey.journal_state_s;
   }
   SurveyPipeline pipeline(setup.settings, camera, model, hooks);
+  MappingSettings mapping = setup.settings.mapping;  // reloads change it (the io thread's)
   if (server) {
     server->SetReport([&]() -> std::string {
       const auto map = pipeline.map();
       if (!map) return "";
       meta.created_utc = NowUtc();
-      return ReportJson(*map, meta, setup.settings.mapping);
+      return ReportJson(*map, meta, mapping);
     });
     server->Start();
   }
@@ -220,7 +222,17 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   std::function<void()> await_hangup = [&] {
     hangup.async_wait([&](const boost::system::error_code& error, int) {
       if (error) return;
-      if (run.reload) run.reload();
+      if (run.reload) {
+        try {
+          const CommonSetup reloaded = run.reload();  // logging is applied as it loads
+          mapping = reloaded.settings.mapping;
+          pipeline.SetMappingSettings(mapping);
+          if (journal) journal->Settings(JournalHeader(reloaded, drone, camera_file, meta));
+          log->info("settings reloaded: logging and mapping apply now, the rest at the next start");
+        } catch (const std::exception& e) {
+          log->error("reload refused, the running settings stay: {}", e.what());
+        }
+      }
       await_hangup();
     });
   };
@@ -280,7 +292,7 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   if (journal) journal->MapState(result.slam.snapshot, result.slam.frames, result.slam.summary);
   meta.created_utc = NowUtc();
   try {
-    WriteSurvey(result.map, meta, setup.settings.mapping, out);
+    WriteSurvey(result.map, meta, mapping, out);
     WriteSlamOutputs(result.slam, out);
   } catch (const std::runtime_error& e) {
     // A full disk or a folder that cannot be written: the journal stays for amaius finalize.
@@ -325,6 +337,7 @@ int Survey(const CommandLine& cli) {
   run.duration_s = cli.GetInt("duration", 0, 0, 24 * 3600);
   run.out = cli.Get("out");
   run.detector = !cli.Has("no-detector");
+  run.reload = [&cli, overrides] { return LoadCommon(cli, overrides); };
   return RunSurvey(setup, run);
 }
 

@@ -18,11 +18,10 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : s.slam.frames) pose[p.t_s] = p.world_from_cam;
   Trajectory estimate;  // on the flight's clock
-  for (const TrackedView& view : s.views) {
-    const auto found = pose.find(view.t_s);
-    if (found == pose.end() || view.index < 0 || view.index >= static_cast<int64_t>(truth.size()))
-      continue;
-    estimate.push_back({truth[static_cast<size_t>(view.index)].t_s, found->second});
+  for (const auto& view : s.views) {
+    const auto found = pose.find(view->t_s);
+    if (found == pose.end() || view->index < 0 || view->index >= static_cast<int64_t>(truth.size())) continue;
+    estimate.push_back({truth[static_cast<size_t>(view->index)].t_s, found->second});
   }
   SurveyEvaluation e;
   e.frames_matched = estimate.size();

@@ -99,6 +99,8 @@ void SurveyJournal::Objects(const SurveyMap& map, double t_s) {
   writer_.Append(record);
 }
 
+void SurveyJournal::Settings(const journal::SurveyRecord& survey) { writer_.Append(survey); }
+
 void SurveyJournal::End(const std::string& how) {
   {
     std::unique_lock lock(mutex_);

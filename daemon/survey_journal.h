@@ -36,6 +36,8 @@ class SurveyJournal {
   void Detections(int64_t frame_index, const std::vector<Detection>& detections);
   void MapState(slam::MapSnapshot snapshot, Trajectory frames, const slam::SlamSummary& summary);
   void Objects(const SurveyMap& map, double t_s);
+  // Settings reloaded during the survey: a survey record again (the last one read back wins).
+  void Settings(const journal::SurveyRecord& survey);
   // The end record, then everything written; nothing is appended after it.
   void End(const std::string& how);
 

@@ -28,7 +28,8 @@ void AwaitRecords(const SurveyJournal& journal, uint64_t records) {
 // A whole-map correction (1 % scale, 1 deg of gravity) written as one similarity plus the few
 // points and poses that moved on their own: the journal read back holds the SLAM's state to 1 mm.
 TEST(SurveyJournal, StateChangesReadBackWithinAMillimetre) {
-  const auto path = std::filesystem::temp_directory_path() / ("survey_journal_" + std::to_string(::getpid()) + ".amj");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("survey_journal_" + std::to_string(::getpid()) + ".amj");
   std::filesystem::remove(path);
   SurveySettings settings;
   settings.journal_flush_s = 0.05;
@@ -69,12 +70,14 @@ TEST(SurveyJournal, StateChangesReadBackWithinAMillimetre) {
   EXPECT_EQ(c.state_records, 2);
   ASSERT_EQ(c.points.size(), map.points.size());
   double worst_m = 0;
-  for (const auto& p : map.points) worst_m = std::max(worst_m, (c.points.at(p.id).position_world - p.position_world).norm());
+  for (const auto& p : map.points)
+    worst_m = std::max(worst_m, (c.points.at(p.id).position_world - p.position_world).norm());
   EXPECT_LT(worst_m, 0.001);
   ASSERT_EQ(c.frames.size(), frames.size());
   worst_m = 0;
   for (const StampedPose& f : frames)
-    worst_m = std::max(worst_m, (c.frames.at(f.t_s).translation() - f.world_from_cam.translation()).norm());
+    worst_m = std::max(worst_m,
+                       (c.frames.at(f.t_s).translation() - f.world_from_cam.translation()).norm());
   EXPECT_LT(worst_m, 0.001);
   std::filesystem::remove(path);
 }

@@ -19,6 +19,7 @@ SlamSettings LiveSlam(SlamSettings slam) {
 SurveyPipeline::SurveyPipeline(const Settings& settings, const CameraProfile& camera,
                                std::optional<ModelFiles> model, SurveyHooks hooks)
     : settings_(settings),
+      mapping_(settings.mapping),
       camera_(camera),
       hooks_(std::move(hooks)),
       slam_(LiveSlam(settings.slam), camera),
@@ -79,8 +80,9 @@ void SurveyPipeline::Track() {
     if (frame->gray.cols != camera_.width_px || frame->gray.rows != camera_.height_px) {
       // Not this camera's frames: counted as dropped, said once.
       if (wrong_size_frames_++ == 0) {
-        ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked", frame->index,
-                                     frame->gray.cols, frame->gray.rows, camera_.width_px, camera_.height_px);
+        ModuleLogger("survey")->warn("frame {} is {}x{}, the camera profile {}x{}: not tracked",
+                                     frame->index, frame->gray.cols, frame->gray.rows,
+                                     camera_.width_px, camera_.height_px);
       }
       track_meter_.Dropped();
       continue;
@@ -108,7 +110,7 @@ void SurveyPipeline::Track() {
       if (hooks_.on_view) hooks_.on_view(*view, result.world_from_cam);
       {
         std::lock_guard lock(views_mutex_);
-        views_.push_back(std::move(*view));
+        views_.push_back(std::make_shared<const TrackedView>(std::move(*view)));
       }
       if (detecting_ && detect_.PushDropOldest(std::move(*frame))) detect_meter_.Dropped();
     }
@@ -150,7 +152,7 @@ void SurveyPipeline::MapLoop() {
 
 void SurveyPipeline::Rebuild(const MapInput& input) {
   const Timestamp start = Clock::Now();
-  std::vector<TrackedView> views;
+  ViewList views;  // pointers: the views themselves are shared
   std::map<int64_t, std::vector<Detection>> detections;
   {
     std::lock_guard lock(views_mutex_);
@@ -159,7 +161,7 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
   }
   auto map = std::make_shared<SurveyMap>(
       MapTrackedViews(views, detections, input.snapshot, input.frames,
-                      Eigen::Isometry3d::Identity(), camera_, settings_.mapping, {})
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {})
           .map);
   map_meter_.Done(MsSince(start));
   if (hooks_.on_map) hooks_.on_map(map);
@@ -167,6 +169,16 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
   status_.objects = map->objects().objects.size();
   status_.passages = map->access.passages.size();
   map_ = std::move(map);
+}
+
+void SurveyPipeline::SetMappingSettings(const MappingSettings& mapping) {
+  std::lock_guard lock(mapping_mutex_);
+  mapping_ = mapping;
+}
+
+MappingSettings SurveyPipeline::Mapping() const {
+  std::lock_guard lock(mapping_mutex_);
+  return mapping_;
 }
 
 SurveyStatus SurveyPipeline::Peek() const {
@@ -199,7 +211,7 @@ SurveyResult SurveyPipeline::Finish() {
   std::lock_guard lock(views_mutex_);
   ViewMapping mapped =
       MapTrackedViews(views_, detections_, result.slam.snapshot, result.slam.frames,
-                      Eigen::Isometry3d::Identity(), camera_, settings_.mapping, {});
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {});
   result.map = std::move(mapped.map);
   result.views = static_cast<int64_t>(views_.size());
   result.views_skipped = mapped.views_skipped;

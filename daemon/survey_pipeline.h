@@ -75,6 +75,9 @@ class SurveyPipeline {
   SurveyStatus status();
   // The status without the stages, for any number of readers.
   SurveyStatus Peek() const;
+  // Settings for the rebuilds from now on (a reload).
+  void SetMappingSettings(const MappingSettings& mapping);
+
   // The latest map (empty before the first rebuild).
   std::shared_ptr<const SurveyMap> map() const;
 
@@ -100,8 +103,11 @@ class SurveyPipeline {
   void Detect(const ModelFiles& model);
   void MapLoop();
   void Rebuild(const MapInput& input);
+  MappingSettings Mapping() const;
 
   Settings settings_;
+  mutable std::mutex mapping_mutex_;
+  MappingSettings mapping_;  // may change during the survey
   CameraProfile camera_;
   SurveyHooks hooks_;
   slam::Slam slam_;
@@ -115,7 +121,7 @@ class SurveyPipeline {
   int64_t wrong_size_frames_ = 0;  // frames not of the camera's size (tracking thread)
 
   mutable std::mutex views_mutex_;  // views_, detections_
-  std::vector<TrackedView> views_;
+  ViewList views_;
   std::map<int64_t, std::vector<Detection>> detections_;
 
   mutable std::mutex status_mutex_;

@@ -50,7 +50,7 @@ JournalSurvey SurveyFromJournal(const journal::JournalContents& j) {
   for (const journal::ViewRecord& v : j.views) {
     // Frames tracked after the last state record keep the pose they were tracked with.
     if (v.t_s > j.state_t_s) frames.emplace(v.t_s, v.world_from_cam);
-    s.views.push_back({v.frame_index, v.t_s, v.points});
+    s.views.push_back(std::make_shared<const TrackedView>(TrackedView{v.frame_index, v.t_s, v.points}));
   }
   for (const auto& [t_s, pose] : frames) s.slam.frames.push_back({t_s, pose});
   s.detections = j.detections;

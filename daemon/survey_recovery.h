@@ -26,7 +26,7 @@ struct JournalSurvey {
   CameraProfile camera;
   SurveyMetadata meta;
   SlamRun slam;
-  std::vector<TrackedView> views;
+  ViewList views;
   std::map<int64_t, std::vector<Detection>> detections;
 };
 

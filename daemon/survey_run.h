@@ -17,7 +17,9 @@ struct SurveyRun {
   int duration_s = 0;  // 0: until a signal
   bool detector = true;
   bool service = false;          // tell the service manager (READY, STATUS, WATCHDOG, STOPPING)
-  std::function<void()> reload;  // on SIGHUP
+  // On SIGHUP: the settings read again (throws ConfigError for a bad file: the running ones stay).
+  // Logging and the mapping settings (profiles, thresholds) apply at once, the rest at the next start.
+  std::function<CommonSetup()> reload;
 };
 
 // Throws InputError for what cannot be read or written (model, camera, output folder, port).

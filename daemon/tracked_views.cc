@@ -8,11 +8,12 @@ std::optional<TrackedView> ViewOf(const slam::TrackResult& result) {
   if (!result.has_pose || result.state != slam::TrackingState::kOk) return std::nullopt;
   TrackedView view{result.frame_index, result.t_s, {}};
   view.points.reserve(result.points.size());
-  for (const slam::VisiblePoint& p : result.points) view.points.emplace_back(p.id, p.pixel);
+  for (const slam::VisiblePoint& p : result.points)
+    view.points.emplace_back(p.id, p.pixel.cast<float>());
   return view;
 }
 
-ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
+ViewMapping MapTrackedViews(const ViewList& views,
                             const std::map<int64_t, std::vector<Detection>>& detections,
                             const slam::MapSnapshot& snapshot, const Trajectory& frames,
                             const Eigen::Isometry3d& to_world, const CameraProfile& camera,
@@ -24,7 +25,8 @@ ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
 
   ViewMapping result;
   SurveyMapper mapper(camera, settings);
-  for (const TrackedView& view : views) {
+  for (const auto& shared : views) {
+    const TrackedView& view = *shared;
     const auto found = pose.find(view.t_s);
     if (found == pose.end()) {
       ++result.views_skipped;
@@ -36,7 +38,7 @@ ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
     observation.world_from_cam = to_world * found->second;
     for (const auto& [id, pixel] : view.points) {
       if (const auto p = position.find(id); p != position.end())
-        observation.points.push_back({id, to_world * p->second, pixel});
+        observation.points.push_back({id, to_world * p->second, pixel.cast<double>()});
     }
     if (observation.points.size() * 2 < view.points.size()) {  // a frame of another map
       ++result.views_skipped;

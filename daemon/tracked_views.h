@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "core/camera_profile.h"
@@ -22,8 +23,11 @@ namespace amaius {
 struct TrackedView {
   int64_t index = 0;
   double t_s = 0;
-  std::vector<std::pair<uint64_t, Eigen::Vector2d>> points;  // map point id, pixel
+  std::vector<std::pair<uint64_t, Eigen::Vector2f>> points;  // map point id, pixel
 };
+
+// Shared, so that a live rebuild takes the views so far without copying them.
+using ViewList = std::vector<std::shared_ptr<const TrackedView>>;
 
 // A view of a frame the SLAM tracked well; nothing for a frame without a good pose.
 std::optional<TrackedView> ViewOf(const slam::TrackResult& result);
@@ -34,7 +38,7 @@ struct ViewMapping {
 };
 
 // Maps the views with their detections; to_world carries the SLAM's world into the map's.
-ViewMapping MapTrackedViews(const std::vector<TrackedView>& views,
+ViewMapping MapTrackedViews(const ViewList& views,
                             const std::map<int64_t, std::vector<Detection>>& detections,
                             const slam::MapSnapshot& snapshot, const Trajectory& frames,
                             const Eigen::Isometry3d& to_world, const CameraProfile& camera,

@@ -114,8 +114,8 @@ void Put(ByteWriter& w, const ViewRecord& v) {
   w.Put(static_cast<uint32_t>(v.points.size()));
   for (const auto& [id, pixel] : v.points) {
     w.Put(id);
-    w.Put(static_cast<float>(pixel.x()));
-    w.Put(static_cast<float>(pixel.y()));
+    w.Put(pixel.x());
+    w.Put(pixel.y());
   }
 }
 ViewRecord GetView(ByteReader& r) {

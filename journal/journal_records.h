@@ -49,8 +49,7 @@ struct ViewRecord {
   int64_t frame_index = 0;
   double t_s = 0;  // the frame's time, as the SLAM's trajectory has it
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();  // as tracked
-  std::vector<std::pair<uint64_t, Eigen::Vector2d>>
-      points;  // map point id, pixel (float precision)
+  std::vector<std::pair<uint64_t, Eigen::Vector2f>> points;  // map point id, pixel
 };
 
 struct DetectionsRecord {

@@ -37,6 +37,7 @@ void Apply(JournalContents& c, Record&& record) {
       [&c](auto&& r) {
         using T = std::decay_t<decltype(r)>;
         if constexpr (std::is_same_v<T, SurveyRecord>) {
+          if (c.survey) r.started_utc = c.survey->started_utc;  // settings reloaded mid-survey
           c.survey = std::move(r);
         } else if constexpr (std::is_same_v<T, TelemetrySample>) {
           c.telemetry.push_back(r);

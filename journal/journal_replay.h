@@ -15,7 +15,7 @@
 namespace amaius::journal {
 
 struct JournalContents {
-  std::optional<SurveyRecord> survey;
+  std::optional<SurveyRecord> survey;  // the last one (settings reloaded mid-survey)
   std::vector<TelemetrySample> telemetry;
   std::vector<ViewRecord> views;
   std::map<int64_t, std::vector<Detection>> detections;  // by frame index

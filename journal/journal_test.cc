@@ -95,7 +95,7 @@ TEST(Journal, EveryRecordTypeReadsBackAsWritten) {
   EXPECT_TRUE(c.views[0].world_from_cam.isApprox(Pose(0.3, 0.2), 1e-6));
   ASSERT_EQ(c.views[0].points.size(), 2u);
   EXPECT_EQ(c.views[0].points[1].first, 9u);
-  EXPECT_EQ(c.views[0].points[0].second, Eigen::Vector2d(100.25, 200.5));
+  EXPECT_EQ(c.views[0].points[0].second, Eigen::Vector2f(100.25f, 200.5f));
   ASSERT_EQ(c.detections.count(42), 1u);
   const Detection& chair = c.detections.at(42).at(0);
   EXPECT_EQ(chair.class_name, "chair");
@@ -214,7 +214,7 @@ TEST(Journal, ReadsAJournalWrittenFromTheFormatDescription) {
   EXPECT_NEAR(c.views[0].world_from_cam.translation().z(), 0.3, 1e-6);
   ASSERT_EQ(c.views[0].points.size(), 1u);
   EXPECT_EQ(c.views[0].points[0].first, 7u);
-  EXPECT_EQ(c.views[0].points[0].second, Eigen::Vector2d(10.5, 20.25));
+  EXPECT_EQ(c.views[0].points[0].second, Eigen::Vector2f(10.5f, 20.25f));
   ASSERT_TRUE(c.end);
   EXPECT_EQ(c.end->at_utc, "2026-12-15T20:00:00Z");
 }
@@ -302,7 +302,7 @@ TEST(JournalWriter, AFullDiskLosesNothingThatCanBeKept) {
   tight.rlim_cur = size_before + 100;
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tight), 0);
   ViewRecord big{1, 1.0, Pose(0, 0), {}};
-  for (uint64_t i = 0; i < 50; ++i) big.points.emplace_back(i, Eigen::Vector2d(1, 2));
+  for (uint64_t i = 0; i < 50; ++i) big.points.emplace_back(i, Eigen::Vector2f(1, 2));
   writer.Append(big);
   writer.Append(big);
   EXPECT_FALSE(writer.Flush());
@@ -332,7 +332,7 @@ TEST(JournalWriter, PastItsLimitTheBufferIsDroppedAndCounted) {
   none.rlim_cur = kFileMagic.size();
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &none), 0);
   ViewRecord big{1, 1.0, Pose(0, 0), {}};
-  for (uint64_t i = 0; i < 100; ++i) big.points.emplace_back(i, Eigen::Vector2d(1, 2));
+  for (uint64_t i = 0; i < 100; ++i) big.points.emplace_back(i, Eigen::Vector2f(1, 2));
   writer.Append(big);
   EXPECT_FALSE(writer.Flush());
   ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &saved), 0);

@@ -9,6 +9,7 @@
 #include "mapping/accessibility.h"
 #include "mapping/map_exports.h"
 #include "mapping/object_map.h"
+#include "mapping/occupancy_grid.h"
 #include "mapping/refinement.h"
 #include "mapping/survey_mapper.h"
 #include "mapping/volume_builder.h"
@@ -178,6 +179,25 @@ TEST(FloorPlane, FindsTheFloorBelowATableTop) {
   EXPECT_NEAR(floor.HeightAt({1, 1}), 0.03, 0.005);
   EXPECT_NEAR(floor.TiltDeg(), 0.57, 0.05);
   EXPECT_FALSE(FitFloor({{0, 0, 0}, {1, 0, 0}}).found);
+}
+
+// A SLAM map can hold a few wild points (a bad triangulation, a map of the wrong scale): they
+// must not make the grid kilometres wide.
+TEST(OccupancyGrid, WildPointsDoNotStretchTheGrid) {
+  GridInput input;
+  for (int i = 0; i < 2000; ++i)
+    input.points_world.emplace_back(0.004 * i, (i % 2) * 4.0, 0.5);  // two 8 m walls, 4 m apart
+  input.points_world.emplace_back(3e3, -5e4, 1.0);
+  input.points_world.emplace_back(-1e9, 1e12, 1.0);
+  MapObservation view;
+  view.world_from_cam.translation() = Eigen::Vector3d(4, 2, 1.2);
+  input.views.push_back(view);
+  const OccupancyGrid grid = BuildOccupancyGrid(input, MappingSettings{});
+  EXPECT_LT(grid.width() * grid.cell_m, 10.0);
+  EXPECT_LT(grid.height() * grid.cell_m, 6.0);
+  EXPECT_GT(grid.width() * grid.cell_m, 8.0);  // the walls are kept whole
+  EXPECT_TRUE(grid.Covers({7.99, 4.0}));
+  EXPECT_FALSE(grid.Covers({3e3, -5e4}));
 }
 
 TEST(Judge, PassPinchAndFailByWidthAndLength) {

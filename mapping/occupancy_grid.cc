@@ -42,6 +42,46 @@ void FillFootprint(OccupancyGrid& grid, const ObjectVolume& object) {
   grid.object.setTo(object.id, mask);
 }
 
+// The plan the grid covers: where the cameras were and the map points they saw, less points
+// more than kOutlierM beyond the 1st to 99th percentile box (a few wild points must not make the
+// grid kilometres wide), and at most kMaxSideM a side around the cameras' centre.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> GridBounds(const GridInput& input) {
+  constexpr double kTrimShare = 0.01, kOutlierM = 2, kMaxSideM = 200;
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300), high = -low;
+  if (!input.points_world.empty()) {
+    Eigen::Vector2d trimmed_low, trimmed_high;
+    std::vector<double> values(input.points_world.size());
+    for (int axis = 0; axis < 2; ++axis) {
+      for (size_t i = 0; i < values.size(); ++i) values[i] = input.points_world[i][axis];
+      const auto at = [&](double q) {
+        const auto nth = values.begin() +
+                         static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+        std::nth_element(values.begin(), nth, values.end());
+        return *nth;
+      };
+      trimmed_low[axis] = at(kTrimShare) - kOutlierM;
+      trimmed_high[axis] = at(1 - kTrimShare) + kOutlierM;
+    }
+    for (const Eigen::Vector3d& p : input.points_world) {
+      const Eigen::Vector2d xy = p.head<2>();
+      if ((xy.array() < trimmed_low.array()).any() || (xy.array() > trimmed_high.array()).any())
+        continue;
+      low = low.cwiseMin(xy);
+      high = high.cwiseMax(xy);
+    }
+  }
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const MapObservation& view : input.views) {
+    low = low.cwiseMin(view.world_from_cam.translation().head<2>());
+    high = high.cwiseMax(view.world_from_cam.translation().head<2>());
+    centre += view.world_from_cam.translation().head<2>() / static_cast<double>(input.views.size());
+  }
+  if (low.x() > high.x()) return {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  if (input.views.empty()) centre = (low + high) / 2;
+  const Eigen::Vector2d half = Eigen::Vector2d::Constant(kMaxSideM / 2);
+  return {low.cwiseMax(centre - half), high.cwiseMin(centre + half)};
+}
+
 }  // namespace
 
 Eigen::Vector2i OccupancyGrid::CellOf(const Eigen::Vector2d& xy_m) const {
@@ -56,16 +96,7 @@ Eigen::Vector2d OccupancyGrid::CentreOf(int x, int y) const {
 OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& settings) {
   OccupancyGrid grid;
   grid.cell_m = settings.cell_m;
-  Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300), high = -low;
-  for (const Eigen::Vector3d& p : input.points_world) {
-    low = low.cwiseMin(p.head<2>());
-    high = high.cwiseMax(p.head<2>());
-  }
-  for (const MapObservation& view : input.views) {
-    low = low.cwiseMin(view.world_from_cam.translation().head<2>());
-    high = high.cwiseMax(view.world_from_cam.translation().head<2>());
-  }
-  if (low.x() > high.x()) low = high = Eigen::Vector2d::Zero();
+  auto [low, high] = GridBounds(input);
   grid.origin_m = low.array() - kBorderM;
   const Eigen::Vector2d extent = high - low;
   const int width = static_cast<int>(std::ceil((extent.x() + 2 * kBorderM) / grid.cell_m));
@@ -82,10 +113,12 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
   // Free space: the floor plan the cameras saw across.
   cv::Mat1b seen = cv::Mat1b::zeros(height, width);
   for (const MapObservation& view : input.views) {
+    if (!grid.Covers(view.world_from_cam.translation().head<2>())) continue;
     const cv::Point from = ToPoint(grid.CellOf(view.world_from_cam.translation().head<2>()));
     const size_t step = std::max<size_t>(1, view.points.size() / kRaysPerView);
     for (size_t i = 0; i < view.points.size(); i += step) {
-      cv::line(seen, from, ToPoint(grid.CellOf(view.points[i].position_world.head<2>())), 1);
+      const Eigen::Vector2d to = view.points[i].position_world.head<2>();
+      if (grid.Covers(to)) cv::line(seen, from, ToPoint(grid.CellOf(to)), 1);
     }
   }
   grid.state.setTo(kFree, seen);
@@ -109,6 +142,7 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
     }
     const double above_floor = p.z() - input.floor.HeightAt(p.head<2>());
     if (above_floor < settings.floor_clearance_m || above_floor > settings.headroom_m) continue;
+    if (!grid.Covers(p.head<2>())) continue;
     grid.obstacle_points.push_back({p.head<2>(), object});
     const Eigen::Vector2i c = grid.CellOf(p.head<2>());
     if (++count(c.y(), c.x()) >= settings.min_points_per_cell) {

@@ -45,6 +45,11 @@ struct OccupancyGrid {
   bool Inside(const Eigen::Vector2i& cell) const {
     return cell.x() >= 0 && cell.y() >= 0 && cell.x() < width() && cell.y() < height();
   }
+  // The point lies on the grid (the grid leaves out the farthest few map points).
+  bool Covers(const Eigen::Vector2d& xy_m) const {
+    const Eigen::Vector2d cells = (xy_m - origin_m) / cell_m;
+    return cells.x() >= 0 && cells.y() >= 0 && cells.x() < width() && cells.y() < height();
+  }
 };
 
 struct GridInput {

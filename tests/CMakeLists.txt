@@ -68,3 +68,10 @@ amaius_test(crash_recovery_test
 target_compile_definitions(crash_recovery_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>"
                            AMAIUSD_BINARY="$<TARGET_FILE:amaiusd>")
 add_dependencies(crash_recovery_test amaius amaiusd)
+
+amaius_test(survey_faults_test
+  SOURCES survey_faults_test.cc
+  DEPS amaius_sim yaml-cpp
+  LABELS integration)
+target_compile_definitions(survey_faults_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
+add_dependencies(survey_faults_test amaius)

@@ -2,77 +2,18 @@
 // journal (with a torn last record, as a crash mid-write leaves it) and its report holds every
 // object the live map had confirmed before the journal's last flushed second.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <yaml-cpp/yaml.h>
 
-#include <chrono>
-#include <cstdio>
 #include <fstream>
-#include <map>
-#include <mutex>
-#include <thread>
 
 #include "journal/journal_replay.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
-
-extern char** environ;
+#include "tests/live_survey_util.h"
 
 namespace amaius {
 namespace {
 
 namespace fs = std::filesystem;
-using SteadyClock = std::chrono::steady_clock;
-
-// A shell command run as its own process (exec'd, so its pid is the command's).
-pid_t Spawn(const std::string& command) {
-  const std::string exec = "exec " + command;
-  const char* argv[] = {"sh", "-c", exec.c_str(), nullptr};
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-    return -1;
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return status;
-}
-
-struct StampedLine {
-  SteadyClock::time_point at;
-  std::string text;
-};
-
-// The live map's objects (id -> class, centre) as a client saw them up to a time.
-std::map<int64_t, std::pair<std::string, Eigen::Vector3d>> ObjectsSeenBy(
-    const std::vector<StampedLine>& lines, SteadyClock::time_point until) {
-  std::map<int64_t, std::pair<std::string, Eigen::Vector3d>> objects;
-  const auto put = [&](const YAML::Node& o) {
-    const YAML::Node c = o["centre_m"];
-    objects[o["id"].as<int64_t>()] = {o["class"].as<std::string>(),
-                                      {c[0].as<double>(), c[1].as<double>(), c[2].as<double>()}};
-  };
-  for (const StampedLine& line : lines) {
-    if (line.at > until) break;
-    const YAML::Node message = YAML::Load(line.text);
-    const std::string type = message["type"].as<std::string>("");
-    if (type == "snapshot") {
-      objects.clear();
-      for (const YAML::Node& o : message["objects"]) put(o);
-    } else if (type == "object") {
-      if (message["op"].as<std::string>() == "removed") {
-        objects.erase(message["id"].as<int64_t>());
-      } else {
-        put(message["object"]);
-      }
-    }
-  }
-  return objects;
-}
 
 TEST(CrashRecovery, KillNineThenRestartRecoversEveryConfirmedObject) {
   const fs::path dir = fs::temp_directory_path() / "amaius_crash_recovery";
@@ -97,26 +38,15 @@ TEST(CrashRecovery, KillNineThenRestartRecoversEveryConfirmedObject) {
   ASSERT_GT(first, 0);
 
   // A client follows the live map, each line stamped as it arrives.
-  std::mutex lines_mutex;
-  std::vector<StampedLine> lines;
   std::this_thread::sleep_for(std::chrono::seconds(3));
-  std::thread tail([&] {
-    FILE* client =
-        popen((amaius + " client tail --connect 127.0.0.1:35900 2>/dev/null").c_str(), "r");
-    if (client == nullptr) return;
-    char buffer[1 << 16];
-    while (std::fgets(buffer, sizeof buffer, client) != nullptr) {
-      std::lock_guard lock(lines_mutex);
-      lines.push_back({SteadyClock::now(), buffer});
-    }
-    pclose(client);
-  });
+  StampedTail tail(amaius + " client tail --connect 127.0.0.1:35900");
   std::this_thread::sleep_until(started + std::chrono::seconds(20));
   const auto killed_at = SteadyClock::now();
   ASSERT_EQ(kill(first, SIGKILL), 0);
   const int first_status = Wait(first);
   EXPECT_TRUE(WIFSIGNALED(first_status));
-  tail.join();
+  tail.Join();
+  const std::vector<StampedLine> lines = tail.lines();
 
   const auto confirmed = ObjectsSeenBy(lines, killed_at - std::chrono::milliseconds(1500));
   ASSERT_FALSE(confirmed.empty()) << "the live map confirmed no object before the kill; "
@@ -158,16 +88,8 @@ TEST(CrashRecovery, KillNineThenRestartRecoversEveryConfirmedObject) {
 
   const YAML::Node report = YAML::LoadFile((survey / "report.json").string());
   for (const auto& [id, object] : confirmed) {
-    const auto& [class_name, centre] = object;
-    double nearest_m = 1e9;
-    for (const YAML::Node& o : report["objects"]) {
-      if (o["class"].as<std::string>() != class_name) continue;
-      const YAML::Node c = o["centre_m"];
-      const Eigen::Vector3d at(c[0].as<double>(), c[1].as<double>(), c[2].as<double>());
-      nearest_m = std::min(nearest_m, (at - centre).norm());
-    }
-    EXPECT_LT(nearest_m, 0.5) << "live object " << id << " (" << class_name
-                              << ") not in the recovered report";
+    EXPECT_LT(NearestInReport(report, object), 0.5)
+        << "live object " << id << " (" << object.class_name << ") not in the recovered report";
   }
 }
 
