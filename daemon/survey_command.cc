@@ -315,6 +315,10 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
       static_cast<unsigned long long>(health.datagrams_malformed),
       static_cast<unsigned long long>(health.video_units),
       static_cast<unsigned long long>(health.video_units_dropped));
+  std::printf("video: %llu frames decoded, %llu dropped for concealed errors, %llu decode errors\n",
+              static_cast<unsigned long long>(result.video.frames_decoded),
+              static_cast<unsigned long long>(result.video.frames_dropped),
+              static_cast<unsigned long long>(result.video.decode_errors));
   std::printf("slam: %lld frames, %lld tracked, %zu keyframes, %zu points, %d maps\n",
               static_cast<long long>(result.slam.summary.frames),
               static_cast<long long>(result.slam.summary.tracked), result.slam.summary.keyframes,

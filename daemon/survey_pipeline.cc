@@ -69,6 +69,7 @@ void SurveyPipeline::Decode() {
     status_.frames_decoded = decoded;
   }
   decoder.Flush(on_frame);
+  video_stats_ = decoder.stats();  // read after the thread is joined
   frames_.Close();
 }
 
@@ -208,6 +209,7 @@ SurveyResult SurveyPipeline::Finish() {
   slam_.Finish();
   SurveyResult result;
   result.slam = CollectSlamRun(slam_);
+  result.video = video_stats_;
   std::lock_guard lock(views_mutex_);
   ViewMapping mapped =
       MapTrackedViews(views_, detections_, result.slam.snapshot, result.slam.frames,

@@ -44,6 +44,7 @@ struct SurveyStatus {
 struct SurveyResult {
   SlamRun slam;
   SurveyMap map;
+  VideoDecoderStats video;
   int64_t views = 0, views_skipped = 0;
 };
 
@@ -119,6 +120,7 @@ class SurveyPipeline {
       map_meter_{"map"};
   bool detecting_ = false;
   int64_t wrong_size_frames_ = 0;  // frames not of the camera's size (tracking thread)
+  VideoDecoderStats video_stats_;  // the decoder's, once it is done
 
   mutable std::mutex views_mutex_;  // views_, detections_
   ViewList views_;

@@ -23,30 +23,48 @@ struct LiveSurvey {
   SteadyClock::time_point started;
 };
 
+// The emulator's and the survey's port options for a drone, from a base port.
+std::pair<std::string, std::string> PortOptions(const std::string& drone, int base) {
+  const auto port = [base](int offset) { return std::to_string(base + offset); };
+  if (drone == "tello") {
+    return {" --port " + port(0) + " --state-port " + port(1) + " --video-port " + port(2),
+            " --set tello.address=127.0.0.1 --set tello.command_port=" + port(0) +
+                " --set tello.state_port=" + port(1) + " --set tello.video_port=" + port(2) +
+                " --set tello.reply_timeout_s=0.3"};
+  }
+  return {" --port " + port(0) + " --c2d-port " + port(1) + " --stream-port " + port(2),
+          " --set bebop.address=127.0.0.1 --set bebop.discovery_port=" + port(0) +
+              " --set bebop.d2c_port=" + port(4) + " --set bebop.stream_port=" + port(5) +
+              " --set bebop.control_port=" + port(6)};
+}
+
 // A flight through the narrow passage streamed with the emulator's faults, surveyed for
 // survey_s with a client tailing the map.
-LiveSurvey Survey(const std::string& name, const std::string& faults, int ports, int survey_s) {
+LiveSurvey Survey(const std::string& name, const std::string& drone, const std::string& faults,
+                  int ports, int survey_s) {
   const fs::path dir = fs::temp_directory_path() / ("amaius_survey_faults_" + name);
   fs::remove_all(dir);
   const fs::path flight = dir / "flight";
   const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
-  RenderSurvey(scene, LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir())),
-               {.drone = Drone::kTello, .duration_s = survey_s + 4.0}, flight);
+  RenderSurvey(
+      scene,
+      LoadCameraProfile(
+          ResolveCameraProfilePath(drone == "tello" ? "tello" : "bebop2", DefaultConfigDir())),
+      {.drone = drone == "tello" ? Drone::kTello : Drone::kBebop, .duration_s = survey_s + 4.0},
+      flight);
   const std::string amaius = AMAIUS_BINARY;
-  const std::string p0 = std::to_string(ports), p1 = std::to_string(ports + 1),
-                    p2 = std::to_string(ports + 2), server = std::to_string(ports + 10);
-  const pid_t emulator = Spawn(amaius + " sim tello --recording " + flight.string() + " --port " +
-                               p0 + " --state-port " + p1 + " --video-port " + p2 + " " + faults +
-                               " --duration " + std::to_string(survey_s + 10) +
-                               " --log-level warn > " + (dir / "emulator.txt").string() + " 2>&1");
+  const auto [emulator_ports, survey_ports] = PortOptions(drone, ports);
+  const std::string server = std::to_string(ports + 10);
+  const pid_t emulator =
+      Spawn(amaius + " sim " + drone + " --recording " + flight.string() + emulator_ports + " " +
+            faults + " --duration " + std::to_string(survey_s + 10) + " --log-level warn > " +
+            (dir / "emulator.txt").string() + " 2>&1");
   LiveSurvey live;
   live.out = dir / "out";
   live.started = SteadyClock::now();
   const pid_t survey = Spawn(
-      amaius + " survey --drone tello --out " + live.out.string() + " --duration " +
-      std::to_string(survey_s) + " --set tello.address=127.0.0.1 --set tello.command_port=" + p0 +
-      " --set tello.state_port=" + p1 + " --set tello.video_port=" + p2 +
-      " --set tello.reply_timeout_s=0.3 --set server.port=" + server +
+      amaius + " survey --drone " + drone + " --out " + live.out.string() + " --duration " +
+      std::to_string(survey_s) + survey_ports + " --set server.port=" + server +
       " --set survey.map_period_s=2 --log-level warn > " + (dir / "survey.txt").string() + " 2>&1");
   std::this_thread::sleep_for(std::chrono::seconds(2));
   StampedTail tail(amaius + " client tail --connect 127.0.0.1:" + server);
@@ -61,19 +79,47 @@ LiveSurvey Survey(const std::string& name, const std::string& faults, int ports,
   return live;
 }
 
-TEST(SurveyFaults, TenPercentOfTheDatagramsLost) {
-  const LiveSurvey live = Survey("loss", "--loss 10", 36889, 16);
+// Tello video has no sequence numbers: a lost datagram cuts a frame short or joins two, the
+// decoder conceals and drops what it cannot show, and H.264's references carry the damage on;
+// the survey goes on with the frames that decode and writes everything it has.
+TEST(SurveyFaults, TenPercentOfTheTellosDatagramsLost) {
+  const LiveSurvey live = Survey("loss", "tello", "--loss 10", 36889, 16);
   ASSERT_EQ(live.status, 0) << live.output;
   for (const char* file :
        {"report.json", "floorplan.svg", "occupancy.pgm", "map.ply", "trajectory.txt"})
     EXPECT_TRUE(fs::exists(live.out / file)) << file;
-  // The damaged frames are decoded with what arrived and tracked on.
-  EXPECT_NE(live.output.find("damaged or dropped"), std::string::npos) << live.output;
-  EXPECT_GT(ReadTumTrajectory(live.out / "trajectory.txt").size(), 100u) << live.output;
+  const YAML::Node summary = YAML::LoadFile((live.out / "summary.yaml").string());
+  EXPECT_GT(summary["frames"].as<int>(), 100) << live.output;
+  EXPECT_GT(summary["tracked"].as<int>(), 10) << live.output;
+  const size_t video = live.output.find("video: ");
+  ASSERT_NE(video, std::string::npos) << live.output;
+  unsigned long long decoded = 0, dropped = 0;
+  ASSERT_EQ(std::sscanf(live.output.c_str() + video, "video: %llu frames decoded, %llu dropped",
+                        &decoded, &dropped),
+            2);
+  EXPECT_GT(dropped, 0u) << "the damaged frames are counted";
+}
+
+// RTP numbers its packets: the Bebop's depacketiser knows what was lost, hands on each damaged
+// unit with what arrived, and the SLAM tracks most frames.
+TEST(SurveyFaults, TenPercentOfTheBebopsDatagramsLost) {
+  const LiveSurvey live = Survey("bebop_loss", "bebop", "--loss 10", 37089, 16);
+  ASSERT_EQ(live.status, 0) << live.output;
+  EXPECT_TRUE(fs::exists(live.out / "report.json"));
+  unsigned long long units = 0, damaged = 0;
+  const size_t link = live.output.find("video units");
+  ASSERT_NE(link, std::string::npos) << live.output;
+  const size_t comma = live.output.rfind(", ", link);
+  ASSERT_EQ(std::sscanf(live.output.c_str() + comma + 2, "%llu video units (%llu damaged", &units,
+                        &damaged),
+            2);
+  EXPECT_GT(damaged, 0u) << live.output;
+  const YAML::Node summary = YAML::LoadFile((live.out / "summary.yaml").string());
+  EXPECT_GT(summary["tracked"].as<int>(), 100) << live.output;
 }
 
 TEST(SurveyFaults, AThreeSecondGapKeepsTheMapAndTrackingComesBack) {
-  const LiveSurvey live = Survey("gap", "--silent-from 10 --silent-for 3", 36989, 22);
+  const LiveSurvey live = Survey("gap", "tello", "--silent-from 10 --silent-for 3", 36989, 22);
   ASSERT_EQ(live.status, 0) << live.output;
   const auto before_gap = ObjectsSeenBy(live.updates, live.started + std::chrono::seconds(10));
   ASSERT_FALSE(before_gap.empty()) << "no object mapped before the gap";
