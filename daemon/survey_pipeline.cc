@@ -1,5 +1,7 @@
 #include "daemon/survey_pipeline.h"
 
+#include <malloc.h>
+
 #include "core/logging.h"
 #include "detect/yolo_detector.h"
 
@@ -164,6 +166,7 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
       MapTrackedViews(views, detections, input.snapshot, input.frames,
                       Eigen::Isometry3d::Identity(), camera_, Mapping(), {})
           .map);
+  malloc_trim(0);  // a rebuild's working memory goes back to the system, not to this thread's arena
   map_meter_.Done(MsSince(start));
   if (hooks_.on_map) hooks_.on_map(map);
   std::lock_guard lock(status_mutex_);

@@ -4,6 +4,14 @@ namespace amaius {
 namespace {
 
 constexpr size_t kPointsPerView = 200;  // rays for free space
+// A view adds rays for free space once the camera has moved or turned this much since the last
+// one that did (frames a few centimetres apart see the same floor).
+constexpr double kRayViewStepM = 0.05, kRayViewTurnRad = 0.05;
+
+bool MovedOn(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
+  return (from.translation() - to.translation()).norm() >= kRayViewStepM ||
+         Eigen::AngleAxisd(from.linear().transpose() * to.linear()).angle() >= kRayViewTurnRad;
+}
 
 }  // namespace
 
@@ -19,6 +27,7 @@ void SurveyMapper::Add(const MapObservation& observation) {
   object_map_.Observe(observation);
   raw_.insert(raw_.end(), frame_volumes_.begin(), frame_volumes_.end());
   for (const ObservedPoint& p : observation.points) seen_.insert(p.id);
+  if (!views_.empty() && !MovedOn(views_.back().world_from_cam, observation.world_from_cam)) return;
   MapObservation view;
   view.frame_index = observation.frame_index;
   view.t_s = observation.t_s;

@@ -46,7 +46,7 @@ class SurveyMapper {
   VolumeBuilder builder_;
   ObjectMap object_map_;
   std::vector<ObjectVolume> raw_;
-  std::vector<MapObservation> views_;  // thinned, for free space
+  std::vector<MapObservation> views_;  // thinned in space and in points, for free space
   std::unordered_set<uint64_t> seen_;
   int64_t frames_ = 0;
   double first_t_s_ = 0, last_t_s_ = 0;
