@@ -10,9 +10,7 @@
 #include <fmt/format.h>
 #include <netinet/in.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,27 +21,17 @@
 #include <mutex>
 #include <thread>
 
+#include "core/child_process.h"
 #include "core/time.h"
 #include "daemon/survey_recovery.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
-
-extern char** environ;
 
 namespace amaius {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr int kServerPort = 39900;
-
-pid_t Spawn(const std::string& command) {
-  const std::string exec = "exec " + command;
-  const char* argv[] = {"sh", "-c", exec.c_str(), nullptr};
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-    return -1;
-  return pid;
-}
 
 double RssMb(pid_t pid) {
   std::ifstream status(fmt::format("/proc/{}/status", pid));
@@ -173,8 +161,7 @@ int Run() {
     }
     std::this_thread::sleep_until(start + std::chrono::seconds(seconds - 1));
     if (rss_mb.empty()) rss_mb.push_back(RssMb(surveying));
-    int status = 0;
-    waitpid(surveying, &status, 0);
+    Wait(surveying);
     const std::vector<double> latencies = client.latencies_ms();
     const std::string slam = LineStartingWith(dir / "survey.txt", "slam: ");
     long long frames = 0, tracked = 0;
@@ -187,7 +174,7 @@ int Run() {
         static_cast<double>(tracked) / seconds, client.map_rebuild_ms());
   }
   kill(emulator, SIGTERM);
-  waitpid(emulator, nullptr, 0);
+  Wait(emulator);
 
   double growth = 0;  // least-squares slope of RSS over the minutes after the first
   if (rss_mb.size() >= 3) {

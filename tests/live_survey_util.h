@@ -3,8 +3,6 @@
 #pragma once
 
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -16,27 +14,11 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "core/child_process.h"
 
 namespace amaius {
 
 using SteadyClock = std::chrono::steady_clock;
-
-// A shell command as its own process (exec'd, so the pid is the command's); -1 on failure.
-inline pid_t Spawn(const std::string& command) {
-  const std::string exec = "exec " + command;
-  const char* argv[] = {"sh", "-c", exec.c_str(), nullptr};
-  pid_t pid = -1;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-    return -1;
-  return pid;
-}
-
-inline int Wait(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return status;
-}
 
 struct StampedLine {
   SteadyClock::time_point at;
