@@ -41,7 +41,6 @@ class JournalWriter {
   // How many times buffered records were dropped; a state written as changes must then be
   // written whole again.
   uint64_t drops() const;
-  const std::filesystem::path& path() const { return path_; }
 
  private:
   std::filesystem::path path_;
