@@ -4,7 +4,6 @@
 // relocalisation after a 2 s video blackout, the stationary EuRoC excerpt and KITTI 07
 // (median of 5 runs). Flights render once into $TMPDIR/amaius-bench.
 //   slam_accuracy_bench [scene ...]   (default: all built-in scenes; "none" skips them)
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -13,8 +12,8 @@
 #include "bench/sim_flights.h"
 #include "core/tum_trajectory.h"
 #include "daemon/slam_runner.h"
-#include "drivers/recording/recording.h"
 #include "sim/trajectory_metrics.h"
+#include "sim/video_blackout.h"
 
 namespace {
 
@@ -69,25 +68,10 @@ void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
   }
 }
 
-// A copy of a recording without the video between from_s and to_s (telemetry kept).
-fs::path WithBlackout(const fs::path& source, double from_s, double to_s) {
-  const fs::path dir = source.string() + fmt::format("_blackout_{:.0f}_{:.0f}", from_s, to_s);
-  const Recording recording = ReadRecording(source);
-  RecordingWriter writer(dir);
-  const double start = ToSeconds(recording.video.front().t);
-  for (const RecordedUnit& unit : recording.video) {
-    const double t = ToSeconds(unit.t) - start;
-    if (t < from_s || t >= to_s) writer.AddVideo(unit.bytes, unit.t);
-  }
-  for (const TelemetrySample& sample : recording.telemetry) writer.AddTelemetry(sample);
-  writer.Close({{"drone", "tello"}, {"camera_profile", "tello"}});
-  for (const char* file : {"groundtruth.txt"})
-    fs::copy_file(source / file, dir / file, fs::copy_options::overwrite_existing);
-  return dir;
-}
-
 void Blackout(const Settings& settings) {
-  const fs::path dir = WithBlackout(RenderOnce("lab_room", 1, 60), 20, 22);
+  const fs::path source = RenderOnce("lab_room", 1, 60);
+  const fs::path dir = source.string() + "_blackout_20_22";
+  WriteWithVideoBlackout(source, dir, 20, 22);
   const CameraProfile camera =
       LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
   double first_after_s = -1, tracked_after_s = -1, start_s = -1;

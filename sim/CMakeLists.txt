@@ -3,7 +3,7 @@ amaius_library(amaius_sim
           map_metrics.cc mesh.cc object_photos.cc
           object_visibility.cc oracle_detector.cc passage_geometry.cc rasterizer.cc scene.cc scene_mesh.cc still_flyover.cc
           surface_points.cc survey_render.cc tello_emulator.cc bebop_emulator.cc emulated_flight.cc fault_injector.cc
-          trajectory_metrics.cc
+          trajectory_metrics.cc video_blackout.cc
   DEPS amaius_core amaius_mapping amaius_recording amaius_tello amaius_bebop amaius_video Boost::headers opencv_imgproc opencv_imgcodecs opencv_calib3d)
 target_compile_definitions(amaius_sim PRIVATE AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}")
 

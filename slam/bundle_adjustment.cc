@@ -306,13 +306,13 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     std::vector<KeyFrame*> local{keyframe};
     for (KeyFrame* kf : keyframe->covisible_by_weight)
       if (!kf->bad) local.push_back(kf);
-    std::set<KeyFrame*> local_set(local.begin(), local.end());
-    std::set<MapPoint*> point_set;
+    std::set<KeyFrame*, ById> local_set(local.begin(), local.end());
+    std::set<MapPoint*, ById> point_set;
     std::vector<MapPoint*> points;
     for (KeyFrame* kf : local)
       for (MapPoint* p : kf->points)
         if (p != nullptr && !p->bad && point_set.insert(p).second) points.push_back(p);
-    std::set<KeyFrame*> fixed_set;
+    std::set<KeyFrame*, ById> fixed_set;
     for (MapPoint* p : points)
       for (auto& [kf, index] : p->observations)
         if (!kf->bad && !local_set.count(kf)) fixed_set.insert(kf);

@@ -59,10 +59,10 @@ void LocalMapper::SetMap(Map* map) {
   recent_points_.clear();
 }
 
-void LocalMapper::Enqueue(KeyFrame* keyframe) {
+void LocalMapper::Enqueue(std::initializer_list<KeyFrame*> keyframes) {
   {
     std::lock_guard lock(queue_mutex_);
-    queue_.push_back(keyframe);
+    queue_.insert(queue_.end(), keyframes);
     abort_ba_ = true;
   }
   queue_changed_.notify_all();
@@ -208,7 +208,7 @@ void LocalMapper::CreateNewPoints(KeyFrame* keyframe) {
 void LocalMapper::FuseWithNeighbours(KeyFrame* keyframe) {
   const MatchContext context{camera_, orb_};
   std::lock_guard lock(map_->mutex);
-  std::set<KeyFrame*> targets;
+  std::set<KeyFrame*, ById> targets;
   for (KeyFrame* first : keyframe->BestCovisible(20)) {
     if (first->bad) continue;
     targets.insert(first);
@@ -218,7 +218,7 @@ void LocalMapper::FuseWithNeighbours(KeyFrame* keyframe) {
   std::vector<MapPoint*> own;
   for (MapPoint* p : keyframe->points)
     if (p != nullptr && !p->bad) own.push_back(p);
-  std::set<MapPoint*> theirs_set;
+  std::set<MapPoint*, ById> theirs_set;
   std::vector<MapPoint*> theirs;
   for (KeyFrame* target : targets) {
     stats_.points_fused += Fuse(context, *map_, *target, own, 3);

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <initializer_list>
 #include <list>
 #include <mutex>
 #include <vector>
@@ -39,7 +40,8 @@ class LocalMapper {
   void Stop();
 
   void SetMap(Map* map);  // only while idle
-  void Enqueue(KeyFrame* keyframe);
+  // Keyframes enqueued together are all queued before the first is processed.
+  void Enqueue(std::initializer_list<KeyFrame*> keyframes);
   bool Idle() const;
   void WaitIdle();
   void InterruptBundleAdjustment() { abort_ba_ = true; }

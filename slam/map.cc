@@ -127,7 +127,7 @@ void Map::EraseKeyFrame(KeyFrame* keyframe) {
 }
 
 void Map::UpdateConnections(KeyFrame* keyframe) {
-  std::map<KeyFrame*, int> counts;
+  std::map<KeyFrame*, int, ById> counts;
   for (const MapPoint* p : keyframe->points) {
     if (p == nullptr || p->bad) continue;
     for (const auto& [other, index] : p->observations)
@@ -145,7 +145,7 @@ void Map::UpdateConnections(KeyFrame* keyframe) {
     if (weight >= kMinWeight) edges.emplace_back(weight, other);
   }
   if (edges.empty() && best != nullptr) edges.emplace_back(best_weight, best);
-  std::sort(edges.begin(), edges.end(), [](auto& a, auto& b) { return a.first > b.first; });
+  std::stable_sort(edges.begin(), edges.end(), [](auto& a, auto& b) { return a.first > b.first; });
   for (KeyFrame* old : keyframe->covisible_by_weight) {
     old->covisibility.erase(keyframe);
     auto& list = old->covisible_by_weight;
@@ -159,7 +159,7 @@ void Map::UpdateConnections(KeyFrame* keyframe) {
     other->covisibility[keyframe] = weight;
     auto& list = other->covisible_by_weight;
     list.push_back(keyframe);
-    std::sort(list.begin(), list.end(), [other](KeyFrame* a, KeyFrame* b) {
+    std::stable_sort(list.begin(), list.end(), [other](KeyFrame* a, KeyFrame* b) {
       return other->covisibility[a] > other->covisibility[b];
     });
   }

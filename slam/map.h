@@ -18,13 +18,22 @@ namespace amaius::slam {
 
 struct KeyFrame;
 
+// Orders keyframes and map points by id: what iterates over a set or map of them then does so
+// in the same order in every run (the order of pointers differs between runs).
+struct ById {
+  template <typename T>
+  bool operator()(const T* a, const T* b) const {
+    return a->id < b->id;
+  }
+};
+
 struct MapPoint {
   uint64_t id = 0;
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
   cv::Mat descriptor;  // 1 x 32, the most central of its observations
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
   double min_distance_m = 0, max_distance_m = 0;      // where the ORB scale can see it
-  std::map<KeyFrame*, int> observations;              // keyframe → keypoint index
+  std::map<KeyFrame*, int, ById> observations;        // keyframe → keypoint index
   KeyFrame* reference = nullptr;                      // the keyframe that made it
   uint64_t first_keyframe_id = 0;
   int visible = 1;  // frames whose frustum held it
@@ -43,10 +52,10 @@ struct KeyFrame {
   double t_s = 0;
   Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
   Features features;
-  std::vector<MapPoint*> points;               // per keypoint; nullptr where none
-  std::map<KeyFrame*, int> covisibility;       // shared points, edges of weight >= 15
-  std::vector<KeyFrame*> covisible_by_weight;  // the same, strongest first
-  KeyFrame* parent = nullptr;                  // spanning tree (for culled keyframes' frames)
+  std::vector<MapPoint*> points;                // per keypoint; nullptr where none
+  std::map<KeyFrame*, int, ById> covisibility;  // shared points, edges of weight >= 15
+  std::vector<KeyFrame*> covisible_by_weight;   // the same, strongest first
+  KeyFrame* parent = nullptr;                   // spanning tree (for culled keyframes' frames)
   bool bad = false;
   Eigen::Isometry3d cam_from_parent = Eigen::Isometry3d::Identity();  // set when culled
 

@@ -40,6 +40,13 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
     if (!world_from_body) return std::nullopt;
     return Eigen::Matrix3d(*world_from_body * camera_profile_.body_from_cam.linear());
   });
+  tracker_.SetPositionSource([this](double t_s) -> std::optional<Eigen::Vector3d> {
+    std::lock_guard lock(telemetry_mutex_);
+    auto position = telemetry_.PositionNear(t_s, 0.5);
+    // Only differences are used: the bias integrates with time.
+    if (position) position->head<2>() -= velocity_bias_m_s_ * t_s;
+    return position;
+  });
   mapping_thread_ = std::thread([this] { mapper_.Run(); });
 }
 
@@ -75,8 +82,11 @@ TrackResult Slam::Track(const Frame& frame) {
   tracking.t_s = result.t_s;
   tracking.features = orb_.Extract(frame.gray);
 
+  // A new map when relocalisation keeps failing, or at once where the telemetry says the
+  // camera now looks at what the map has never seen (after a video blackout, say).
   if (tracker_.state() == TrackingState::kLost &&
-      result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s) {
+      (result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s ||
+       tracker_.predicted_view_unmapped())) {
     StartNewMap();
     result.new_map = true;
   }

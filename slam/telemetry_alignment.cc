@@ -119,6 +119,16 @@ std::optional<Eigen::Matrix3d> TelemetryTrack::RotationNear(double t_s, double m
   return RotationAt(t_s);
 }
 
+std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double t_s, double max_age_s) const {
+  if (!samples_.empty() && t_s > samples_.back().t_s && t_s - samples_.back().t_s <= max_age_s) {
+    const Sample& last = samples_.back();
+    Eigen::Vector3d position = last.position_T;
+    position.head<2>() += last.velocity_T.head<2>() * (t_s - last.t_s);
+    return position;
+  }
+  return PositionAt(t_s);
+}
+
 std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
                                                          const TelemetryTrack& track,
                                                          const Eigen::Matrix3d& body_from_cam,

@@ -39,6 +39,8 @@ class TelemetryTrack {
   // The same, or the newest sample's when t_s is at most max_age_s past it (live, a frame
   // arrives before the telemetry that covers it).
   std::optional<Eigen::Matrix3d> RotationNear(double t_s, double max_age_s) const;
+  // PositionAt, or carried on from the newest sample at its velocity up to max_age_s past it.
+  std::optional<Eigen::Vector3d> PositionNear(double t_s, double max_age_s) const;
 
  private:
   struct Sample {

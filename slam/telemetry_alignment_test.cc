@@ -113,6 +113,12 @@ TEST(TelemetryTrack, IntegratesVelocityAndKeepsHeight) {
   EXPECT_FALSE(track.PositionAt(1.5));
   EXPECT_TRUE(track.RotationNear(1.3, 0.5));
   EXPECT_FALSE(track.RotationNear(1.8, 0.5));
+  const auto ahead = track.PositionNear(1.3, 0.5);  // a frame ahead of the telemetry
+  ASSERT_TRUE(ahead);
+  EXPECT_NEAR(ahead->y(), 1.3, 1e-9);
+  EXPECT_NEAR(ahead->z(), 2.0, 1e-9);
+  EXPECT_NEAR(track.PositionNear(0.55, 0.5)->y(), 0.55, 1e-9);
+  EXPECT_FALSE(track.PositionNear(1.8, 0.5));
 }
 
 }  // namespace

@@ -49,6 +49,13 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
   FollowMapTransforms(map);
   for (auto& p : last_.points) p = Current(p);
   if (reference_ != nullptr && reference_->bad) reference_ = reference_->parent;
+  // After a gap in the video the constant-velocity model knows nothing of the motion since.
+  constexpr double kMaxFrameGapS = 0.25;
+  if (state_ == TrackingState::kOk && frame.t_s - last_.t_s > kMaxFrameGapS) {
+    state_ = TrackingState::kLost;
+    lost_since_s_ = frame.t_s;
+    velocity_.reset();
+  }
   TrackingOutcome outcome;
   bool ok = false;
   if (state_ == TrackingState::kOk) {
@@ -168,8 +175,7 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   last_keyframe_t_s_ = frame.t_s;
   local_keyframes_ = {first, second};
   state_ = TrackingState::kOk;
-  mapper_.Enqueue(first);
-  mapper_.Enqueue(second);
+  mapper_.Enqueue({first, second});
   outcome.state = state_;
   outcome.initialised_now = true;
   outcome.keyframe = true;
@@ -216,7 +222,7 @@ bool Tracker::TrackReferenceKeyFrame(TrackingFrame& frame) {
 
 bool Tracker::TrackLocalMap(TrackingFrame& frame) {
   // Local keyframes: those that see the frame's points, and their best neighbours.
-  std::map<KeyFrame*, int> sharing;
+  std::map<KeyFrame*, int, ById> sharing;
   for (MapPoint* p : frame.points) {
     if (p == nullptr || p->bad) continue;
     for (auto& [kf, index] : p->observations) ++sharing[kf];
@@ -225,8 +231,9 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
   std::vector<std::pair<int, KeyFrame*>> ranked;
   for (auto& [kf, count] : sharing)
     if (!kf->bad) ranked.emplace_back(count, kf);
-  std::sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) { return a.first > b.first; });
-  std::set<KeyFrame*> local;
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](auto& a, auto& b) { return a.first > b.first; });
+  std::set<KeyFrame*, ById> local;
   local_keyframes_.clear();
   for (auto& [count, kf] : ranked) {
     if (local.size() >= 80) break;
@@ -244,13 +251,13 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
     if (kf->parent != nullptr && !kf->parent->bad && local.insert(kf->parent).second)
       local_keyframes_.push_back(kf->parent);
   }
-  std::set<MapPoint*> matched;
+  std::set<MapPoint*, ById> matched;
   for (MapPoint* p : frame.points)
     if (p != nullptr) {
       matched.insert(p);
       ++p->visible;
     }
-  std::set<MapPoint*> seen;
+  std::set<MapPoint*, ById> seen;
   std::vector<MapPoint*> candidates;
   for (KeyFrame* kf : local_keyframes_)
     for (MapPoint* p : kf->points)
@@ -268,8 +275,9 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
     ++p->found;
     if (!p->observations.empty()) ++inliers;
   }
-  const int needed =
-      just_relocalised ? std::max(50, settings_.min_tracked_points) : settings_.min_tracked_points;
+  const int needed = just_relocalised && !relocalised_at_prediction_
+                         ? std::max(50, settings_.min_tracked_points)
+                         : settings_.min_tracked_points;
   return inliers >= needed;
 }
 
@@ -281,13 +289,111 @@ std::optional<Eigen::Matrix3d> Tracker::PredictedRotation(double t_s) const {
   return Eigen::Matrix3d(last_.cam_from_world.linear().transpose() * then->transpose() * *now);
 }
 
+std::optional<Eigen::Isometry3d> Tracker::PredictedPose(const Map& map, double t_s) const {
+  if (!map.metric || !position_source_) return std::nullopt;
+  const auto rotation = PredictedRotation(t_s);
+  const auto then = position_source_(last_.t_s), now = position_source_(t_s);
+  if (!rotation || !then || !now) return std::nullopt;
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  world_from_cam.linear() = *rotation;
+  world_from_cam.translation() = last_.cam_from_world.inverse().translation() + (*now - *then);
+  return world_from_cam.inverse();
+}
+
+bool Tracker::FitPoseToMatches(TrackingFrame& frame) const {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < frame.points.size(); ++i) {
+    if (frame.points[i] == nullptr) continue;
+    const Eigen::Vector3d& p = frame.points[i]->position_world;
+    object.emplace_back(p.x(), p.y(), p.z());
+    image.emplace_back(frame.features.points_px[i].x(), frame.features.points_px[i].y());
+    index.push_back(i);
+  }
+  const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
+  cv::Mat rvec, tvec;
+  std::vector<int> inliers;
+  if (object.size() < 15 ||
+      !cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99,
+                          inliers, cv::SOLVEPNP_EPNP) ||
+      inliers.size() < 15)
+    return false;
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  cv::cv2eigen(R, rotation);
+  cv::cv2eigen(tvec, translation);
+  frame.cam_from_world.linear() = rotation;
+  frame.cam_from_world.translation() = translation;
+  std::vector<char> keep(frame.points.size(), 0);
+  for (int k : inliers) keep[index[static_cast<size_t>(k)]] = 1;
+  for (size_t i = 0; i < frame.points.size(); ++i)
+    if (!keep[i]) frame.points[i] = nullptr;
+  if (OptimizePose(camera_, orb_, frame) < 10) return false;
+  DiscardOutliers(frame);
+  return true;
+}
+
+bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
+                                     const Eigen::Isometry3d& predicted_cam_from_world) {
+  // Dead reckoning over a few seconds is off by a decimetre and a degree or two: 50 px and
+  // more at 2 m. The wide search's many wrong matches go to PnP RANSAC.
+  constexpr double kWideSearchFactor = 20;
+  constexpr size_t kNearestKeyFrames = 20;
+  const Eigen::Vector3d centre = predicted_cam_from_world.inverse().translation();
+  const Eigen::Vector3d axis = predicted_cam_from_world.linear().row(2).transpose();
+  std::vector<std::pair<double, KeyFrame*>> near;
+  for (KeyFrame* kf : map.KeyFrames())
+    if (kf->cam_from_world.linear().row(2).dot(axis) > 0.5)  // looking within 60 degrees
+      near.emplace_back((kf->CentreWorld() - centre).norm(), kf);
+  if (near.empty()) return false;
+  std::stable_sort(near.begin(), near.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  near.resize(std::min(near.size(), kNearestKeyFrames));
+  std::set<MapPoint*, ById> seen;
+  std::vector<MapPoint*> points;
+  for (auto& [distance, kf] : near)
+    for (MapPoint* p : kf->points)
+      if (p != nullptr && !p->bad && seen.insert(p).second) points.push_back(p);
+  const MatchContext context{camera_, orb_};
+  frame.cam_from_world = predicted_cam_from_world;
+  frame.ResetMatches();
+  const int matched = SearchByProjection(context, frame, points, kWideSearchFactor);
+  // Too few even for PnP: the camera looks where this map has never been.
+  predicted_view_unmapped_ = matched < 15;
+  if (predicted_view_unmapped_ || !FitPoseToMatches(frame)) return false;
+  SearchByProjection(context, frame, points, 3.0);
+  // The telemetry vouches for the pose: the usual tracking threshold is enough.
+  constexpr double kMaxPredictionErrorM = 0.5;
+  if (OptimizePose(camera_, orb_, frame) < settings_.min_tracked_points ||
+      (frame.cam_from_world.inverse().translation() - centre).norm() > kMaxPredictionErrorM)
+    return false;
+  reference_ = near.front().second;
+  return true;
+}
+
 bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   // Repeated textures can fit a wrong pose; the attitude says which way the camera looks.
   constexpr double kMaxRotationDisagreementDeg = 20;
   const std::optional<Eigen::Matrix3d> predicted_world_from_cam = PredictedRotation(frame.t_s);
+  auto agrees = [&] {
+    if (!predicted_world_from_cam) return true;
+    const Eigen::Matrix3d difference = frame.cam_from_world.linear() * *predicted_world_from_cam;
+    if (Eigen::AngleAxisd(difference).angle() * 180 / M_PI <= kMaxRotationDisagreementDeg)
+      return true;
+    ++relocalisations_refused_;
+    return false;
+  };
+  // A metric map and the telemetry say where the camera is: search there first.
+  const auto predicted = PredictedPose(map, frame.t_s);
+  predicted_view_unmapped_ = false;
+  relocalised_at_prediction_ =
+      predicted && RelocaliseAtPrediction(map, frame, *predicted) && agrees();
+  if (relocalised_at_prediction_) return true;
   // Candidates: the keyframes around where tracking was lost, newest first, then the rest.
   std::vector<KeyFrame*> candidates;
-  std::set<KeyFrame*> added;
+  std::set<KeyFrame*, ById> added;
   auto add = [&](KeyFrame* kf) {
     if (kf != nullptr && !kf->bad && added.insert(kf).second) candidates.push_back(kf);
   };
@@ -300,55 +406,16 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   for (size_t k = 0; k < all.size() && candidates.size() < kCandidatesPerFrame; ++k)
     add(all[(relocalisation_cursor_ + k) % all.size()]);
   relocalisation_cursor_ += kCandidatesPerFrame;
-  const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
   const MatchContext context{camera_, orb_};
   for (KeyFrame* kf : candidates) {
     frame.ResetMatches();
-    if (SearchByDescriptors(*kf, frame, 0.75) < 15) continue;
-    std::vector<cv::Point3d> object;
-    std::vector<cv::Point2d> image;
-    std::vector<size_t> index;
-    for (size_t i = 0; i < frame.points.size(); ++i) {
-      if (frame.points[i] == nullptr) continue;
-      const Eigen::Vector3d& p = frame.points[i]->position_world;
-      object.emplace_back(p.x(), p.y(), p.z());
-      image.emplace_back(frame.features.points_px[i].x(), frame.features.points_px[i].y());
-      index.push_back(i);
-    }
-    cv::Mat rvec, tvec;
-    std::vector<int> inliers;
-    if (!cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99,
-                            inliers, cv::SOLVEPNP_EPNP) ||
-        inliers.size() < 15)
-      continue;
-    cv::Mat R;
-    cv::Rodrigues(rvec, R);
-    Eigen::Matrix3d rotation;
-    Eigen::Vector3d translation;
-    cv::cv2eigen(R, rotation);
-    cv::cv2eigen(tvec, translation);
-    frame.cam_from_world.linear() = rotation;
-    frame.cam_from_world.translation() = translation;
-    std::vector<char> keep(frame.points.size(), 0);
-    for (int k : inliers) keep[index[static_cast<size_t>(k)]] = 1;
-    for (size_t i = 0; i < frame.points.size(); ++i)
-      if (!keep[i]) frame.points[i] = nullptr;
-    if (OptimizePose(camera_, orb_, frame) < 10) continue;
-    DiscardOutliers(frame);
+    if (SearchByDescriptors(*kf, frame, 0.75) < 15 || !FitPoseToMatches(frame)) continue;
     // More points by projection from the candidate, then once more.
     std::vector<MapPoint*> more;
     for (MapPoint* p : kf->points)
       if (p != nullptr && !p->bad) more.push_back(p);
     SearchByProjection(context, frame, more, 3.0);
-    if (OptimizePose(camera_, orb_, frame) >= 50) {
-      if (predicted_world_from_cam) {
-        const Eigen::Matrix3d difference =
-            frame.cam_from_world.linear() * *predicted_world_from_cam;
-        if (Eigen::AngleAxisd(difference).angle() * 180 / M_PI > kMaxRotationDisagreementDeg) {
-          ++relocalisations_refused_;
-          continue;
-        }
-      }
+    if (OptimizePose(camera_, orb_, frame) >= 50 && agrees()) {
       reference_ = kf;
       return true;
     }
@@ -363,7 +430,7 @@ bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
   if (frame.t_s - last_keyframe_t_s_ < settings_.keyframe_min_interval_s - 0.01) return false;
   const size_t keyframes = map.Counters().keyframes;
   const bool just_relocalised = frame.t_s - relocalised_t_s_ < settings_.keyframe_max_interval_s;
-  if (just_relocalised && keyframes > 30) return false;
+  if (just_relocalised && !relocalised_at_prediction_ && keyframes > 30) return false;
   const int reference_points = reference_->TrackedPoints(keyframes <= 2 ? 2 : 3);
   int tracked = 0;
   for (size_t i = 0; i < frame.points.size(); ++i)
@@ -403,7 +470,7 @@ KeyFrame* Tracker::CreateKeyFrame(Map& map, const TrackingFrame& frame) {
   if (kf->parent == nullptr) kf->parent = reference_;
   reference_ = last_keyframe_ = kf;
   last_keyframe_t_s_ = frame.t_s;
-  mapper_.Enqueue(kf);
+  mapper_.Enqueue({kf});
   return kf;
 }
 

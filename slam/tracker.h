@@ -36,6 +36,10 @@ class Tracker {
   // agree with it.
   using RotationSource = std::function<std::optional<Eigen::Matrix3d>(double t_s)>;
   void SetRotationSource(RotationSource source) { rotation_source_ = std::move(source); }
+  // The body's position in the telemetry's frame T at a time, dead-reckoned: after a loss in
+  // a metric map (which shares T) it predicts where the camera has gone.
+  using PositionSource = std::function<std::optional<Eigen::Vector3d>(double t_s)>;
+  void SetPositionSource(PositionSource source) { position_source_ = std::move(source); }
 
   // Tracks one frame against `map`; frame.cam_from_world and frame.points hold the result.
   TrackingOutcome Track(Map& map, TrackingFrame& frame);
@@ -46,6 +50,8 @@ class Tracker {
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
   int relocalisations_refused() const { return relocalisations_refused_; }
+  // The last relocalisation found the telemetry's predicted view empty of this map's points.
+  bool predicted_view_unmapped() const { return predicted_view_unmapped_; }
   // The map generation the last frame's pose is expressed in.
   uint64_t seen_generation() const { return seen_generation_; }
 
@@ -56,8 +62,15 @@ class Tracker {
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(TrackingFrame& frame);
   bool Relocalise(Map& map, TrackingFrame& frame);
+  // PnP RANSAC on frame.points, then pose optimisation; the outliers are dropped.
+  bool FitPoseToMatches(TrackingFrame& frame) const;
+  // Matches the map points of the keyframes around a predicted pose by projection.
+  bool RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
+                              const Eigen::Isometry3d& predicted_cam_from_world);
   // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
   std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
+  // cam_from_world from the attitude and the dead-reckoned displacement (metric maps only).
+  std::optional<Eigen::Isometry3d> PredictedPose(const Map& map, double t_s) const;
   bool NeedKeyFrame(Map& map, const TrackingFrame& frame) const;
   KeyFrame* CreateKeyFrame(Map& map, const TrackingFrame& frame);
   int DiscardOutliers(TrackingFrame& frame) const;
@@ -82,7 +95,10 @@ class Tracker {
   uint64_t seen_generation_ = 0;
   std::vector<KeyFrame*> local_keyframes_;
   RotationSource rotation_source_;
+  PositionSource position_source_;
   int relocalisations_refused_ = 0;
+  bool relocalised_at_prediction_ = false;  // the last relocalisation: at the telemetry's pose
+  bool predicted_view_unmapped_ = false;
   size_t relocalisation_cursor_ = 0;
 };
 

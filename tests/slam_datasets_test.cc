@@ -11,6 +11,7 @@
 #include "sim/scene.h"
 #include "sim/survey_render.h"
 #include "sim/trajectory_metrics.h"
+#include "sim/video_blackout.h"
 
 namespace amaius {
 namespace {
@@ -98,6 +99,47 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
        {"trajectory_kf.txt", "trajectory.txt", "map.ply", "scale.csv", "summary.yaml"})
     EXPECT_TRUE(fs::exists(dir / "out" / file)) << file;
   EXPECT_EQ(ReadTumTrajectory(dir / "out/trajectory.txt").size(), run.frames.size());
+  fs::remove_all(dir);
+}
+
+TEST(SlamOnSimulatedFlight, RelocalisesInItsMapWithinASecondOfAVideoBlackout) {
+  const fs::path dir = TempDir("blackout");
+  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/lab_room.yaml");
+  SurveyRenderOptions options;
+  options.seed = 1;
+  options.duration_s = 25;
+  const CameraProfile camera =
+      LoadCameraProfile(ResolveCameraProfilePath("tello", fs::path(AMAIUS_CONFIG_DIR)));
+  RenderSurvey(scene, camera, options, dir / "flight");
+  // No video for 2 s (the telemetry goes on) while the drone turns 23 degrees and flies 33 cm
+  // along the wall it was filming.
+  constexpr double kFromS = 20, kToS = 22;
+  WriteWithVideoBlackout(dir / "flight", dir / "blackout", kFromS, kToS);
+  double start_s = -1, returned_s = -1, resumed_s = -1;
+  int64_t frames_after = 0, tracked_after = 0;
+  SlamRunOptions run_options;
+  run_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
+                             const slam::Slam&) {
+    const double t_s = ToSeconds(frame.t);
+    if (start_s < 0) start_s = t_s;
+    if (t_s - start_s < kToS) return;
+    if (returned_s < 0) returned_s = t_s;
+    ++frames_after;
+    if (result.state != slam::TrackingState::kOk) return;
+    ++tracked_after;
+    if (resumed_s < 0) resumed_s = t_s;
+  };
+  const SlamRun run = RunSlamOnRecording(dir / "blackout", Defaults(), camera, run_options);
+  ASSERT_GE(returned_s, 0);
+  ASSERT_GE(resumed_s, 0) << "tracking never resumed";
+  EXPECT_LE(resumed_s - returned_s, 1.0);
+  EXPECT_GE(run.summary.relocalisations, 1);
+  EXPECT_EQ(run.summary.maps, 1);  // found again in its own map, not a new one
+  EXPECT_GT(static_cast<double>(tracked_after) / static_cast<double>(frames_after), 0.9);
+  // Where it found itself again is where the camera was.
+  const Trajectory truth = ReadTumTrajectory(dir / "flight/groundtruth.txt");
+  const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
+  EXPECT_LT(se3.ate_m.rmse, 0.12);
   fs::remove_all(dir);
 }
 
