@@ -80,9 +80,9 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
   EXPECT_TRUE(run.snapshot.metric);
   const double after_init =
       static_cast<double>(run.summary.frames - run.summary.before_initialisation);
-  // Usually every frame; on a loaded machine this flight has lost track at 17 s (87 % tracked):
-  // the SLAM's results still depend on timing somewhere (issue 4). What this test guards is the
-  // metric, gravity-aligned map; the tracking figures are measured by slam_accuracy_bench.
+  // Every frame here; runs once varied with the order of pointers (87 % tracked in one) and
+  // are repeatable now (checked below). What this test guards is the metric, gravity-aligned
+  // map; the tracking figures are measured by slam_accuracy_bench.
   EXPECT_GT(static_cast<double>(run.summary.tracked) / after_init, 0.85);
   // Guards against regressions (this flight measured 2.4 cm after Sim(3), 3.0 cm after SE(3), 2.4 %
   // scale); the figures to judge by come from slam_accuracy_bench on whole flights.
@@ -99,6 +99,16 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
        {"trajectory_kf.txt", "trajectory.txt", "map.ply", "scale.csv", "summary.yaml"})
     EXPECT_TRUE(fs::exists(dir / "out" / file)) << file;
   EXPECT_EQ(ReadTumTrajectory(dir / "out/trajectory.txt").size(), run.frames.size());
+  // Offline runs are repeatable: the same frames give the same trajectory, to the bit.
+  SlamRunOptions first_frames;
+  first_frames.max_frames = 300;
+  const SlamRun a = RunSlamOnRecording(dir, Defaults(), camera, first_frames);
+  const SlamRun b = RunSlamOnRecording(dir, Defaults(), camera, first_frames);
+  ASSERT_FALSE(a.frames.empty());
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i)
+    ASSERT_TRUE(a.frames[i].world_from_cam.matrix() == b.frames[i].world_from_cam.matrix())
+        << "frame " << i;
   fs::remove_all(dir);
 }
 
