@@ -314,7 +314,6 @@ bool Tracker::FitPoseToMatches(TrackingFrame& frame) const {
   const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
   cv::Mat rvec, tvec;
   std::vector<int> inliers;
-  cv::setRNGSeed(1);  // the same matches give the same pose, whatever ran before
   if (object.size() < 15 ||
       !cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99,
                           inliers, cv::SOLVEPNP_EPNP) ||
