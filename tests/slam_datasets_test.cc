@@ -30,6 +30,19 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
+CameraProfile TelloCamera() {
+  return LoadCameraProfile(ResolveCameraProfilePath("tello", fs::path(AMAIUS_CONFIG_DIR)));
+}
+
+// The first duration_s of the lab room's Tello flight, rendered into dir.
+void RenderLabFlight(uint64_t seed, double duration_s, const fs::path& dir) {
+  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/lab_room.yaml");
+  SurveyRenderOptions options;
+  options.seed = seed;
+  options.duration_s = duration_s;
+  RenderSurvey(scene, TelloCamera(), options, dir);
+}
+
 TEST(SlamOnKitti, InitialisesEarlyTracksEveryFrameAndStaysAccurate) {
   Settings settings = Defaults();
   settings.slam.features = 2000;  // as for KITTI's 1241x376 in ORB-SLAM2
@@ -65,15 +78,10 @@ TEST(SlamOnEuroc, MakesNoMapFromACameraThatDoesNotMove) {
 
 TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
   const fs::path dir = TempDir("flight");
-  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/lab_room.yaml");
-  SurveyRenderOptions options;
   // Seed 2 of this flight loses track at 17 s with the default settings and starts a second
   // map (an open SLAM item, measured by slam_accuracy_bench); seed 3 tracks throughout.
-  options.seed = 3;
-  options.duration_s = 25;
-  const CameraProfile camera =
-      LoadCameraProfile(ResolveCameraProfilePath("tello", fs::path(AMAIUS_CONFIG_DIR)));
-  RenderSurvey(scene, camera, options, dir);
+  RenderLabFlight(3, 25, dir);
+  const CameraProfile camera = TelloCamera();
   const SlamRun run = RunSlamOnRecording(dir, Defaults(), camera, {});
   ASSERT_GE(run.summary.initialised_frame, 0);
   EXPECT_LT(run.summary.initialised_t_s, 2.0 + 3.0);  // the flight hovers 2 s, then moves
@@ -114,13 +122,8 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
 
 TEST(SlamOnSimulatedFlight, RelocalisesInItsMapWithinASecondOfAVideoBlackout) {
   const fs::path dir = TempDir("blackout");
-  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/lab_room.yaml");
-  SurveyRenderOptions options;
-  options.seed = 1;
-  options.duration_s = 25;
-  const CameraProfile camera =
-      LoadCameraProfile(ResolveCameraProfilePath("tello", fs::path(AMAIUS_CONFIG_DIR)));
-  RenderSurvey(scene, camera, options, dir / "flight");
+  RenderLabFlight(1, 25, dir / "flight");
+  const CameraProfile camera = TelloCamera();
   // No video for 2 s (the telemetry goes on) while the drone turns 23 degrees and flies 33 cm
   // along the wall it was filming.
   constexpr double kFromS = 20, kToS = 22;
