@@ -82,11 +82,8 @@ TrackResult Slam::Track(const Frame& frame) {
   tracking.t_s = result.t_s;
   tracking.features = orb_.Extract(frame.gray);
 
-  // A new map when relocalisation keeps failing, or at once where the telemetry says the
-  // camera now looks at what the map has never seen (after a video blackout, say).
   if (tracker_.state() == TrackingState::kLost &&
-      (result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s ||
-       tracker_.predicted_view_unmapped())) {
+      result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s) {
     StartNewMap();
     result.new_map = true;
   }

@@ -50,7 +50,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
   for (auto& p : last_.points) p = Current(p);
   if (reference_ != nullptr && reference_->bad) reference_ = reference_->parent;
   // After a gap in the video the constant-velocity model knows nothing of the motion since.
-  constexpr double kMaxFrameGapS = 0.25;
+  constexpr double kMaxFrameGapS = 1.0;
   if (state_ == TrackingState::kOk && frame.t_s - last_.t_s > kMaxFrameGapS) {
     state_ = TrackingState::kLost;
     lost_since_s_ = frame.t_s;
@@ -359,10 +359,9 @@ bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
   const MatchContext context{camera_, orb_};
   frame.cam_from_world = predicted_cam_from_world;
   frame.ResetMatches();
-  const int matched = SearchByProjection(context, frame, points, kWideSearchFactor);
-  // Too few even for PnP: the camera looks where this map has never been.
-  predicted_view_unmapped_ = matched < 15;
-  if (predicted_view_unmapped_ || !FitPoseToMatches(frame)) return false;
+  if (SearchByProjection(context, frame, points, kWideSearchFactor) < 15 ||
+      !FitPoseToMatches(frame))
+    return false;
   SearchByProjection(context, frame, points, 3.0);
   // The telemetry vouches for the pose: the usual tracking threshold is enough.
   constexpr double kMaxPredictionErrorM = 0.5;
@@ -387,7 +386,6 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   };
   // A metric map and the telemetry say where the camera is: search there first.
   const auto predicted = PredictedPose(map, frame.t_s);
-  predicted_view_unmapped_ = false;
   relocalised_at_prediction_ =
       predicted && RelocaliseAtPrediction(map, frame, *predicted) && agrees();
   if (relocalised_at_prediction_) return true;

@@ -50,8 +50,6 @@ class Tracker {
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
   int relocalisations_refused() const { return relocalisations_refused_; }
-  // The last relocalisation found the telemetry's predicted view empty of this map's points.
-  bool predicted_view_unmapped() const { return predicted_view_unmapped_; }
   // The map generation the last frame's pose is expressed in.
   uint64_t seen_generation() const { return seen_generation_; }
 
@@ -98,7 +96,6 @@ class Tracker {
   PositionSource position_source_;
   int relocalisations_refused_ = 0;
   bool relocalised_at_prediction_ = false;  // the last relocalisation: at the telemetry's pose
-  bool predicted_view_unmapped_ = false;
   size_t relocalisation_cursor_ = 0;
 };
 
