@@ -24,9 +24,10 @@ function(amaius_library name)
   target_compile_options(${name} PRIVATE ${AMAIUS_WARNINGS})
 endfunction()
 
-# amaius_test(NAME SOURCES... DEPS... [LABELS...]): a GoogleTest binary registered with CTest.
+# amaius_test(NAME SOURCES... DEPS... [LABELS...] [PROCESSORS N]): a GoogleTest binary registered
+# with CTest; PROCESSORS for tests that need that many cores to themselves.
 function(amaius_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PROCESSORS" "SOURCES;DEPS;LABELS" ${ARGN})
   if(AMAIUS_FUZZ)
     return()
   endif()
@@ -39,7 +40,11 @@ function(amaius_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  if(NOT ARG_PROCESSORS)
+    set(ARG_PROCESSORS 1)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" PROCESSORS ${ARG_PROCESSORS}
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # amaius_fuzzer(NAME SOURCE DEPS...): a libFuzzer target, built only with AMAIUS_FUZZ.

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "core/tum_trajectory.h"
 #include "daemon/map_runner.h"
@@ -10,6 +12,40 @@
 #include "sim/map_file.h"
 
 namespace amaius {
+namespace {
+
+// The survey stamps frames by its own clock as they arrive, and the emulator streams the
+// flight's frames at their pace from the first. Until a frame is lost a view's index is the
+// flight's frame: the offset is the median over the first views. After that the index runs
+// behind (a link gap, a frame the decoder dropped), the time does not.
+std::optional<double> FlightClockOffsetS(const ViewList& views, const Trajectory& truth) {
+  constexpr size_t kViews = 15;
+  std::vector<double> offsets_s;
+  for (const auto& view : views) {
+    if (view->index < 0 || view->index >= static_cast<int64_t>(truth.size())) continue;
+    offsets_s.push_back(view->t_s - truth[static_cast<size_t>(view->index)].t_s);
+    if (offsets_s.size() == kViews) break;
+  }
+  if (offsets_s.empty()) return std::nullopt;
+  std::nth_element(offsets_s.begin(), offsets_s.begin() + static_cast<long>(offsets_s.size() / 2),
+                   offsets_s.end());
+  return offsets_s[offsets_s.size() / 2];
+}
+
+// The frame of a one-pose-per-frame trajectory nearest t_s, if within half a frame.
+std::optional<size_t> NearestFrame(const Trajectory& truth, double t_s) {
+  if (truth.size() < 2) return std::nullopt;
+  const double half_period_s = 0.5 * (truth.back().t_s - truth.front().t_s) / (truth.size() - 1);
+  const auto after = std::lower_bound(truth.begin(), truth.end(), t_s,
+                                      [](const StampedPose& p, double t) { return p.t_s < t; });
+  size_t best = static_cast<size_t>(after - truth.begin());
+  if (best == truth.size() || (best > 0 && t_s - truth[best - 1].t_s < truth[best].t_s - t_s))
+    --best;
+  if (std::abs(truth[best].t_s - t_s) > half_period_s) return std::nullopt;
+  return best;
+}
+
+}  // namespace
 
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
                                 const std::filesystem::path& survey) {
@@ -18,10 +54,12 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : s.slam.frames) pose[p.t_s] = p.world_from_cam;
   Trajectory estimate;  // on the flight's clock
+  const std::optional<double> offset_s = FlightClockOffsetS(s.views, truth);
   for (const auto& view : s.views) {
     const auto found = pose.find(view->t_s);
-    if (found == pose.end() || view->index < 0 || view->index >= static_cast<int64_t>(truth.size())) continue;
-    estimate.push_back({truth[static_cast<size_t>(view->index)].t_s, found->second});
+    if (found == pose.end() || !offset_s) continue;
+    if (const auto frame = NearestFrame(truth, view->t_s - *offset_s))
+      estimate.push_back({truth[*frame].t_s, found->second});
   }
   SurveyEvaluation e;
   e.frames_matched = estimate.size();

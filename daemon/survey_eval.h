@@ -1,8 +1,10 @@
 // A live survey of a simulator flight scored against the flight's ground truth. The survey's
 // journal ties each tracked frame to the flight's frame (the emulator streams the flight's frames
-// in order from the first), which gives the trajectory's ATE (Sim(3) and SE(3)), scale and
-// gravity errors; the survey's map, built again in the ground truth's frame (the SE(3) fit),
-// is scored against objects.json: objects and the flight's passages.
+// at their pace from the first: the first views fix the clocks' offset, then each view is the
+// frame at its time, so lost frames and link gaps do not shift the rest), which gives the
+// trajectory's ATE (Sim(3) and SE(3)), scale and gravity errors; the survey's map, built again in
+// the ground truth's frame (the SE(3) fit), is scored against objects.json: objects and the
+// flight's passages.
 #pragma once
 
 #include <filesystem>

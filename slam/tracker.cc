@@ -389,6 +389,25 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   relocalised_at_prediction_ =
       predicted && RelocaliseAtPrediction(map, frame, *predicted) && agrees();
   if (relocalised_at_prediction_) return true;
+  // Live, the first frames after a link gap come before the telemetry that covers them: wait
+  // for it a while rather than trust a pose the repeated textures may fit anywhere.
+  constexpr double kTelemetryWaitS = 1.0;
+  if (!predicted && map.metric && position_source_ && position_source_(last_.t_s) &&
+      !position_source_(frame.t_s) && frame.t_s - lost_since_s_ < kTelemetryWaitS)
+    return false;
+  // Where there is a prediction, a pose found otherwise must still lie near it (dead reckoning
+  // drifts with the distance flown).
+  auto near_prediction = [&] {
+    if (!predicted) return true;
+    const Eigen::Vector3d predicted_centre = predicted->inverse().translation();
+    const double travelled_m =
+        (predicted_centre - last_.cam_from_world.inverse().translation()).norm();
+    const double limit_m = 1.0 + 0.2 * travelled_m;
+    if ((frame.cam_from_world.inverse().translation() - predicted_centre).norm() <= limit_m)
+      return true;
+    ++relocalisations_refused_;
+    return false;
+  };
   // Candidates: the keyframes around where tracking was lost, newest first, then the rest.
   std::vector<KeyFrame*> candidates;
   std::set<KeyFrame*, ById> added;
@@ -413,7 +432,7 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
     for (MapPoint* p : kf->points)
       if (p != nullptr && !p->bad) more.push_back(p);
     SearchByProjection(context, frame, more, 3.0);
-    if (OptimizePose(camera_, orb_, frame) >= 50 && agrees()) {
+    if (OptimizePose(camera_, orb_, frame) >= 50 && agrees() && near_prediction()) {
       reference_ = kf;
       return true;
     }

@@ -23,10 +23,13 @@ amaius_test(record_replay_test
 target_compile_definitions(record_replay_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(record_replay_test amaius)
 
+# The live surveys (here, and the crash-recovery and link-fault tests) run in real time and take
+# both cores: ctest runs nothing beside them.
 amaius_test(survey_test
   SOURCES survey_test.cc
   DEPS amaius_sim amaius_journal
-  LABELS integration)
+  LABELS integration
+  PROCESSORS 2)
 target_compile_definitions(survey_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(survey_test amaius)
 
@@ -64,14 +67,16 @@ amaius_test(mapping_flight_test
 amaius_test(crash_recovery_test
   SOURCES crash_recovery_test.cc
   DEPS amaius_sim amaius_journal yaml-cpp
-  LABELS integration)
+  LABELS integration
+  PROCESSORS 2)
 target_compile_definitions(crash_recovery_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>"
                            AMAIUSD_BINARY="$<TARGET_FILE:amaiusd>")
 add_dependencies(crash_recovery_test amaius amaiusd)
 
 amaius_test(survey_faults_test
   SOURCES survey_faults_test.cc
-  DEPS amaius_sim yaml-cpp
-  LABELS integration)
+  DEPS amaius_cli amaius_sim yaml-cpp
+  LABELS integration
+  PROCESSORS 2)
 target_compile_definitions(survey_faults_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(survey_faults_test amaius)

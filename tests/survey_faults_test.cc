@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/tum_trajectory.h"
+#include "daemon/survey_eval.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
 #include "tests/live_survey_util.h"
@@ -16,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct LiveSurvey {
-  fs::path out;
+  fs::path flight, out;
   int status = -1;
   std::string output;  // the survey's stdout and stderr
   std::vector<StampedLine> updates;
@@ -60,6 +61,7 @@ LiveSurvey Survey(const std::string& name, const std::string& drone, const std::
             faults + " --duration " + std::to_string(survey_s + 10) + " --log-level warn > " +
             (dir / "emulator.txt").string() + " 2>&1");
   LiveSurvey live;
+  live.flight = flight;
   live.out = dir / "out";
   live.started = SteadyClock::now();
   const pid_t survey = Spawn(
@@ -118,24 +120,34 @@ TEST(SurveyFaults, TenPercentOfTheBebopsDatagramsLost) {
   EXPECT_GT(summary["tracked"].as<int>(), 100) << live.output;
 }
 
+// A 3 s silence (video and telemetry) while the drone flies on: the SLAM relocalises in the map
+// it had, so the whole flight, both sides of the gap, fits one alignment to the ground truth,
+// and the final map keeps what was mapped before the gap. (Which of those objects survive is
+// the mapper's call: later views may carve away a false detection.)
 TEST(SurveyFaults, AThreeSecondGapKeepsTheMapAndTrackingComesBack) {
   const LiveSurvey live = Survey("gap", "tello", "--silent-from 10 --silent-for 3", 36989, 22);
   ASSERT_EQ(live.status, 0) << live.output;
-  const auto before_gap = ObjectsSeenBy(live.updates, live.started + std::chrono::seconds(10));
-  ASSERT_FALSE(before_gap.empty()) << "no object mapped before the gap";
-  const YAML::Node report = YAML::LoadFile((live.out / "report.json").string());
-  for (const auto& [id, object] : before_gap) {
-    EXPECT_LT(NearestInReport(report, object), 0.5)
-        << "object " << id << " (" << object.class_name
-        << ") mapped before the gap is not in the final map";
-  }
+  ASSERT_FALSE(ObjectsSeenBy(live.updates, live.started + std::chrono::seconds(10)).empty())
+      << "no object mapped before the gap";
   // The trajectory has the gap, and frames tracked after it.
   const Trajectory frames = ReadTumTrajectory(live.out / "trajectory.txt");
   size_t after_gap = 0;
+  double gap_from_s = 0;
   for (size_t i = 1; i < frames.size(); ++i) {
-    if (frames[i].t_s - frames[i - 1].t_s > 2.5) after_gap = frames.size() - i;
+    if (frames[i].t_s - frames[i - 1].t_s > 2.5) {
+      after_gap = frames.size() - i;
+      gap_from_s = frames[i - 1].t_s;
+    }
   }
   EXPECT_GT(after_gap, 60u) << "frames tracked after the gap; " << frames.size() << " in all";
+  const SurveyEvaluation evaluation = EvaluateSurvey(live.flight, live.out);
+  EXPECT_GT(evaluation.frames_matched, frames.size() * 9 / 10);
+  EXPECT_LT(evaluation.sim3.ate_m.rmse, 0.10) << FormatText(evaluation);
+  const YAML::Node report = YAML::LoadFile((live.out / "report.json").string());
+  int kept = 0;
+  for (const YAML::Node& o : report["objects"])
+    if (o["first_seen_s"].as<double>() < gap_from_s) ++kept;
+  EXPECT_GT(kept, 0) << "the final map has no object first seen before the gap";
 }
 
 }  // namespace
