@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 #include "core/tum_trajectory.h"
 #include "daemon/map_runner.h"
@@ -32,19 +33,6 @@ std::optional<double> FlightClockOffsetS(const ViewList& views, const Trajectory
   return offsets_s[offsets_s.size() / 2];
 }
 
-// The frame of a one-pose-per-frame trajectory nearest t_s, if within half a frame.
-std::optional<size_t> NearestFrame(const Trajectory& truth, double t_s) {
-  if (truth.size() < 2) return std::nullopt;
-  const double half_period_s = 0.5 * (truth.back().t_s - truth.front().t_s) / (truth.size() - 1);
-  const auto after = std::lower_bound(truth.begin(), truth.end(), t_s,
-                                      [](const StampedPose& p, double t) { return p.t_s < t; });
-  size_t best = static_cast<size_t>(after - truth.begin());
-  if (best == truth.size() || (best > 0 && t_s - truth[best - 1].t_s < truth[best].t_s - t_s))
-    --best;
-  if (std::abs(truth[best].t_s - t_s) > half_period_s) return std::nullopt;
-  return best;
-}
-
 }  // namespace
 
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
@@ -53,18 +41,19 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   const Trajectory truth = ReadTumTrajectory(flight / "groundtruth.txt");  // one pose per frame
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : s.slam.frames) pose[p.t_s] = p.world_from_cam;
-  Trajectory estimate;  // on the flight's clock
+  Trajectory estimate;  // the tracked views, on the survey's clock
+  for (const auto& view : s.views)
+    if (const auto found = pose.find(view->t_s); found != pose.end())
+      estimate.push_back({view->t_s, found->second});
   const std::optional<double> offset_s = FlightClockOffsetS(s.views, truth);
-  for (const auto& view : s.views) {
-    const auto found = pose.find(view->t_s);
-    if (found == pose.end() || !offset_s) continue;
-    if (const auto frame = NearestFrame(truth, view->t_s - *offset_s))
-      estimate.push_back({truth[*frame].t_s, found->second});
-  }
+  if (!offset_s || truth.size() < 2)
+    throw std::runtime_error(survey.string() + ": no tracked view to tie to the flight's frames");
+  // Each view is the flight's frame nearest its time, within half a frame.
+  const double half_frame_s = 0.5 * (truth.back().t_s - truth.front().t_s) / (truth.size() - 1);
   SurveyEvaluation e;
-  e.frames_matched = estimate.size();
-  e.sim3 = EvaluateTrajectory(truth, estimate, Alignment::kSim3, 1e-6, 0, {});
-  e.se3 = EvaluateTrajectory(truth, estimate, Alignment::kSe3, 1e-6, 0, {});
+  e.sim3 = EvaluateTrajectory(truth, estimate, Alignment::kSim3, half_frame_s, -*offset_s, {});
+  e.se3 = EvaluateTrajectory(truth, estimate, Alignment::kSe3, half_frame_s, -*offset_s, {});
+  e.frames_matched = e.sim3.pairs;
 
   Eigen::Isometry3d to_truth = Eigen::Isometry3d::Identity();
   to_truth.linear() = e.se3.ground_truth_from_estimate.rotation;
