@@ -14,5 +14,5 @@ amaius_test(sim_test
   DEPS amaius_sim)
 
 # Renders real frames of the built-in scenes: slower, and needs the shared data.
-amaius_test(sim_render_test SOURCES rendered_features_test.cc DEPS amaius_sim opencv_features2d
+amaius_test(sim_render_test SOURCES rendered_features_test.cc survey_render_test.cc DEPS amaius_sim opencv_features2d
             LABELS integration)

@@ -22,6 +22,9 @@ H264Encoder::H264Encoder(const H264EncoderOptions& options)
   context_->framerate = AVRational{options.fps, 1};
   context_->gop_size = options.keyframe_interval;
   context_->max_b_frames = 0;
+  // x264's slice threads under a bit-rate limit give different bytes run to run; one thread
+  // makes a render a function of its input.
+  context_->thread_count = 1;
   if (options.global_header) context_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   av_opt_set(context_->priv_data, "preset", options.preset.c_str(), 0);
   av_opt_set(context_->priv_data, "tune", "zerolatency", 0);
