@@ -82,8 +82,13 @@ TrackResult Slam::Track(const Frame& frame) {
   tracking.t_s = result.t_s;
   tracking.features = orb_.Extract(frame.gray);
 
+  // A new map when relocalisation keeps failing, or soon where the telemetry says the camera
+  // keeps looking at what the map has never seen (a few frames, so that one blurred frame
+  // matching nothing does not split the map).
+  constexpr double kUnmappedForS = 0.3;
   if (tracker_.state() == TrackingState::kLost &&
-      result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s) {
+      (result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s ||
+       tracker_.unmapped_for_s() >= kUnmappedForS)) {
     StartNewMap();
     result.new_map = true;
   }

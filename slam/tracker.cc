@@ -39,6 +39,7 @@ void Tracker::Reset() {
   local_keyframes_.clear();
   seen_generation_ = 0;
   last_ = TrackingFrame{};
+  unmapped_since_s_ = -1;
 }
 
 TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
@@ -76,6 +77,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     return outcome;
   }
   state_ = TrackingState::kOk;
+  unmapped_since_s_ = -1;
   velocity_ = frame.cam_from_world * last_.cam_from_world.inverse();
   outcome.inliers = DiscardOutliers(frame);
   if (NeedKeyFrame(map, frame)) {
@@ -359,9 +361,13 @@ bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
   const MatchContext context{camera_, orb_};
   frame.cam_from_world = predicted_cam_from_world;
   frame.ResetMatches();
-  if (SearchByProjection(context, frame, points, kWideSearchFactor) < 15 ||
-      !FitPoseToMatches(frame))
+  if (SearchByProjection(context, frame, points, kWideSearchFactor) < 15) {
+    if (unmapped_since_s_ < 0) unmapped_since_s_ = frame.t_s;
+    unmapped_last_s_ = frame.t_s;
     return false;
+  }
+  unmapped_since_s_ = -1;
+  if (!FitPoseToMatches(frame)) return false;
   SearchByProjection(context, frame, points, 3.0);
   // The telemetry vouches for the pose: the usual tracking threshold is enough.
   constexpr double kMaxPredictionErrorM = 0.5;

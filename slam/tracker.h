@@ -50,6 +50,11 @@ class Tracker {
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
   int relocalisations_refused() const { return relocalisations_refused_; }
+  // How long the telemetry's predicted views have held none of this map's points, frame after
+  // frame while lost: the camera looks where this map has never been.
+  double unmapped_for_s() const {
+    return unmapped_since_s_ < 0 ? 0 : unmapped_last_s_ - unmapped_since_s_;
+  }
   // The map generation the last frame's pose is expressed in.
   uint64_t seen_generation() const { return seen_generation_; }
 
@@ -96,6 +101,7 @@ class Tracker {
   PositionSource position_source_;
   int relocalisations_refused_ = 0;
   bool relocalised_at_prediction_ = false;  // the last relocalisation: at the telemetry's pose
+  double unmapped_since_s_ = -1, unmapped_last_s_ = -1;  // -1: the predicted view was mapped
   size_t relocalisation_cursor_ = 0;
 };
 
