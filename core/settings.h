@@ -148,6 +148,7 @@ struct SlamSettings {
   int scale_window_keyframes = 300;  // keyframes of the sliding window (a 60 s flight fits)
   double scale_min_path_m = 0.3;   // travel (by telemetry) before the first estimate
   bool telemetry_in_bundle_adjustment = false;  // metric maps: displacements from telemetry in local BA (experimental)
+  double telemetry_prior_sigma_m = 0.005;  // metric maps: the frame's centre held to the telemetry's dead reckoning (0: off)
   bool operator==(const SlamSettings&) const = default;
 };
 

@@ -228,7 +228,8 @@ int Apply(Problem& problem, Map& map, const Pinhole& camera, const OrbExtractor&
 
 }  // namespace
 
-int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame) {
+int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame,
+                 const std::optional<CentrePrior>& prior) {
   // Gauss-Newton on SE(3) with a left perturbation (p' = exp(w) p + v), Huber-weighted; a
   // 6x6 system per iteration is far cheaper than a general solver for this one pose.
   std::vector<size_t> matched;
@@ -266,6 +267,14 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
         ++used;
       }
       if (used < 3) break;
+      if (prior) {
+        // C = -R^T t; under p' = exp(w) p + v, dC/dw = 0 and dC/dv = -R^T at the current pose.
+        const Eigen::Matrix3d R = pose.linear();
+        const Eigen::Vector3d error = -R.transpose() * pose.translation() - prior->centre_world;
+        const double information = 1 / (prior->sigma_m * prior->sigma_m);
+        H.bottomRightCorner<3, 3>() += information * Eigen::Matrix3d::Identity();
+        g.tail<3>() += -information * R * error;
+      }
       const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
       if (!step.allFinite()) break;
       Eigen::Isometry3d update = Eigen::Isometry3d::Identity();

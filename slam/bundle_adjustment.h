@@ -17,9 +17,17 @@ namespace amaius::slam {
 
 inline constexpr double kChi2Mono = 5.991;
 
+// Where the drone's own sensors put the camera centre (world frame, metres) and how far off
+// that may be: a prior that holds the pose where the images alone leave it loose.
+struct CentrePrior {
+  Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
+  double sigma_m = 1;
+};
+
 // Optimises frame.cam_from_world against its matched points in 4 rounds, marking outliers
 // in frame.outlier after each. Returns the inliers.
-int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame);
+int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& frame,
+                 const std::optional<CentrePrior>& prior = std::nullopt);
 
 struct LocalBaSettings {
   int max_iterations = 10;

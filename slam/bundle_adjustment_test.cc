@@ -63,6 +63,56 @@ TEST(OptimizePose, RecoversAPerturbedPoseAndFlagsOutliers) {
   EXPECT_GE(flagged, 18);
 }
 
+// A frame seeing 150 points at depths [near_m, far_m] from the camera at truth, with 0.5 px
+// noise, its pose started 8 cm off.
+TrackingFrame FrameSeeing(Map& map, const Eigen::Isometry3d& truth, double near_m, double far_m) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), depth(near_m, far_m);
+  std::normal_distribution<double> noise(0, 0.5);
+  TrackingFrame frame;
+  while (frame.points.size() < 150) {
+    const double z = depth(rng);
+    const Eigen::Vector3d p_cam(u(rng) * 0.6 * z, u(rng) * 0.45 * z, z);
+    const Eigen::Vector2d px = kCamera.Project(p_cam);
+    if (!kCamera.InImage(px)) continue;
+    frame.points.push_back(map.AddPoint(truth.inverse() * p_cam, nullptr));
+    frame.features.points_px.push_back(px + Eigen::Vector2d(noise(rng), noise(rng)));
+    frame.features.levels.push_back(0);
+    frame.outlier.push_back(0);
+  }
+  frame.cam_from_world = Pose(0, {1, 0, 0}, Eigen::Vector3d(0.08, 0, 0)) * truth;
+  return frame;
+}
+
+Eigen::Vector3d Centre(const Eigen::Isometry3d& cam_from_world) {
+  return cam_from_world.inverse().translation();
+}
+
+TEST(OptimizePose, ACentrePriorHoldsWhatDistantPointsLeaveLoose) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  Map map;
+  const Eigen::Isometry3d truth = Pose(0.1, {0, 1, 0}, {0.3, 0.1, -0.2});
+  // Points 200-400 m away fix the rotation but hardly the position.
+  TrackingFrame loose = FrameSeeing(map, truth, 200, 400);
+  TrackingFrame held = loose;
+  OptimizePose(kCamera, orb, loose);
+  OptimizePose(kCamera, orb, held, CentrePrior{Centre(truth), 0.005});
+  EXPECT_GT((Centre(loose.cam_from_world) - Centre(truth)).norm(), 0.02);
+  EXPECT_LT((Centre(held.cam_from_world) - Centre(truth)).norm(), 0.005);
+  EXPECT_LT(AngleBetween(held.cam_from_world, truth), 0.001);
+}
+
+TEST(OptimizePose, NearPointsOutweighAWrongCentrePrior) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  Map map;
+  const Eigen::Isometry3d truth = Pose(0.1, {0, 1, 0}, {0.3, 0.1, -0.2});
+  TrackingFrame frame = FrameSeeing(map, truth, 1.5, 4);
+  // The prior 3 cm off, at 5 mm: 150 points at 1.5-4 m see the pose to about a millimetre.
+  OptimizePose(kCamera, orb, frame,
+               CentrePrior{Centre(truth) + Eigen::Vector3d(0.03, 0, 0), 0.005});
+  EXPECT_LT((Centre(frame.cam_from_world) - Centre(truth)).norm(), 0.006);
+}
+
 // Two keyframes and the points between them, with noise on the second pose and the points.
 TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
   const OrbExtractor orb(OrbSettings{}, Profile());

@@ -58,6 +58,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   out += fmt::format("tracked_after_initialisation: {:.4f}\n", tracked_share);
   out += fmt::format("relocalisations: {}\n", s.relocalisations);
   out += fmt::format("relocalisations_refused: {}\n", s.relocalisations_refused);
+  out += fmt::format("scale_contradictions: {}\n", s.scale_contradictions);
   out += fmt::format("maps: {}\n", s.maps);
   out += fmt::format("keyframes: {}\n", s.keyframes);
   out += fmt::format("points: {}\n", s.points);

@@ -94,6 +94,16 @@ TrackResult Slam::Track(const Frame& frame) {
   }
   const TrackingState before = tracker_.state();
   const TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
+  size_t untrusted_frames = 0;
+  if (outcome.contradicted_since_s) {
+    // What this map tracked since then was placed at a wrong scale: not kept, and a new map.
+    const size_t map_index = maps_.size() - 1;
+    untrusted_frames = std::erase_if(frames_, [&](const FrameRecord& r) {
+      return r.map == map_index && r.t_s >= *outcome.contradicted_since_s;
+    });
+    StartNewMap();
+    result.new_map = true;
+  }
   if (outcome.discard_map) {
     mapper_.WaitIdle();
     maps_.back() = std::make_unique<Map>();
@@ -141,6 +151,11 @@ TrackResult Slam::Track(const Frame& frame) {
   if (outcome.initialised_now && summary_.initialised_frame < 0) {
     summary_.initialised_frame = frame.index;
     summary_.initialised_t_s = result.t_s;
+  }
+  if (outcome.contradicted_since_s) {
+    ++summary_.scale_contradictions;
+    summary_.tracked -= static_cast<int64_t>(untrusted_frames);
+    summary_.lost += static_cast<int64_t>(untrusted_frames);
   }
   if (outcome.state == TrackingState::kOk)
     ++summary_.tracked;

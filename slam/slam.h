@@ -64,6 +64,7 @@ struct SlamSummary {
   int maps = 1;
   int relocalisations_refused = 0;    // fits that disagreed with the attitude
   int scale_corrections_refused = 0;  // window estimates too far from the metric map
+  int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;

@@ -39,6 +39,7 @@ void Tracker::Reset() {
   local_keyframes_.clear();
   seen_generation_ = 0;
   last_ = TrackingFrame{};
+  scale_watch_.Clear();
   unmapped_since_s_ = -1;
 }
 
@@ -59,7 +60,9 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
   }
   TrackingOutcome outcome;
   bool ok = false;
+  centre_prior_.reset();
   if (state_ == TrackingState::kOk) {
+    centre_prior_ = CentrePriorAt(map, frame.t_s);
     ok = velocity_ && TrackWithMotionModel(frame);
     if (!ok) ok = TrackReferenceKeyFrame(frame);
   } else {
@@ -68,7 +71,18 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     if (ok) relocalised_t_s_ = frame.t_s;
   }
   if (ok) ok = TrackLocalMap(frame);
+  if (ok && map.metric && position_source_) {
+    scale_watch_.Add(frame.t_s, frame.cam_from_world.inverse().translation());
+    // Both ends now: the telemetry's bias correction changes as its estimate does.
+    const auto from = position_source_(scale_watch_.window_start_s()),
+               to = position_source_(frame.t_s);
+    if (from && to && scale_watch_.Contradicted(*to - *from)) {
+      outcome.contradicted_since_s = scale_watch_.window_start_s();
+      ok = false;
+    }
+  }
   if (!ok) {
+    scale_watch_.Clear();
     if (state_ == TrackingState::kOk) lost_since_s_ = frame.t_s;
     state_ = TrackingState::kLost;
     velocity_.reset();
@@ -94,6 +108,7 @@ void Tracker::FollowMapTransforms(Map& map) {
   for (; seen_generation_ < map.generation(); ++seen_generation_) {
     const Similarity3& s = transforms[static_cast<size_t>(seen_generation_)];
     last_.cam_from_world = TransformCamFromWorld(last_.cam_from_world, s);
+    scale_watch_.Transform(s);
     if (velocity_) velocity_->translation() *= s.scale;
   }
 }
@@ -209,7 +224,7 @@ bool Tracker::TrackWithMotionModel(TrackingFrame& frame) {
     matches = SearchByProjection(context, frame, last_, 2 * kMotionSearchRadiusPx);
   }
   if (matches < 20) return false;
-  OptimizePose(camera_, orb_, frame);
+  OptimizePose(camera_, orb_, frame, centre_prior_);
   return DiscardOutliers(frame) >= 10;
 }
 
@@ -269,7 +284,7 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
       frame.t_s - relocalised_t_s_ < 2 * settings_.keyframe_max_interval_s;
   const MatchContext context{camera_, orb_};
   SearchByProjection(context, frame, candidates, just_relocalised ? 3.0 : 1.0);
-  OptimizePose(camera_, orb_, frame);
+  OptimizePose(camera_, orb_, frame, centre_prior_);
   int inliers = 0;
   for (size_t i = 0; i < frame.points.size(); ++i) {
     MapPoint* p = frame.points[i];
@@ -289,6 +304,16 @@ std::optional<Eigen::Matrix3d> Tracker::PredictedRotation(double t_s) const {
   if (!then || !now) return std::nullopt;
   // R_world_cam(now) = R_world_cam(then) * R_cam(then)_cam(now), the latter from the attitude.
   return Eigen::Matrix3d(last_.cam_from_world.linear().transpose() * then->transpose() * *now);
+}
+
+std::optional<CentrePrior> Tracker::CentrePriorAt(const Map& map, double t_s) const {
+  // Telemetry velocity noise and its 0.1 m/s rounding integrate to about 5 cm/s.
+  constexpr double kSigmaPerS = 0.05;
+  if (settings_.telemetry_prior_sigma_m <= 0) return std::nullopt;
+  const auto predicted = PredictedPose(map, t_s);
+  if (!predicted) return std::nullopt;
+  return CentrePrior{predicted->inverse().translation(),
+                     settings_.telemetry_prior_sigma_m + kSigmaPerS * (t_s - last_.t_s)};
 }
 
 std::optional<Eigen::Isometry3d> Tracker::PredictedPose(const Map& map, double t_s) const {

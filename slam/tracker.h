@@ -12,6 +12,7 @@
 #include "slam/initializer.h"
 #include "slam/local_mapper.h"
 #include "slam/map.h"
+#include "slam/scale_watch.h"
 #include "slam/tracking_frame.h"
 
 namespace amaius::slam {
@@ -24,6 +25,9 @@ struct TrackingOutcome {
   bool relocalised = false;
   bool keyframe = false;
   bool discard_map = false;  // initialisation failed after building a map: start a fresh one
+  // The telemetry contradicts the map's scale since that time: its frames since are not to be
+  // trusted, and a new map is due.
+  std::optional<double> contradicted_since_s;
   int inliers = 0;
 };
 
@@ -73,6 +77,8 @@ class Tracker {
   // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
   std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
   // cam_from_world from the attitude and the dead-reckoned displacement (metric maps only).
+  // Where the telemetry puts this frame's camera centre, for pose optimisation.
+  std::optional<CentrePrior> CentrePriorAt(const Map& map, double t_s) const;
   std::optional<Eigen::Isometry3d> PredictedPose(const Map& map, double t_s) const;
   bool NeedKeyFrame(Map& map, const TrackingFrame& frame) const;
   KeyFrame* CreateKeyFrame(Map& map, const TrackingFrame& frame);
@@ -100,6 +106,8 @@ class Tracker {
   RotationSource rotation_source_;
   PositionSource position_source_;
   int relocalisations_refused_ = 0;
+  std::optional<CentrePrior> centre_prior_;  // this frame's, from the telemetry
+  ScaleWatch scale_watch_;
   bool relocalised_at_prediction_ = false;  // the last relocalisation: at the telemetry's pose
   double unmapped_since_s_ = -1, unmapped_last_s_ = -1;  // -1: the predicted view was mapped
   size_t relocalisation_cursor_ = 0;
