@@ -1,5 +1,7 @@
 // A render is a function of its scene and seed: every file the same bytes each time, also when
 // two renders run at once (tests and benchmarks render their flights afresh and compare runs).
+#include "sim/survey_render.h"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,7 +12,6 @@
 #include <thread>
 
 #include "core/settings.h"
-#include "sim/survey_render.h"
 
 namespace amaius {
 namespace {

@@ -13,9 +13,9 @@
 namespace amaius::slam {
 
 struct ScaleWatchSettings {
-  double window_s = 1.0;           // the path compared: the last window_s of tracked frames
-  double min_travel_m = 0.25;      // shorter telemetry paths are left unjudged (noise, hover)
-  double max_ratio = 2.0;          // the map's path against the telemetry's, either way
+  double window_s = 1.0;       // the path compared: the last window_s of tracked frames
+  double min_travel_m = 0.25;  // shorter telemetry paths are left unjudged (noise, hover)
+  double max_ratio = 2.0;      // the map's path against the telemetry's, either way
 };
 
 class ScaleWatch {
