@@ -149,6 +149,7 @@ struct SlamSettings {
   double scale_min_path_m = 0.3;   // travel (by telemetry) before the first estimate
   bool telemetry_in_bundle_adjustment = false;  // metric maps: displacements from telemetry in local BA (experimental)
   double telemetry_prior_sigma_m = 0.005;  // metric maps: the frame's centre held to the telemetry's dead reckoning (0: off)
+  double telemetry_height_sigma_m = 0.02;  // metric maps: frame and keyframe centres held to the measured height (0: off)
   bool operator==(const SlamSettings&) const = default;
 };
 

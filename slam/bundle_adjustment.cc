@@ -74,6 +74,26 @@ struct DisplacementError {
   Eigen::Vector3d measured, inverse_sigma;
 };
 
+// A camera centre's height C_z, C = -R^T t, against a measured one, over its sigma.
+struct HeightError {
+  explicit HeightError(const MeasuredHeight& m)
+      : measured(m.height_m), inverse_sigma(1 / m.sigma_m) {}
+
+  template <typename T>
+  bool operator()(const T* q_xyzw, const T* t, T* residual) const {
+    const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+    const Eigen::Matrix<T, 3, 1> c = -(q.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t));
+    residual[0] = (c.z() - T(measured)) * T(inverse_sigma);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasuredHeight& m) {
+    return new ceres::AutoDiffCostFunction<HeightError, 1, 4, 3>(new HeightError(m));
+  }
+
+  double measured, inverse_sigma;
+};
+
 double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world,
             const Eigen::Vector3d& p_world, const Eigen::Vector2d& px, double sigma2,
             bool* behind = nullptr) {
@@ -123,8 +143,14 @@ struct Displacement {
   MeasuredDisplacement measured;
 };
 
+struct Height {
+  size_t pose;
+  MeasuredHeight measured;
+};
+
 struct Problem {
   std::vector<Displacement> displacements;
+  std::vector<Height> heights;
   std::vector<PoseBlock> poses;
   std::vector<char> pose_fixed;
   std::vector<KeyFrame*> keyframes;
@@ -180,6 +206,10 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
         problem.poses[d.from_pose].q.data(), problem.poses[d.from_pose].t.data(),
         problem.poses[d.to_pose].q.data(), problem.poses[d.to_pose].t.data());
   }
+  // Huber at 3 sigma: a height that jumps (the drone passing over a table) pulls only so hard.
+  for (const Height& h : problem.heights)
+    ceres_problem.AddResidualBlock(HeightError::Create(h.measured), new ceres::HuberLoss(3.0),
+                                   problem.poses[h.pose].q.data(), problem.poses[h.pose].t.data());
   for (size_t i = 0; i < problem.poses.size(); ++i) {
     double* q = problem.poses[i].q.data();
     double* t = problem.poses[i].t.data();
@@ -271,9 +301,10 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
         // C = -R^T t; under p' = exp(w) p + v, dC/dw = 0 and dC/dv = -R^T at the current pose.
         const Eigen::Matrix3d R = pose.linear();
         const Eigen::Vector3d error = -R.transpose() * pose.translation() - prior->centre_world;
-        const double information = 1 / (prior->sigma_m * prior->sigma_m);
-        H.bottomRightCorner<3, 3>() += information * Eigen::Matrix3d::Identity();
-        g.tail<3>() += -information * R * error;
+        const Eigen::Matrix3d information =
+            prior->sigma_m.cwiseProduct(prior->sigma_m).cwiseInverse().asDiagonal();
+        H.bottomRightCorner<3, 3>() += R * information * R.transpose();
+        g.tail<3>() += -R * information * error;
       }
       const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(-g);
       if (!step.allFinite()) break;
@@ -303,8 +334,7 @@ int OptimizePose(const Pinhole& camera, const OrbExtractor& orb, TrackingFrame& 
 
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
-                               const std::atomic<bool>* abort,
-                               const DisplacementSource& displacements) {
+                               const std::atomic<bool>* abort, const TelemetryTerms& telemetry) {
   BaReport report;
   Problem problem;
   uint64_t generation = 0;
@@ -333,7 +363,7 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
       else
         free_keyframes.push_back(kf);
     }
-    // With nothing fixed (a young map), hold the oldest two so scale and pose stay put.
+    // With nothing fixed (a young map), hold the oldest so the pose stays put.
     if (fixed.empty() && free_keyframes.size() > 2) {
       std::sort(free_keyframes.begin(), free_keyframes.end(),
                 [](KeyFrame* a, KeyFrame* b) { return a->id < b->id; });
@@ -349,7 +379,7 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     report.observations = static_cast<int>(problem.observations.size());
   }
   if (problem.observations.empty()) return report;
-  if (metric && displacements) {
+  if (metric && telemetry.displacements) {
     // Consecutive keyframes of the window in time, at least one of each pair free.
     std::vector<size_t> order(problem.poses.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -359,10 +389,21 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     for (size_t k = 0; k + 1 < order.size(); ++k) {
       const size_t a = order[k], b = order[k + 1];
       if (problem.pose_fixed[a] && problem.pose_fixed[b]) continue;
-      if (const auto measured = displacements(problem.keyframes[a]->t_s, problem.keyframes[b]->t_s))
+      if (const auto measured =
+              telemetry.displacements(problem.keyframes[a]->t_s, problem.keyframes[b]->t_s))
         problem.displacements.push_back({a, b, *measured});
     }
     report.displacements = static_cast<int>(problem.displacements.size());
+  }
+  // One fixed keyframe (a young map, whose keyframes all see each other) leaves the window
+  // free to scale about it: measured heights would then set its scale from centimetres of
+  // height change, so they join only a window that two or more fixed keyframes hold.
+  if (metric && telemetry.heights && report.fixed_keyframes >= 2) {
+    for (size_t i = 0; i < problem.poses.size(); ++i)
+      if (!problem.pose_fixed[i])
+        if (const auto measured = telemetry.heights(problem.keyframes[i]->t_s))
+          problem.heights.push_back({i, *measured});
+    report.heights = static_cast<int>(problem.heights.size());
   }
   Solve(problem, camera, settings.max_iterations, abort, settings.max_seconds);
   std::lock_guard lock(map.mutex);

@@ -18,10 +18,10 @@ namespace amaius::slam {
 inline constexpr double kChi2Mono = 5.991;
 
 // Where the drone's own sensors put the camera centre (world frame, metres) and how far off
-// that may be: a prior that holds the pose where the images alone leave it loose.
+// that may be, per world axis: a prior that holds the pose where the images alone leave it loose.
 struct CentrePrior {
   Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
-  double sigma_m = 1;
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();
 };
 
 // Optimises frame.cam_from_world against its matched points in 4 rounds, marking outliers
@@ -44,9 +44,23 @@ struct MeasuredDisplacement {
 using DisplacementSource =
     std::function<std::optional<MeasuredDisplacement>(double from_t_s, double to_t_s)>;
 
+// The camera centre's height (world z, metres) the drone measured at a time, and its sigma.
+struct MeasuredHeight {
+  double height_m = 0;
+  double sigma_m = 1;
+};
+using HeightSource = std::function<std::optional<MeasuredHeight>(double t_s)>;
+
+// What the telemetry adds to local BA on a metric map (either may be empty).
+struct TelemetryTerms {
+  DisplacementSource displacements;
+  HeightSource heights;
+};
+
 struct BaReport {
   int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0, outliers_removed = 0;
   int displacements = 0;  // telemetry terms between consecutive keyframes
+  int heights = 0;        // measured heights of free keyframes
   bool applied = false;   // false when the map moved underneath (a scale correction)
 };
 
@@ -54,11 +68,12 @@ struct BaReport {
 // those points but are not neighbours hold still. Reads and writes the map under its mutex
 // and solves without it. abort stops the solver early (a new keyframe waits). On a metric
 // map, displacements (when given) tie consecutive keyframes of the window to what the
-// telemetry measured, so the scale cannot drift inside the map.
+// telemetry measured, so the scale cannot drift inside the map, and measured heights hold
+// each free keyframe's centre height, so the map cannot drift up or down.
 BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& camera,
                                const OrbExtractor& orb, const LocalBaSettings& settings,
                                const std::atomic<bool>* abort,
-                               const DisplacementSource& displacements = {});
+                               const TelemetryTerms& telemetry = {});
 
 // Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex.
 BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 namespace amaius::slam {
@@ -96,7 +97,7 @@ TEST(OptimizePose, ACentrePriorHoldsWhatDistantPointsLeaveLoose) {
   TrackingFrame loose = FrameSeeing(map, truth, 200, 400);
   TrackingFrame held = loose;
   OptimizePose(kCamera, orb, loose);
-  OptimizePose(kCamera, orb, held, CentrePrior{Centre(truth), 0.005});
+  OptimizePose(kCamera, orb, held, CentrePrior{Centre(truth), Eigen::Vector3d::Constant(0.005)});
   EXPECT_GT((Centre(loose.cam_from_world) - Centre(truth)).norm(), 0.02);
   EXPECT_LT((Centre(held.cam_from_world) - Centre(truth)).norm(), 0.005);
   EXPECT_LT(AngleBetween(held.cam_from_world, truth), 0.001);
@@ -108,9 +109,126 @@ TEST(OptimizePose, NearPointsOutweighAWrongCentrePrior) {
   const Eigen::Isometry3d truth = Pose(0.1, {0, 1, 0}, {0.3, 0.1, -0.2});
   TrackingFrame frame = FrameSeeing(map, truth, 1.5, 4);
   // The prior 3 cm off, at 5 mm: 150 points at 1.5-4 m see the pose to about a millimetre.
-  OptimizePose(kCamera, orb, frame,
-               CentrePrior{Centre(truth) + Eigen::Vector3d(0.03, 0, 0), 0.005});
+  OptimizePose(
+      kCamera, orb, frame,
+      CentrePrior{Centre(truth) + Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d::Constant(0.005)});
   EXPECT_LT((Centre(frame.cam_from_world) - Centre(truth)).norm(), 0.006);
+}
+
+TEST(OptimizePose, AHeightPriorHoldsTheHeightAlone) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  Map map;
+  const Eigen::Isometry3d truth = Pose(0.1, {0, 1, 0}, {0.3, 0.1, -0.2});
+  TrackingFrame frame = FrameSeeing(map, truth, 200, 400);
+  frame.cam_from_world.translation() += Eigen::Vector3d(0.05, 0.05, 0.05);
+  // Loose in x and y, 5 mm in z: only the centre's height is pinned.
+  OptimizePose(kCamera, orb, frame, CentrePrior{Centre(truth), Eigen::Vector3d(10, 10, 0.005)});
+  const Eigen::Vector3d error = Centre(frame.cam_from_world) - Centre(truth);
+  EXPECT_LT(std::abs(error.z()), 0.005);
+  EXPECT_GT(error.head<2>().norm(), 0.02);
+}
+
+// A metric map's window: 8 keyframes 15 cm apart flying along world x at 1.2-1.3 m, looking
+// along x (camera z), and the 300 points ahead that all of them see, observed without noise.
+struct LineOfKeyFrames {
+  Map map;
+  std::vector<KeyFrame*> keyframes;
+
+  // seen_by_first_two: how many of the points the first two keyframes see (all of them
+  // see every point when 300).
+  explicit LineOfKeyFrames(size_t seen_by_first_two = 300) {
+    Eigen::Matrix3d cam_from_world_rotation;  // world x forward, y left, z up
+    cam_from_world_rotation << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> ahead(3, 6), side(-1.5, 1.5), up(0.2, 2.4);
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d centre(0.15 * i, 0.02 * i, 1.2 + 0.1 * std::sin(i));
+      auto kf = std::make_unique<KeyFrame>();
+      kf->t_s = i;
+      kf->cam_from_world.linear() = cam_from_world_rotation;
+      kf->cam_from_world.translation() = -cam_from_world_rotation * centre;
+      keyframes.push_back(map.AddKeyFrame(std::move(kf)));
+    }
+    while (points.size() < 300) {
+      const Eigen::Vector3d p(ahead(rng), side(rng), up(rng));
+      const bool seen_by_all = std::all_of(keyframes.begin(), keyframes.end(), [&](KeyFrame* kf) {
+        return kCamera.InImage(kCamera.Project(kf->cam_from_world * p));
+      });
+      if (seen_by_all) points.push_back(p);
+    }
+    for (KeyFrame* kf : keyframes) {
+      kf->features.descriptors = cv::Mat::zeros(static_cast<int>(points.size()), 32, CV_8U);
+      kf->features.levels.assign(points.size(), 0);
+      kf->points.assign(points.size(), nullptr);
+      for (const Eigen::Vector3d& p : points)
+        kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+      MapPoint* point = map.AddPoint(points[i], keyframes[0]);
+      for (size_t k = 0; k < keyframes.size(); ++k)
+        if (k >= 2 || i < seen_by_first_two)
+          map.AddObservation(point, keyframes[k], static_cast<int>(i));
+    }
+    for (KeyFrame* kf : keyframes) map.UpdateConnections(kf);
+    map.metric = true;
+  }
+
+  double Length() const {
+    return (keyframes.back()->CentreWorld() - keyframes.front()->CentreWorld()).norm();
+  }
+};
+
+// A window of six keyframes held by two older ones that share only 10 of its points (too few
+// to be its neighbours: they hold still), and heights measured 3 cm above where the images put
+// the window: how far local BA moves it up (mean, metres).
+double RiseTowardsHeights3cmUp(bool with_heights) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  LineOfKeyFrames line(10);
+  std::vector<double> height_m;
+  for (KeyFrame* kf : line.keyframes) height_m.push_back(kf->CentreWorld().z());
+  TelemetryTerms telemetry;
+  if (with_heights)
+    telemetry.heights = [&](double t_s) -> std::optional<MeasuredHeight> {
+      return MeasuredHeight{height_m[static_cast<size_t>(t_s)] + 0.03, 0.01};
+    };
+  const BaReport report = LocalBundleAdjustment(line.map, line.keyframes.back(), kCamera, orb,
+                                                LocalBaSettings{20, 10.0}, nullptr, telemetry);
+  EXPECT_TRUE(report.applied);
+  EXPECT_EQ(report.fixed_keyframes, 2);
+  EXPECT_EQ(report.heights, with_heights ? 6 : 0);  // one per free keyframe
+  double rise_m = 0;
+  for (size_t i = 2; i < line.keyframes.size(); ++i)
+    rise_m += (line.keyframes[i]->CentreWorld().z() - height_m[i]) / 6;
+  return rise_m;
+}
+
+TEST(LocalBundleAdjustment, MeasuredHeightsPullTheWindowTheImagesLeaveLoose) {
+  EXPECT_LT(std::abs(RiseTowardsHeights3cmUp(false)), 1e-4);  // the images alone: no reason to
+  const double rise_m = RiseTowardsHeights3cmUp(true);
+  EXPECT_GT(rise_m, 0.015);
+  EXPECT_LT(rise_m, 0.03);
+}
+
+TEST(LocalBundleAdjustment, MeasuredHeightsDoNotRescaleAYoungMap) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  LineOfKeyFrames line;
+  const double length_m = line.Length();
+  // Heights whose ups and downs are 30 % larger than the map's: with the scale free the window
+  // would grow to fit them.
+  const double first_height_m = line.keyframes.front()->CentreWorld().z();
+  std::vector<double> measured_m;
+  for (KeyFrame* kf : line.keyframes)
+    measured_m.push_back(first_height_m + 1.3 * (kf->CentreWorld().z() - first_height_m));
+  const TelemetryTerms heights{{}, [&](double t_s) -> std::optional<MeasuredHeight> {
+                                 return MeasuredHeight{measured_m[static_cast<size_t>(t_s)], 0.005};
+                               }};
+  const BaReport report = LocalBundleAdjustment(line.map, line.keyframes.back(), kCamera, orb,
+                                                LocalBaSettings{20, 10.0}, nullptr, heights);
+  EXPECT_TRUE(report.applied);
+  EXPECT_EQ(report.fixed_keyframes, 1);
+  EXPECT_EQ(report.heights, 0);
+  EXPECT_NEAR(line.Length(), length_m, 0.01 * length_m);
 }
 
 // Two keyframes and the points between them, with noise on the second pose and the points.

@@ -12,12 +12,12 @@ namespace amaius::slam {
 
 LocalMapper::LocalMapper(const SlamSettings& settings, const Pinhole& camera,
                          const OrbExtractor& orb, AfterKeyFrame after_keyframe,
-                         DisplacementSource displacements)
+                         TelemetryTerms telemetry)
     : settings_(settings),
       camera_(camera),
       orb_(orb),
       after_keyframe_(std::move(after_keyframe)),
-      displacements_(std::move(displacements)),
+      telemetry_(std::move(telemetry)),
       log_(ModuleLogger("slam")) {}
 
 void LocalMapper::Run() {
@@ -122,8 +122,7 @@ void LocalMapper::Process(KeyFrame* keyframe) {
     LocalBaSettings ba{settings_.local_ba_iterations, settings_.local_ba_max_s};
     t0 = Clock::now();
     if (map_->Counters().keyframes > 2 && ba.max_iterations > 0)
-      ba_report =
-          LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_, displacements_);
+      ba_report = LocalBundleAdjustment(*map_, keyframe, camera_, orb_, ba, &abort_ba_, telemetry_);
     ba_ms = ms_since(t0);
     t0 = Clock::now();
     CullKeyFrames(keyframe);
@@ -133,10 +132,10 @@ void LocalMapper::Process(KeyFrame* keyframe) {
   log_->debug(
       "keyframe {}: insert {:.0f} ms, triangulate {:.0f} ms, fuse {:.0f} ms, BA {:.0f} ms ({} "
       "free, {} fixed, "
-      "{} points, {} observations, {} displacements), culling {:.0f} ms",
+      "{} points, {} observations, {} displacements, {} heights), culling {:.0f} ms",
       keyframe->id, insert_ms, triangulate_ms, fuse_ms, ba_ms, ba_report.keyframes,
       ba_report.fixed_keyframes, ba_report.points, ba_report.observations, ba_report.displacements,
-      cull_ms);
+      ba_report.heights, cull_ms);
 }
 
 void LocalMapper::CullRecentPoints(KeyFrame* keyframe) {

@@ -33,7 +33,7 @@ class LocalMapper {
   using AfterKeyFrame = std::function<void(Map&, KeyFrame*)>;
 
   LocalMapper(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
-              AfterKeyFrame after_keyframe, DisplacementSource displacements = {});
+              AfterKeyFrame after_keyframe, TelemetryTerms telemetry = {});
 
   // Runs until Stop(); the thread that calls it is the mapping thread.
   void Run();
@@ -59,7 +59,7 @@ class LocalMapper {
   Pinhole camera_;
   const OrbExtractor& orb_;
   AfterKeyFrame after_keyframe_;
-  DisplacementSource displacements_;
+  TelemetryTerms telemetry_;
   Map* map_ = nullptr;
 
   mutable std::mutex queue_mutex_;

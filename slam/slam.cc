@@ -28,9 +28,10 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
           Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
       mapper_(
           settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
-          [this](double from_t_s, double to_t_s) {
-            return MeasuredDisplacementBetween(from_t_s, to_t_s);
-          }),
+          TelemetryTerms{[this](double from_t_s, double to_t_s) {
+                           return MeasuredDisplacementBetween(from_t_s, to_t_s);
+                         },
+                         [this](double t_s) { return MeasuredHeightAt(t_s); }}),
       tracker_(settings, camera_, orb_, mapper_) {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
@@ -180,6 +181,14 @@ std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double fro
   // height is measured directly.
   measured.sigma_m = Eigen::Vector3d(0.01 + 0.03 * dt, 0.01 + 0.03 * dt, 0.015);
   return measured;
+}
+
+std::optional<MeasuredHeight> Slam::MeasuredHeightAt(double t_s) const {
+  if (settings_.telemetry_height_sigma_m <= 0) return std::nullopt;
+  std::lock_guard lock(telemetry_mutex_);
+  const auto position = telemetry_.PositionAt(t_s);
+  if (!position) return std::nullopt;
+  return MeasuredHeight{position->z(), settings_.telemetry_height_sigma_m};
 }
 
 void Slam::AlignWithTelemetry(Map& map) {

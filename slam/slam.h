@@ -98,6 +98,7 @@ class Slam {
   void AlignWithTelemetry(Map& map);  // on the mapping thread
   std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s,
                                                                   double to_t_s) const;
+  std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   void StartNewMap();
 
   SlamSettings settings_;

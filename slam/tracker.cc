@@ -312,8 +312,15 @@ std::optional<CentrePrior> Tracker::CentrePriorAt(const Map& map, double t_s) co
   if (settings_.telemetry_prior_sigma_m <= 0) return std::nullopt;
   const auto predicted = PredictedPose(map, t_s);
   if (!predicted) return std::nullopt;
-  return CentrePrior{predicted->inverse().translation(),
-                     settings_.telemetry_prior_sigma_m + kSigmaPerS * (t_s - last_.t_s)};
+  CentrePrior prior{predicted->inverse().translation(),
+                    Eigen::Vector3d::Constant(settings_.telemetry_prior_sigma_m +
+                                              kSigmaPerS * (t_s - last_.t_s))};
+  // The height is measured, not integrated: it holds the centre's z absolutely.
+  if (settings_.telemetry_height_sigma_m > 0) {
+    prior.centre_world.z() = position_source_(t_s)->z();
+    prior.sigma_m.z() = settings_.telemetry_height_sigma_m;
+  }
+  return prior;
 }
 
 std::optional<Eigen::Isometry3d> Tracker::PredictedPose(const Map& map, double t_s) const {
