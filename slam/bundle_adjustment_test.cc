@@ -128,6 +128,18 @@ TEST(OptimizePose, AHeightPriorHoldsTheHeightAlone) {
   EXPECT_GT(error.head<2>().norm(), 0.02);
 }
 
+// One level-0 keypoint per point in each keyframe, exactly where the point projects.
+void SetKeypointsWhereThePointsProject(const std::vector<KeyFrame*>& keyframes,
+                                       const std::vector<Eigen::Vector3d>& points_world) {
+  for (KeyFrame* kf : keyframes) {
+    kf->features.descriptors = cv::Mat::zeros(static_cast<int>(points_world.size()), 32, CV_8U);
+    kf->features.levels.assign(points_world.size(), 0);
+    kf->points.assign(points_world.size(), nullptr);
+    for (const Eigen::Vector3d& p : points_world)
+      kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
+  }
+}
+
 // A metric map's window: 8 keyframes 15 cm apart flying along world x at 1.2-1.3 m, looking
 // along x (camera z), and the 300 points ahead that all of them see, observed without noise.
 struct LineOfKeyFrames {
@@ -157,13 +169,7 @@ struct LineOfKeyFrames {
       });
       if (seen_by_all) points.push_back(p);
     }
-    for (KeyFrame* kf : keyframes) {
-      kf->features.descriptors = cv::Mat::zeros(static_cast<int>(points.size()), 32, CV_8U);
-      kf->features.levels.assign(points.size(), 0);
-      kf->points.assign(points.size(), nullptr);
-      for (const Eigen::Vector3d& p : points)
-        kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
-    }
+    SetKeypointsWhereThePointsProject(keyframes, points);
     for (size_t i = 0; i < points.size(); ++i) {
       MapPoint* point = map.AddPoint(points[i], keyframes[0]);
       for (size_t k = 0; k < keyframes.size(); ++k)
@@ -253,13 +259,7 @@ TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
       continue;
     truth.push_back(p);
   }
-  for (KeyFrame* kf : keyframes) {
-    kf->features.descriptors = cv::Mat::zeros(static_cast<int>(truth.size()), 32, CV_8U);
-    kf->features.levels.assign(truth.size(), 0);
-    kf->points.assign(truth.size(), nullptr);
-    for (const Eigen::Vector3d& p : truth)
-      kf->features.points_px.push_back(kCamera.Project(kf->cam_from_world * p));
-  }
+  SetKeypointsWhereThePointsProject(keyframes, truth);
   for (size_t i = 0; i < truth.size(); ++i) {
     MapPoint* point =
         map.AddPoint(truth[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), keyframes[0]);
