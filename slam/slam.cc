@@ -85,11 +85,18 @@ TrackResult Slam::Track(const Frame& frame) {
 
   // A new map when relocalisation keeps failing, or soon where the telemetry says the camera
   // keeps looking at what the map has never seen (a few frames, so that one blurred frame
-  // matching nothing does not split the map).
+  // matching nothing does not split the map), or at once when the lost map is a few seconds'
+  // worth of keyframes: a fresh start gives more than waiting to find so little again.
   constexpr double kUnmappedForS = 0.3;
-  if (tracker_.state() == TrackingState::kLost &&
-      (result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s ||
-       tracker_.unmapped_for_s() >= kUnmappedForS)) {
+  constexpr size_t kKeyFramesOfATinyMap = 10;
+  const bool lost = tracker_.state() == TrackingState::kLost;
+  bool tiny = false;
+  if (lost) {
+    std::lock_guard lock(maps_.back()->mutex);
+    tiny = maps_.back()->Counters().keyframes <= kKeyFramesOfATinyMap;
+  }
+  if (lost && (tiny || result.t_s - tracker_.lost_since_s() >= settings_.new_map_after_lost_s ||
+               tracker_.unmapped_for_s() >= kUnmappedForS)) {
     StartNewMap();
     result.new_map = true;
   }
