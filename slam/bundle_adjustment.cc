@@ -48,19 +48,21 @@ struct ReprojectionError {
   double fx, fy, cx, cy, u, v, inverse_sigma;
 };
 
-// Camera centres C = -R^T t of two poses against a measured displacement, over its sigma.
+// The camera centre C = -R^T t of a pose (q, t).
+template <typename T>
+Eigen::Matrix<T, 3, 1> CentreOf(const T* q_xyzw, const T* t) {
+  const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+  return -(q.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t));
+}
+
+// Camera centres of two poses against a measured displacement, over its sigma.
 struct DisplacementError {
   DisplacementError(const MeasuredDisplacement& m)
       : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
 
   template <typename T>
   bool operator()(const T* q1_xyzw, const T* t1, const T* q2_xyzw, const T* t2, T* residual) const {
-    const Eigen::Quaternion<T> q1(q1_xyzw[3], q1_xyzw[0], q1_xyzw[1], q1_xyzw[2]);
-    const Eigen::Quaternion<T> q2(q2_xyzw[3], q2_xyzw[0], q2_xyzw[1], q2_xyzw[2]);
-    const Eigen::Matrix<T, 3, 1> c1 =
-        -(q1.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t1));
-    const Eigen::Matrix<T, 3, 1> c2 =
-        -(q2.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t2));
+    const Eigen::Matrix<T, 3, 1> c1 = CentreOf(q1_xyzw, t1), c2 = CentreOf(q2_xyzw, t2);
     for (int k = 0; k < 3; ++k)
       residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
     return true;
@@ -74,16 +76,14 @@ struct DisplacementError {
   Eigen::Vector3d measured, inverse_sigma;
 };
 
-// A camera centre's height C_z, C = -R^T t, against a measured one, over its sigma.
+// A camera centre's height against a measured one, over its sigma.
 struct HeightError {
   explicit HeightError(const MeasuredHeight& m)
       : measured(m.height_m), inverse_sigma(1 / m.sigma_m) {}
 
   template <typename T>
   bool operator()(const T* q_xyzw, const T* t, T* residual) const {
-    const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
-    const Eigen::Matrix<T, 3, 1> c = -(q.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t));
-    residual[0] = (c.z() - T(measured)) * T(inverse_sigma);
+    residual[0] = (CentreOf(q_xyzw, t).z() - T(measured)) * T(inverse_sigma);
     return true;
   }
 
