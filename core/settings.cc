@@ -136,6 +136,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("telemetry_in_bundle_adjustment", slam.telemetry_in_bundle_adjustment);
   reader.Read("telemetry_prior_sigma_m", slam.telemetry_prior_sigma_m, 0.0, 10.0);
   reader.Read("telemetry_height_sigma_m", slam.telemetry_height_sigma_m, 0.0, 10.0);
+  reader.Read("loop_closure", slam.loop_closure);
 }
 
 void Bind(ConfigReader& reader, MappingSettings& m) {

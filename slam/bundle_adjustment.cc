@@ -8,6 +8,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "slam/centre_terms.h"
 #include "slam/two_view_geometry.h"
 
 namespace amaius::slam {
@@ -48,13 +49,6 @@ struct ReprojectionError {
   double fx, fy, cx, cy, u, v, inverse_sigma;
 };
 
-// The camera centre C = -R^T t of a pose (q, t).
-template <typename T>
-Eigen::Matrix<T, 3, 1> CentreOf(const T* q_xyzw, const T* t) {
-  const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
-  return -(q.conjugate() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t));
-}
-
 // Camera centres of two poses against a measured displacement, over its sigma.
 struct DisplacementError {
   DisplacementError(const MeasuredDisplacement& m)
@@ -74,24 +68,6 @@ struct DisplacementError {
   }
 
   Eigen::Vector3d measured, inverse_sigma;
-};
-
-// A camera centre's height against a measured one, over its sigma.
-struct HeightError {
-  explicit HeightError(const MeasuredHeight& m)
-      : measured(m.height_m), inverse_sigma(1 / m.sigma_m) {}
-
-  template <typename T>
-  bool operator()(const T* q_xyzw, const T* t, T* residual) const {
-    residual[0] = (CentreOf(q_xyzw, t).z() - T(measured)) * T(inverse_sigma);
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const MeasuredHeight& m) {
-    return new ceres::AutoDiffCostFunction<HeightError, 1, 4, 3>(new HeightError(m));
-  }
-
-  double measured, inverse_sigma;
 };
 
 double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world,
@@ -421,7 +397,9 @@ BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtrac
   std::vector<KeyFrame*> fixed{keyframes.front()};
   keyframes.erase(keyframes.begin());
   Problem problem = Collect(keyframes, fixed, map.Points(), orb);
-  Solve(problem, camera, iterations, nullptr, 10.0);
+  // Offline and bounded by its iterations; the time limit only guards against a runaway.
+  constexpr double kMaxSolverS = 120;
+  Solve(problem, camera, iterations, nullptr, kMaxSolverS);
   report.outliers_removed = Apply(problem, map, camera, orb);
   report.keyframes = static_cast<int>(keyframes.size());
   report.points = static_cast<int>(problem.points.size());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "slam/loop_closer.h"
+
 namespace amaius::slam {
 namespace {
 
@@ -61,7 +63,24 @@ void Slam::AddTelemetry(const TelemetrySample& sample) {
   telemetry_.Add(sample);
 }
 
-void Slam::Finish() { mapper_.WaitIdle(); }
+void Slam::Finish() {
+  mapper_.WaitIdle();
+  if (!settings_.loop_closure) return;
+  const HeightSource heights = [this](double t_s) { return MeasuredHeightAt(t_s); };
+  for (const auto& map : maps_) {
+    LoopClosureReport report;
+    {
+      std::lock_guard lock(map->mutex);
+      report = CloseLoops(*map, camera_, orb_, map->metric ? heights : HeightSource{}, {});
+    }
+    // The corrected map, aligned with the telemetry once more (the adjustment leaves its
+    // scale and tilt free).
+    if (report.loops > 0) AlignWithTelemetry(*map);
+    std::lock_guard summary_lock(summary_mutex_);
+    summary_.loops_closed += report.loops;
+    summary_.loop_points_fused += report.points_fused;
+  }
+}
 
 void Slam::StartNewMap() {
   mapper_.WaitIdle();

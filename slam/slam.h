@@ -65,6 +65,8 @@ struct SlamSummary {
   int relocalisations_refused = 0;    // fits that disagreed with the attitude
   int scale_corrections_refused = 0;  // window estimates too far from the metric map
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
+  int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
+  int loop_points_fused = 0;
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;
@@ -83,7 +85,8 @@ class Slam {
   // frame.gray must be set.
   TrackResult Track(const Frame& frame);
   void AddTelemetry(const TelemetrySample& sample);
-  // Waits until local mapping has processed every keyframe.
+  // Waits until local mapping has processed every keyframe, then closes the maps' loops
+  // (settings.loop_closure).
   void Finish();
 
   // The exported maps' keyframes and points (see ExportedMaps).

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <map>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
 #include <set>
 
 #include "slam/bundle_adjustment.h"
 #include "slam/matcher.h"
+#include "slam/pose_fit.h"
 
 namespace amaius::slam {
 namespace {
@@ -200,20 +199,6 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   return outcome;
 }
 
-int Tracker::DiscardOutliers(TrackingFrame& frame) const {
-  int inliers = 0;
-  for (size_t i = 0; i < frame.points.size(); ++i) {
-    if (frame.points[i] == nullptr) continue;
-    if (frame.outlier[i]) {
-      frame.points[i] = nullptr;
-      frame.outlier[i] = 0;
-    } else if (!frame.points[i]->observations.empty()) {
-      ++inliers;
-    }
-  }
-  return inliers;
-}
-
 bool Tracker::TrackWithMotionModel(TrackingFrame& frame) {
   const MatchContext context{camera_, orb_};
   frame.cam_from_world = *velocity_ * last_.cam_from_world;
@@ -334,42 +319,6 @@ std::optional<Eigen::Isometry3d> Tracker::PredictedPose(const Map& map, double t
   return world_from_cam.inverse();
 }
 
-bool Tracker::FitPoseToMatches(TrackingFrame& frame) const {
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  std::vector<size_t> index;
-  for (size_t i = 0; i < frame.points.size(); ++i) {
-    if (frame.points[i] == nullptr) continue;
-    const Eigen::Vector3d& p = frame.points[i]->position_world;
-    object.emplace_back(p.x(), p.y(), p.z());
-    image.emplace_back(frame.features.points_px[i].x(), frame.features.points_px[i].y());
-    index.push_back(i);
-  }
-  const cv::Matx33d K(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
-  cv::Mat rvec, tvec;
-  std::vector<int> inliers;
-  if (object.size() < 15 ||
-      !cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, 300, 4.0, 0.99,
-                          inliers, cv::SOLVEPNP_EPNP) ||
-      inliers.size() < 15)
-    return false;
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  cv::cv2eigen(R, rotation);
-  cv::cv2eigen(tvec, translation);
-  frame.cam_from_world.linear() = rotation;
-  frame.cam_from_world.translation() = translation;
-  std::vector<char> keep(frame.points.size(), 0);
-  for (int k : inliers) keep[index[static_cast<size_t>(k)]] = 1;
-  for (size_t i = 0; i < frame.points.size(); ++i)
-    if (!keep[i]) frame.points[i] = nullptr;
-  if (OptimizePose(camera_, orb_, frame) < 10) return false;
-  DiscardOutliers(frame);
-  return true;
-}
-
 bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
                                      const Eigen::Isometry3d& predicted_cam_from_world) {
   // Dead reckoning over a few seconds is off by a decimetre and a degree or two: 50 px and
@@ -399,7 +348,7 @@ bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
     return false;
   }
   unmapped_since_s_ = -1;
-  if (!FitPoseToMatches(frame)) return false;
+  if (!FitPoseToMatches(camera_, orb_, frame)) return false;
   SearchByProjection(context, frame, points, 3.0);
   // The telemetry vouches for the pose: the usual tracking threshold is enough.
   constexpr double kMaxPredictionErrorM = 0.5;
@@ -464,7 +413,8 @@ bool Tracker::Relocalise(Map& map, TrackingFrame& frame) {
   const MatchContext context{camera_, orb_};
   for (KeyFrame* kf : candidates) {
     frame.ResetMatches();
-    if (SearchByDescriptors(*kf, frame, 0.75) < 15 || !FitPoseToMatches(frame)) continue;
+    if (SearchByDescriptors(*kf, frame, 0.75) < 15 || !FitPoseToMatches(camera_, orb_, frame))
+      continue;
     // More points by projection from the candidate, then once more.
     std::vector<MapPoint*> more;
     for (MapPoint* p : kf->points)

@@ -69,8 +69,6 @@ class Tracker {
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(TrackingFrame& frame);
   bool Relocalise(Map& map, TrackingFrame& frame);
-  // PnP RANSAC on frame.points, then pose optimisation; the outliers are dropped.
-  bool FitPoseToMatches(TrackingFrame& frame) const;
   // Matches the map points of the keyframes around a predicted pose by projection.
   bool RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
                               const Eigen::Isometry3d& predicted_cam_from_world);
@@ -82,7 +80,6 @@ class Tracker {
   std::optional<Eigen::Isometry3d> PredictedPose(const Map& map, double t_s) const;
   bool NeedKeyFrame(Map& map, const TrackingFrame& frame) const;
   KeyFrame* CreateKeyFrame(Map& map, const TrackingFrame& frame);
-  int DiscardOutliers(TrackingFrame& frame) const;
 
   SlamSettings settings_;
   Pinhole camera_;
