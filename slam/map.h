@@ -100,6 +100,9 @@ class Map {
   // Set once the telemetry made the map metric and gravity-aligned (frame T of the
   // telemetry, shared by every metric map of a flight).
   bool metric = false;
+  // Left because the telemetry contradicted its scale: its scale had been going wrong for a
+  // while before the contradiction was plain, so its end is not to be built on.
+  bool scale_contradicted = false;
 
  private:
   std::unordered_map<uint64_t, std::unique_ptr<KeyFrame>> keyframes_;

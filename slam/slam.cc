@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/logging.h"
 #include "slam/loop_closer.h"
 
 namespace amaius::slam {
@@ -67,18 +68,26 @@ void Slam::Finish() {
   mapper_.WaitIdle();
   if (!settings_.loop_closure) return;
   const HeightSource heights = [this](double t_s) { return MeasuredHeightAt(t_s); };
-  for (const auto& map : maps_) {
+  for (size_t index = 0; index < maps_.size(); ++index) {
+    Map& map = *maps_[index];
+    const auto start = std::chrono::steady_clock::now();
     LoopClosureReport report;
     {
-      std::lock_guard lock(map->mutex);
-      report = CloseLoops(*map, camera_, orb_, map->metric ? heights : HeightSource{}, {});
+      std::lock_guard lock(map.mutex);
+      report = CloseLoops(map, camera_, orb_, map.metric ? heights : HeightSource{}, {});
     }
     // The corrected map, aligned with the telemetry once more (the adjustment leaves its
     // scale and tilt free).
-    if (report.loops > 0) AlignWithTelemetry(*map);
+    if (report.loops > 0) AlignWithTelemetry(map);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    ModuleLogger("slam")->info(
+        "map {}: {} loops closed, {} points fused, keyframes moved up to {:.3f} m, {:.0f} ms",
+        index, report.loops, report.points_fused, report.max_correction_m, ms);
     std::lock_guard summary_lock(summary_mutex_);
     summary_.loops_closed += report.loops;
     summary_.loop_points_fused += report.points_fused;
+    summary_.loop_closure_ms += ms;
   }
 }
 
@@ -128,6 +137,10 @@ TrackResult Slam::Track(const Frame& frame) {
     untrusted_frames = std::erase_if(frames_, [&](const FrameRecord& r) {
       return r.map == map_index && r.t_s >= *outcome.contradicted_since_s;
     });
+    {
+      std::lock_guard lock(maps_.back()->mutex);
+      maps_.back()->scale_contradicted = true;
+    }
     StartNewMap();
     result.new_map = true;
   }
@@ -235,6 +248,7 @@ void Slam::AlignWithTelemetry(Map& map) {
     }
     for (KeyFrame* kf : keyframes) poses.push_back({kf->t_s, kf->cam_from_world.inverse()});
   }
+  const std::optional<AlignmentAnchor> anchor = AnchorBefore(map);
   const Eigen::Matrix3d body_from_cam = camera_profile_.body_from_cam.linear();
   std::optional<AlignmentEstimate> estimate;
   {
@@ -244,6 +258,7 @@ void Slam::AlignWithTelemetry(Map& map) {
     } else {
       AlignmentSettings alignment;
       alignment.min_path_m = settings_.scale_min_path_m;
+      alignment.anchor = anchor;
       estimate = EstimateWindowAlignment(poses, telemetry_, body_from_cam, alignment);
     }
   }
@@ -275,6 +290,23 @@ void Slam::AlignWithTelemetry(Map& map) {
   summary_.scale.push_back(
       {poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale,
        relative_sigma, estimate->rotation_spread_deg, estimate->keyframes, apply});
+}
+
+std::optional<AlignmentAnchor> Slam::AnchorBefore(const Map& map) const {
+  const auto it = std::find_if(maps_.begin(), maps_.end(),
+                               [&](const std::unique_ptr<Map>& m) { return m.get() == &map; });
+  for (auto earlier = std::make_reverse_iterator(it); earlier != maps_.rend(); ++earlier) {
+    std::lock_guard lock((*earlier)->mutex);
+    if (!(*earlier)->metric) continue;
+    if ((*earlier)->scale_contradicted) return std::nullopt;
+    const std::vector<KeyFrame*> keyframes = (*earlier)->KeyFrames();
+    if (keyframes.empty()) continue;
+    const KeyFrame* last =
+        *std::max_element(keyframes.begin(), keyframes.end(),
+                          [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
+    return AlignmentAnchor{last->t_s, last->CentreWorld()};
+  }
+  return std::nullopt;
 }
 
 std::vector<size_t> Slam::ExportedMaps() const {

@@ -67,6 +67,7 @@ struct SlamSummary {
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
+  double loop_closure_ms = 0;         // all maps, at Finish
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;
@@ -99,6 +100,8 @@ class Slam {
 
  private:
   void AlignWithTelemetry(Map& map);  // on the mapping thread
+  // The last keyframe of the latest metric map before `map`, unless the scale watch ended it.
+  std::optional<AlignmentAnchor> AnchorBefore(const Map& map) const;
   std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s,
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;

@@ -209,9 +209,17 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   const Eigen::Matrix3d covariance = information.inverse() * (sigma_residual * sigma_residual / 3);
   estimate.scale_sigma = std::sqrt(std::max(0.0, covariance(0, 0)));
   estimate.velocity_bias_m_s = x.tail<2>();
+  const auto anchor_q = settings.anchor ? track.PositionAt(settings.anchor->t_s) : std::nullopt;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < used.size(); ++i)
-    offset += q[i] - x(0) * (R * used[i].world_from_cam.translation());
+  for (size_t i = 0; i < used.size(); ++i) {
+    Eigen::Vector3d target = q[i];
+    if (anchor_q) {
+      const double dt = used[i].t_s - settings.anchor->t_s;
+      target.head<2>() = settings.anchor->centre_T.head<2>() + (q[i] - *anchor_q).head<2>() -
+                         estimate.velocity_bias_m_s * dt;
+    }
+    offset += target - x(0) * (R * used[i].world_from_cam.translation());
+  }
   estimate.world_T_from_slam.translation = offset / static_cast<double>(used.size());
   estimate.rotation_spread_deg = rotations->spread_deg;
   estimate.keyframes = static_cast<int>(used.size());

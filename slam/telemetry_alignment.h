@@ -66,9 +66,18 @@ struct AlignmentEstimate {
   Eigen::Vector2d velocity_bias_m_s = Eigen::Vector2d::Zero();
 };
 
+// Where an earlier map of the flight last put the camera centre (frame T): a new map continues
+// from there by the telemetry's displacement since, rather than from the dead reckoning's
+// absolute position, which has drifted over the whole flight.
+struct AlignmentAnchor {
+  double t_s = 0;
+  Eigen::Vector3d centre_T = Eigen::Vector3d::Zero();
+};
+
 struct AlignmentSettings {
   double min_pair_s = 0.5;
   double min_path_m = 0.3;
+  std::optional<AlignmentAnchor> anchor;  // horizontal position only; the height is measured
 };
 
 // nullopt without enough keyframes inside the telemetry, motion or a sane solution.

@@ -19,6 +19,14 @@ struct Flight {
   std::vector<KeyframePose> keyframes;  // in a SLAM frame: rotated, scaled and shifted
 };
 
+constexpr double kRadiusM = 1.5, kSpeedM_s = 0.3;
+
+// Where the drone of MakeFlight is at t_s (frame T, which starts under it).
+Eigen::Vector3d TruePosition(double t_s) {
+  const double angle = kSpeedM_s * t_s / kRadiusM;
+  return {kRadiusM * std::sin(angle), kRadiusM * (1 - std::cos(angle)), 1.2 + 0.1 * std::sin(t_s)};
+}
+
 // A drone flying a loop at 0.3 m/s with yaw following the path; the SLAM sees it at 1/scale
 // in a frame turned by slam_from_world.
 Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
@@ -26,7 +34,7 @@ Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0, noise_m_s);
   Flight flight;
-  const double radius = 1.5, speed = 0.3;
+  const double radius = kRadiusM, speed = kSpeedM_s;
   for (double t = 0; t <= 40; t += 0.1) {
     const double angle = speed * t / radius;
     const double yaw = angle;  // heading along the path
@@ -40,8 +48,7 @@ Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
     s.yaw_rad = yaw;
     flight.telemetry.push_back(s);
     if (std::fmod(t + 1e-9, 0.5) < 0.1) {
-      const Eigen::Vector3d position(radius * std::sin(angle), radius * (1 - std::cos(angle)),
-                                     1.2 + 0.1 * std::sin(t));
+      const Eigen::Vector3d position = TruePosition(t);
       const Eigen::Matrix3d world_from_cam =
           Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * BodyFromCam();
       KeyframePose kf;
@@ -72,6 +79,35 @@ TEST(TelemetryAlignment, RecoversScaleAndGravityOverAWindow) {
   EXPECT_LT(std::acos(std::min(1.0, up.z())) * 180 / M_PI, 0.5);
   EXPECT_NEAR(estimate->velocity_bias_m_s.x(), 0.02, 0.01);
   EXPECT_NEAR(estimate->velocity_bias_m_s.y(), -0.01, 0.01);
+}
+
+// A later map of the flight, after the dead reckoning drifted 20 cm (a gust, not a bias):
+// anchored at where the earlier map left the camera, it lands where the drone is.
+TEST(TelemetryAlignment, AnAnchorPlacesALaterMapWhereTheEarlierOneLeftOff) {
+  Flight flight = MakeFlight(2.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+  TelemetryTrack track;
+  for (TelemetrySample s : flight.telemetry) {
+    const double t_s = ToSeconds(s.t);
+    if (t_s >= 5 && t_s < 7) s.velocity_forward_m_s += 0.1;
+    track.Add(s);
+  }
+  std::vector<KeyframePose> later;
+  for (const KeyframePose& kf : flight.keyframes)
+    if (kf.t_s >= 20) later.push_back(kf);
+  auto worst_error_m = [&](const AlignmentSettings& settings) {
+    const auto estimate = EstimateWindowAlignment(later, track, BodyFromCam(), settings);
+    EXPECT_TRUE(estimate);
+    double worst = 0;
+    for (const KeyframePose& kf : later)
+      worst = std::max(worst, (estimate->world_T_from_slam * kf.world_from_cam.translation() -
+                               TruePosition(kf.t_s))
+                                  .norm());
+    return worst;
+  };
+  EXPECT_GT(worst_error_m({}), 0.15);
+  AlignmentSettings anchored;
+  anchored.anchor = AlignmentAnchor{19.5, TruePosition(19.5)};
+  EXPECT_LT(worst_error_m(anchored), 0.02);
 }
 
 TEST(TelemetryAlignment, NeedsMotion) {
