@@ -5,20 +5,13 @@
 #include <algorithm>
 #include <random>
 
+#include "slam/test_camera.h"
+
 namespace amaius::slam {
 namespace {
 
-const Pinhole kCamera{500, 500, 320, 240, {0, 0}, {640, 480}};
-
-CameraProfile Profile() {
-  CameraProfile camera;
-  camera.width_px = 640;
-  camera.height_px = 480;
-  camera.fx = camera.fy = 500;
-  camera.cx = 320;
-  camera.cy = 240;
-  return camera;
-}
+using test_camera::kCamera;
+using test_camera::Profile;
 
 Eigen::Isometry3d Pose(double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& t) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -4,20 +4,13 @@
 
 #include <random>
 
+#include "slam/test_camera.h"
+
 namespace amaius::slam {
 namespace {
 
-const Pinhole kCamera{500, 500, 320, 240, {0, 0}, {640, 480}};
-
-CameraProfile Profile() {
-  CameraProfile camera;
-  camera.width_px = 640;
-  camera.height_px = 480;
-  camera.fx = camera.fy = 500;
-  camera.cx = 320;
-  camera.cy = 240;
-  return camera;
-}
+using test_camera::kCamera;
+using test_camera::Profile;
 
 constexpr int kKeyFrames = 36;  // every 10 degrees of a turn, one a second
 constexpr int kRevisitFrom = 32;
