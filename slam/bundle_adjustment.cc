@@ -322,11 +322,7 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     for (KeyFrame* kf : keyframe->covisible_by_weight)
       if (!kf->bad) local.push_back(kf);
     std::set<KeyFrame*, ById> local_set(local.begin(), local.end());
-    std::set<MapPoint*, ById> point_set;
-    std::vector<MapPoint*> points;
-    for (KeyFrame* kf : local)
-      for (MapPoint* p : kf->points)
-        if (p != nullptr && !p->bad && point_set.insert(p).second) points.push_back(p);
+    const std::vector<MapPoint*> points = PointsSeenBy(local);
     std::set<KeyFrame*, ById> fixed_set;
     for (MapPoint* p : points)
       for (auto& [kf, index] : p->observations)

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <unordered_map>
 
 #include "slam/centre_terms.h"
@@ -18,7 +17,6 @@ struct Loop {
   KeyFrame* current;
   KeyFrame* old;
   Eigen::Isometry3d current_from_old;  // measured: cam_current_from_cam_old
-  double correction_m;
 };
 
 // Keyframes (older by min_age_s, unconnected) that the current one may be seeing again,
@@ -44,16 +42,11 @@ std::vector<KeyFrame*> Candidates(const std::vector<KeyFrame*>& keyframes, const
 }
 
 // The points of a keyframe and its strongest neighbours.
-std::vector<MapPoint*> NeighbourhoodPoints(const KeyFrame& keyframe) {
+std::vector<MapPoint*> NeighbourhoodPoints(KeyFrame& keyframe) {
   constexpr size_t kNeighbours = 10;
-  std::vector<const KeyFrame*> around{&keyframe};
-  for (const KeyFrame* kf : keyframe.BestCovisible(kNeighbours)) around.push_back(kf);
-  std::set<MapPoint*, ById> seen;
-  std::vector<MapPoint*> points;
-  for (const KeyFrame* kf : around)
-    for (MapPoint* p : kf->points)
-      if (p != nullptr && !p->bad && seen.insert(p).second) points.push_back(p);
-  return points;
+  std::vector<KeyFrame*> around = keyframe.BestCovisible(kNeighbours);
+  around.insert(around.begin(), &keyframe);
+  return PointsSeenBy(around);
 }
 
 // Measures where `current` is as the points around `old` see it.
@@ -82,7 +75,7 @@ std::optional<Loop> MeasureLoop(const MatchContext& context, KeyFrame& current, 
   const double correction_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180 / M_PI;
   if (correction_m > settings.max_correction_m || correction_deg > settings.max_correction_deg)
     return std::nullopt;
-  return Loop{&current, &old, frame.cam_from_world * old.cam_from_world.inverse(), correction_m};
+  return Loop{&current, &old, frame.cam_from_world * old.cam_from_world.inverse()};
 }
 
 // cam_j_from_cam_i = T_j T_i^-1 against a measured one: rotation (radians) and translation

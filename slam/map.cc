@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace amaius::slam {
 
@@ -199,6 +200,15 @@ void Map::UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb) {
   const double distance = (point->position_world - reference->CentreWorld()).norm();
   point->max_distance_m = distance * orb.scale(level);
   point->min_distance_m = point->max_distance_m / orb.scale(orb.levels() - 1);
+}
+
+std::vector<MapPoint*> PointsSeenBy(const std::vector<KeyFrame*>& keyframes) {
+  std::set<MapPoint*, ById> seen;
+  std::vector<MapPoint*> points;
+  for (const KeyFrame* kf : keyframes)
+    for (MapPoint* p : kf->points)
+      if (p != nullptr && !p->bad && seen.insert(p).second) points.push_back(p);
+  return points;
 }
 
 Eigen::Isometry3d TransformCamFromWorld(const Eigen::Isometry3d& cam_from_world_old,

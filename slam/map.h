@@ -113,6 +113,9 @@ class Map {
   std::vector<Similarity3> transforms_;
 };
 
+// The good points the keyframes see, each once, in keyframe then keypoint order.
+std::vector<MapPoint*> PointsSeenBy(const std::vector<KeyFrame*>& keyframes);
+
 // Applies a similarity to a camera pose: the same camera seen from the new world frame.
 Eigen::Isometry3d TransformCamFromWorld(const Eigen::Isometry3d& cam_from_world_old,
                                         const Similarity3& world_new_from_old);

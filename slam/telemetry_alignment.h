@@ -11,7 +11,7 @@
 //    horizontal velocity bias estimated alongside: dq_xy = s R dp_xy + b dt, dq_z = s (R dp)_z,
 //    solved by iteratively reweighted least squares (Huber), which also gives the scale's
 //    standard deviation;
-//  - translation as the mean residual offset.
+//  - translation as the mean residual offset (horizontally from an anchor, when given).
 // The paper's way (one ratio of displacement norms between the two initialisation frames) is
 // EstimateFromTwoKeyframes.
 #pragma once

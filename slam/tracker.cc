@@ -334,11 +334,9 @@ bool Tracker::RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
   if (near.empty()) return false;
   std::stable_sort(near.begin(), near.end(), [](auto& a, auto& b) { return a.first < b.first; });
   near.resize(std::min(near.size(), kNearestKeyFrames));
-  std::set<MapPoint*, ById> seen;
-  std::vector<MapPoint*> points;
-  for (auto& [distance, kf] : near)
-    for (MapPoint* p : kf->points)
-      if (p != nullptr && !p->bad && seen.insert(p).second) points.push_back(p);
+  std::vector<KeyFrame*> nearest;
+  for (auto& [distance, kf] : near) nearest.push_back(kf);
+  const std::vector<MapPoint*> points = PointsSeenBy(nearest);
   const MatchContext context{camera_, orb_};
   frame.cam_from_world = predicted_cam_from_world;
   frame.ResetMatches();
