@@ -108,6 +108,7 @@ void LocalMapper::Process(KeyFrame* keyframe) {
     }
     map_->UpdateConnections(keyframe);
     CullRecentPoints(keyframe);
+    map_->FreeRetiredPoints();  // recent_points_ holds no bad point now
   }
   const double insert_ms = ms_since(t0);
   t0 = Clock::now();

@@ -73,7 +73,8 @@ struct DriftedLoop {
       kf->features.descriptors = cv::Mat(static_cast<int>(seen.size()), 32, CV_8U);
       for (size_t i = 0; i < seen.size(); ++i) {
         const auto& [j, px] = seen[i];
-        kf->features.keypoints.emplace_back(cv::Point2f(px.x(), px.y()), 31.f, 0.f);
+        kf->features.distorted_px.emplace_back(px.x(), px.y());
+        kf->features.angles_deg.push_back(0);
         kf->features.points_px.push_back(px);
         kf->features.levels.push_back(0);
         cv::Mat row = kf->features.descriptors.row(static_cast<int>(i));

@@ -61,7 +61,12 @@ MapPoint* Map::AddPoint(const Eigen::Vector3d& position_world, KeyFrame* referen
 }
 
 void Map::AddObservation(MapPoint* point, KeyFrame* keyframe, int keypoint) {
-  point->observations[keyframe] = keypoint;
+  // A keyframe sees a point once: a second keypoint matched to it takes the first one's place.
+  auto [observation, added] = point->observations.try_emplace(keyframe, keypoint);
+  if (!added) {
+    keyframe->points[static_cast<size_t>(observation->second)] = nullptr;
+    observation->second = keypoint;
+  }
   keyframe->points[static_cast<size_t>(keypoint)] = point;
 }
 
@@ -78,6 +83,7 @@ void Map::EraseObservation(MapPoint* point, KeyFrame* keyframe) {
 void Map::ErasePoint(MapPoint* point) {
   if (point->bad) return;
   point->bad = true;
+  Retire(*point);
   for (auto& [keyframe, index] : point->observations)
     keyframe->points[static_cast<size_t>(index)] = nullptr;
   point->observations.clear();
@@ -98,6 +104,19 @@ void Map::Replace(MapPoint* old_point, MapPoint* new_point) {
   old_point->observations.clear();
   old_point->bad = true;
   old_point->replaced_by = new_point;
+  Retire(*old_point);
+}
+
+size_t Map::FreeRetiredPoints() {
+  // A point the tracker's frame held when it went bad is gone from its frames once the next
+  // frame has begun (one frame of margin). A point goes bad before the one that replaced it,
+  // so a chain of replacements is freed from its start.
+  size_t freed = 0;
+  while (!retired_.empty() && retired_.front().tracked_frame + 2 <= tracked_frames_) {
+    freed += points_.erase(retired_.front().point_id);
+    retired_.pop_front();
+  }
+  return freed;
 }
 
 void Map::EraseKeyFrame(KeyFrame* keyframe) {
@@ -190,7 +209,7 @@ void Map::UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb) {
       best = i;
     }
   }
-  point->descriptor = cv::Mat(1, 32, CV_8U, const_cast<uint8_t*>(descriptors[best])).clone();
+  std::copy_n(descriptors[best], point->descriptor.size(), point->descriptor.begin());
   point->normal = normal.normalized();
   KeyFrame* reference = point->reference != nullptr && !point->reference->bad &&
                                 point->observations.count(point->reference)

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -30,7 +32,7 @@ struct ById {
 struct MapPoint {
   uint64_t id = 0;
   Eigen::Vector3d position_world = Eigen::Vector3d::Zero();
-  cv::Mat descriptor;  // 1 x 32, the most central of its observations
+  std::array<uint8_t, 32> descriptor{};               // the most central of its observations
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // mean viewing direction (unit)
   double min_distance_m = 0, max_distance_m = 0;      // where the ORB scale can see it
   std::map<KeyFrame*, int, ById> observations;        // keyframe → keypoint index
@@ -73,6 +75,8 @@ struct MapCounters {
 
 class Map {
  public:
+  // Point ids count from first_point_id, so that the maps of one flight share none.
+  explicit Map(uint64_t first_point_id = 0) : next_point_id_(first_point_id) {}
   mutable std::mutex mutex;  // guards everything below and every KeyFrame and MapPoint in it
 
   KeyFrame* AddKeyFrame(std::unique_ptr<KeyFrame> keyframe);
@@ -88,6 +92,14 @@ class Map {
   // Descriptor (median of the observations), normal and distance range of a point.
   void UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb);
 
+  // A point that goes bad is freed once nothing can hold it: keyframes let go of it at once,
+  // the tracker's last frame as the next frame begins (the tracker calls BeginTrackedFrame
+  // then), the local mapper once it is done with a keyframe.
+  void BeginTrackedFrame() { ++tracked_frames_; }
+  // Frees the points that went bad two or more tracked frames ago; for the local mapper,
+  // between keyframes. Returns how many.
+  size_t FreeRetiredPoints();
+
   // Moves the map by world_new_from_old (points, keyframe poses); bumps the generation.
   void Transform(const Similarity3& world_new_from_old);
   uint64_t generation() const { return generation_; }
@@ -96,6 +108,7 @@ class Map {
   std::vector<KeyFrame*> KeyFrames() const;  // good ones, by id
   std::vector<MapPoint*> Points() const;     // good ones, by id
   MapCounters Counters() const;
+  uint64_t next_point_id() const { return next_point_id_; }
   KeyFrame* keyframe_origin() const { return origin_; }
   // Set once the telemetry made the map metric and gravity-aligned (frame T of the
   // telemetry, shared by every metric map of a flight).
@@ -107,7 +120,14 @@ class Map {
  private:
   std::unordered_map<uint64_t, std::unique_ptr<KeyFrame>> keyframes_;
   std::unordered_map<uint64_t, std::unique_ptr<MapPoint>> points_;
-  uint64_t next_keyframe_id_ = 0, next_point_id_ = 0;
+  struct Retired {
+    uint64_t tracked_frame = 0;  // tracked_frames_ when it went bad
+    uint64_t point_id = 0;
+  };
+  void Retire(const MapPoint& point) { retired_.push_back({tracked_frames_, point.id}); }
+  std::deque<Retired> retired_;  // oldest first
+  uint64_t tracked_frames_ = 0;
+  uint64_t next_keyframe_id_ = 0, next_point_id_;
   KeyFrame* origin_ = nullptr;
   uint64_t generation_ = 0;
   std::vector<Similarity3> transforms_;

@@ -91,5 +91,55 @@ TEST(Map, PointWithTooFewObservationsIsErased) {
   EXPECT_EQ(map.Counters().points, 0u);
 }
 
+TEST(Map, AKeyFrameSeesAPointOnce) {
+  Map map;
+  KeyFrame* kf = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 2);
+  MapPoint* p = map.AddPoint({0, 0, 1}, kf);
+  map.AddObservation(p, kf, 0);
+  map.AddObservation(p, kf, 1);  // a second keypoint matched to the same point
+  EXPECT_EQ(kf->points[0], nullptr);
+  EXPECT_EQ(kf->points[1], p);
+  EXPECT_EQ(p->observations.at(kf), 1);
+  map.ErasePoint(p);
+  EXPECT_EQ(kf->points[1], nullptr);  // no keyframe keeps a point that went bad
+}
+
+TEST(Map, FreesABadPointOnceTheTrackerHasMovedOn) {
+  Map map;
+  KeyFrame* a = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 2);
+  KeyFrame* b = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 2);
+  MapPoint* first = map.AddPoint({0, 0, 1}, a);
+  MapPoint* second = map.AddPoint({0, 0, 1}, a);
+  MapPoint* kept = map.AddPoint({0, 0, 2}, a);
+  for (KeyFrame* kf : {a, b}) {
+    map.AddObservation(first, kf, 0);
+    map.AddObservation(kept, kf, 1);
+  }
+  map.Replace(first, second);  // the tracker's last frame may still hold `first`
+  EXPECT_EQ(first->replaced_by, second);
+  EXPECT_EQ(map.FreeRetiredPoints(), 0u);
+  map.BeginTrackedFrame();  // the frame that drops it from the last frame
+  EXPECT_EQ(map.FreeRetiredPoints(), 0u);
+  map.BeginTrackedFrame();
+  map.ErasePoint(second);  // gone bad during this frame: held on until two more begin
+  EXPECT_EQ(map.FreeRetiredPoints(), 1u);
+  map.BeginTrackedFrame();
+  EXPECT_EQ(map.FreeRetiredPoints(), 0u);
+  map.BeginTrackedFrame();
+  EXPECT_EQ(map.FreeRetiredPoints(), 1u);
+  EXPECT_EQ(map.Points(), std::vector<MapPoint*>{kept});
+  EXPECT_EQ(a->points[1], kept);
+}
+
+TEST(Map, PointIdsContinueFromAnEarlierMap) {
+  Map first;
+  KeyFrame* kf = AddKeyFrame(first, Eigen::Isometry3d::Identity(), 1);
+  first.AddPoint({0, 0, 1}, kf);
+  first.AddPoint({0, 0, 1}, kf);
+  Map second(first.next_point_id());
+  KeyFrame* other = AddKeyFrame(second, Eigen::Isometry3d::Identity(), 1);
+  EXPECT_EQ(second.AddPoint({0, 0, 1}, other)->id, 2u);  // the views of both maps name points by id
+}
+
 }  // namespace
 }  // namespace amaius::slam

@@ -118,8 +118,8 @@ int SearchForInitialisation(const MatchContext& context, const Features& first,
   }
   for (size_t i = 0; i < first.size(); ++i)
     if (matches[i] >= 0)
-      histogram.Add(static_cast<int>(i), first.keypoints[i].angle,
-                    second.keypoints[static_cast<size_t>(matches[i])].angle);
+      histogram.Add(static_cast<int>(i), first.angles_deg[i],
+                    second.angles_deg[static_cast<size_t>(matches[i])]);
   for (int i : histogram.Rejected()) {
     if (matches[static_cast<size_t>(i)] >= 0) {
       matches[static_cast<size_t>(i)] = -1;
@@ -152,13 +152,15 @@ int SearchByProjection(const MatchContext& context, TrackingFrame& frame, const 
     for (int j : candidates) {
       MapPoint* existing = frame.points[static_cast<size_t>(j)];
       if (existing != nullptr && !existing->observations.empty()) continue;
-      best.Offer(DescriptorDistance(point->descriptor, 0, frame.features.descriptors, j), j, 0);
+      best.Offer(
+          DescriptorDistance(point->descriptor.data(), frame.features.descriptors.ptr<uint8_t>(j)),
+          j, 0);
     }
     if (best.distance > kHammingHigh) continue;
     frame.points[static_cast<size_t>(best.index)] = point;
     frame.outlier[static_cast<size_t>(best.index)] = 0;
-    histogram.Add(best.index, last.features.keypoints[i].angle,
-                  frame.features.keypoints[static_cast<size_t>(best.index)].angle);
+    histogram.Add(best.index, last.features.angles_deg[i],
+                  frame.features.angles_deg[static_cast<size_t>(best.index)]);
     ++count;
   }
   for (int j : histogram.Rejected()) {
@@ -187,8 +189,9 @@ int SearchByProjection(const MatchContext& context, TrackingFrame& frame,
     for (int j : candidates) {
       MapPoint* existing = frame.points[static_cast<size_t>(j)];
       if (existing != nullptr && !existing->observations.empty()) continue;
-      best.Offer(DescriptorDistance(point->descriptor, 0, frame.features.descriptors, j), j,
-                 frame.features.levels[static_cast<size_t>(j)]);
+      best.Offer(
+          DescriptorDistance(point->descriptor.data(), frame.features.descriptors.ptr<uint8_t>(j)),
+          j, frame.features.levels[static_cast<size_t>(j)]);
     }
     if (best.distance > kHammingHigh) continue;
     if (best.level == best.second_level && best.distance > 0.8 * best.second) continue;
@@ -225,8 +228,8 @@ int SearchByDescriptors(const KeyFrame& keyframe, TrackingFrame& frame, double r
     frame.points[j] = keyframe.points[i];
     frame.outlier[j] = 0;
     best_distance[j] = static_cast<int>(pair[0].distance);
-    histogram.Add(static_cast<int>(j), keyframe.features.keypoints[i].angle,
-                  frame.features.keypoints[j].angle);
+    histogram.Add(static_cast<int>(j), keyframe.features.angles_deg[i],
+                  frame.features.angles_deg[j]);
   }
   for (int j : histogram.Rejected()) {
     if (frame.points[static_cast<size_t>(j)] == nullptr) continue;
@@ -297,8 +300,8 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
   RotationHistogram histogram;
   for (size_t i = 0; i < match_of_first.size(); ++i)
     if (match_of_first[i] >= 0)
-      histogram.Add(static_cast<int>(i), kf1.features.keypoints[i].angle,
-                    kf2.features.keypoints[static_cast<size_t>(match_of_first[i])].angle);
+      histogram.Add(static_cast<int>(i), kf1.features.angles_deg[i],
+                    kf2.features.angles_deg[static_cast<size_t>(match_of_first[i])]);
   for (int i : histogram.Rejected()) match_of_first[static_cast<size_t>(i)] = -1;
   std::vector<std::pair<int, int>> pairs;
   for (size_t i = 0; i < match_of_first.size(); ++i)
@@ -325,7 +328,8 @@ int Fuse(const MatchContext& context, Map& map, KeyFrame& keyframe,
       const auto uj = static_cast<size_t>(j);
       const double error2 = (keyframe.features.points_px[uj] - px).squaredNorm();
       if (error2 > 5.99 * context.orb.sigma2(keyframe.features.levels[uj])) continue;
-      const int d = DescriptorDistance(point->descriptor, 0, keyframe.features.descriptors, j);
+      const int d = DescriptorDistance(point->descriptor.data(),
+                                       keyframe.features.descriptors.ptr<uint8_t>(j));
       if (d < best_d) {
         best_d = d;
         best = j;

@@ -72,20 +72,29 @@ FeatureGrid::FeatureGrid(const std::vector<Eigen::Vector2d>& points_px,
     : min_(min_px), max_(max_px), cell_px_(cell_px) {
   columns_ = std::max(1, static_cast<int>(std::ceil((max_.x() - min_.x()) / cell_px_)));
   rows_ = std::max(1, static_cast<int>(std::ceil((max_.y() - min_.y()) / cell_px_)));
-  cells_.assign(static_cast<size_t>(columns_ * rows_), {});
+  // Counting sort by cell: cell k holds indices_[cell_start_[k], cell_start_[k + 1]).
+  std::vector<int> cell_of(points_px.size(), -1);
+  cell_start_.assign(static_cast<size_t>(columns_ * rows_) + 1, 0);
   for (size_t i = 0; i < points_px.size(); ++i) {
     if (!Contains(points_px[i])) continue;
     const int c = static_cast<int>((points_px[i].x() - min_.x()) / cell_px_);
     const int r = static_cast<int>((points_px[i].y() - min_.y()) / cell_px_);
-    cells_[static_cast<size_t>(r * columns_ + c)].push_back(static_cast<int>(i));
+    cell_of[i] = r * columns_ + c;
+    ++cell_start_[static_cast<size_t>(cell_of[i]) + 1];
   }
+  for (size_t k = 1; k < cell_start_.size(); ++k) cell_start_[k] += cell_start_[k - 1];
+  indices_.resize(static_cast<size_t>(cell_start_.back()));
+  std::vector<int> next(cell_start_.begin(), cell_start_.end() - 1);
+  for (size_t i = 0; i < points_px.size(); ++i)
+    if (cell_of[i] >= 0)
+      indices_[static_cast<size_t>(next[static_cast<size_t>(cell_of[i])]++)] = static_cast<int>(i);
 }
 
 void FeatureGrid::Query(const std::vector<Eigen::Vector2d>& points_px,
                         const std::vector<int>& levels, const Eigen::Vector2d& centre_px,
                         double radius_px, int min_level, int max_level,
                         std::vector<int>& out) const {
-  if (cells_.empty()) return;
+  if (cell_start_.empty()) return;
   const int c0 =
       std::max(0, static_cast<int>(std::floor((centre_px.x() - radius_px - min_.x()) / cell_px_)));
   const int c1 =
@@ -98,7 +107,9 @@ void FeatureGrid::Query(const std::vector<Eigen::Vector2d>& points_px,
   const double radius2 = radius_px * radius_px;
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
-      for (int i : cells_[static_cast<size_t>(r * columns_ + c)]) {
+      const auto cell = static_cast<size_t>(r * columns_ + c);
+      for (int k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+        const int i = indices_[static_cast<size_t>(k)];
         const int level = levels[static_cast<size_t>(i)];
         if (level < min_level || (max_level >= 0 && level > max_level)) continue;
         if ((points_px[static_cast<size_t>(i)] - centre_px).squaredNorm() <= radius2)
@@ -164,6 +175,7 @@ OrbExtractor::OrbExtractor(const OrbSettings& settings, const CameraProfile& cam
 
 Features OrbExtractor::Extract(const cv::Mat& gray) const {
   Features features;
+  std::vector<cv::KeyPoint> keypoints;
   cv::Mat level_image = gray;
   for (int level = 0; level < settings_.levels; ++level) {
     if (level > 0) {
@@ -204,7 +216,7 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
       kp.octave = level;
       kp.size = 31.0f * s;
       kp.pt *= s;
-      features.keypoints.push_back(kp);
+      keypoints.push_back(kp);
     }
   }
   // rBRIEF descriptors from OpenCV on its own blurred pyramid; the keypoints come sorted by
@@ -214,14 +226,16 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
       orb->getScaleFactor() != settings_.scale_factor)
     orb = cv::ORB::create(settings_.features, static_cast<float>(settings_.scale_factor),
                           settings_.levels, kBorderPx);
-  orb->compute(gray, features.keypoints, features.descriptors);
-  std::vector<cv::Point2f> distorted(features.keypoints.size());
-  features.levels.resize(features.keypoints.size());
-  for (size_t i = 0; i < features.keypoints.size(); ++i) {
-    distorted[i] = features.keypoints[i].pt;
-    features.levels[i] = features.keypoints[i].octave;
+  orb->compute(gray, keypoints, features.descriptors);
+  features.distorted_px.resize(keypoints.size());
+  features.levels.resize(keypoints.size());
+  features.angles_deg.resize(keypoints.size());
+  for (size_t i = 0; i < keypoints.size(); ++i) {
+    features.distorted_px[i] = keypoints[i].pt;
+    features.levels[i] = keypoints[i].octave;
+    features.angles_deg[i] = keypoints[i].angle;
   }
-  features.points_px = undistorter_.Undistort(distorted);
+  features.points_px = undistorter_.Undistort(features.distorted_px);
   features.grid = FeatureGrid(features.points_px, undistorter_.min_px(), undistorter_.max_px(), 32);
   return features;
 }

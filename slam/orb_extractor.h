@@ -41,16 +41,18 @@ class FeatureGrid {
   Eigen::Vector2d min_ = Eigen::Vector2d::Zero(), max_ = Eigen::Vector2d::Zero();
   double cell_px_ = 1;
   int columns_ = 0, rows_ = 0;
-  std::vector<std::vector<int>> cells_;
+  std::vector<int> cell_start_;  // per cell, then the end
+  std::vector<int> indices_;     // point indices, cell by cell
 };
 
 struct Features {
-  std::vector<cv::KeyPoint> keypoints;     // distorted pixels at level 0, octave = level
+  std::vector<cv::Point2f> distorted_px;   // as the camera saw them, at level 0
   std::vector<Eigen::Vector2d> points_px;  // undistorted pixel coordinates
   std::vector<int> levels;
-  cv::Mat descriptors;  // N x 32 bytes
+  std::vector<float> angles_deg;  // orientation
+  cv::Mat descriptors;            // N x 32 bytes
   FeatureGrid grid;
-  size_t size() const { return keypoints.size(); }
+  size_t size() const { return points_px.size(); }
 };
 
 // The undistorted pixel coordinates of distorted pixels.

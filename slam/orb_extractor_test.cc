@@ -48,9 +48,9 @@ TEST(OrbExtractor, SpreadsFeaturesOverTheImage) {
   const Features features = orb.Extract(image);
   // Every cell of a 4x4 grid holds some features: no clumping on the strongest corners.
   int cells[4][4] = {};
-  for (const cv::KeyPoint& kp : features.keypoints)
-    ++cells[std::min(3, static_cast<int>(kp.pt.y * 4 / image.rows))]
-           [std::min(3, static_cast<int>(kp.pt.x * 4 / image.cols))];
+  for (const cv::Point2f& px : features.distorted_px)
+    ++cells[std::min(3, static_cast<int>(px.y * 4 / image.rows))]
+           [std::min(3, static_cast<int>(px.x * 4 / image.cols))];
   for (auto& row : cells)
     for (int count : row) EXPECT_GT(count, static_cast<int>(features.size()) / 64);
 }
@@ -74,13 +74,13 @@ TEST(OrbExtractor, DescriptorsMatchUnderRotationAndScale) {
     }
     if (best_d > 40) continue;
     ++tried;
-    const cv::Point2f p = a.keypoints[i].pt;
+    const cv::Point2f p = a.distorted_px[i];
     const cv::Point2f expected(
         static_cast<float>(rotation.at<double>(0, 0) * p.x + rotation.at<double>(0, 1) * p.y +
                            rotation.at<double>(0, 2)),
         static_cast<float>(rotation.at<double>(1, 0) * p.x + rotation.at<double>(1, 1) * p.y +
                            rotation.at<double>(1, 2)));
-    if (cv::norm(b.keypoints[static_cast<size_t>(best)].pt - expected) < 5) ++good;
+    if (cv::norm(b.distorted_px[static_cast<size_t>(best)] - expected) < 5) ++good;
   }
   EXPECT_GT(tried, 100);
   EXPECT_GT(good, 0.8 * tried);

@@ -93,12 +93,17 @@ void Slam::Finish() {
 
 void Slam::StartNewMap() {
   mapper_.WaitIdle();
-  maps_.push_back(std::make_unique<Map>());
+  maps_.push_back(std::make_unique<Map>(NextPointId()));
   mapper_.SetMap(maps_.back().get());
   tracker_.Reset();
   scale_total_ = 1;
   std::lock_guard lock(summary_mutex_);
   ++summary_.maps;
+}
+
+uint64_t Slam::NextPointId() const {
+  std::lock_guard lock(maps_.back()->mutex);
+  return maps_.back()->next_point_id();
 }
 
 TrackResult Slam::Track(const Frame& frame) {
@@ -146,7 +151,7 @@ TrackResult Slam::Track(const Frame& frame) {
   }
   if (outcome.discard_map) {
     mapper_.WaitIdle();
-    maps_.back() = std::make_unique<Map>();
+    maps_.back() = std::make_unique<Map>(NextPointId());
     mapper_.SetMap(maps_.back().get());
   }
   // Tracking time ends here: waiting for the mapper (offline mode) is not tracking.
@@ -173,7 +178,7 @@ TrackResult Slam::Track(const Frame& frame) {
     for (size_t i = 0; i < tracking.points.size(); ++i) {
       const MapPoint* p = tracking.points[i];
       if (p == nullptr || p->bad) continue;
-      const cv::Point2f& px = tracking.features.keypoints[i].pt;
+      const cv::Point2f& px = tracking.features.distorted_px[i];
       result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
     }
     KeyFrame* reference = tracker_.reference();

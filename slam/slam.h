@@ -67,7 +67,7 @@ struct SlamSummary {
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
-  double loop_closure_ms = 0;         // all maps, at Finish
+  double loop_closure_ms = 0;  // all maps, at Finish
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;
@@ -106,6 +106,7 @@ class Slam {
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   void StartNewMap();
+  uint64_t NextPointId() const;  // the first id of the next map's points
 
   SlamSettings settings_;
   CameraProfile camera_profile_;

@@ -48,6 +48,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
 
   std::lock_guard lock(map.mutex);
   FollowMapTransforms(map);
+  map.BeginTrackedFrame();
   for (auto& p : last_.points) p = Current(p);
   if (reference_ != nullptr && reference_->bad) reference_ = reference_->parent;
   // After a gap in the video the constant-velocity model knows nothing of the motion since.
