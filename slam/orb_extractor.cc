@@ -91,7 +91,7 @@ FeatureGrid::FeatureGrid(const std::vector<Eigen::Vector2d>& points_px,
 }
 
 void FeatureGrid::Query(const std::vector<Eigen::Vector2d>& points_px,
-                        const std::vector<int>& levels, const Eigen::Vector2d& centre_px,
+                        const std::vector<int8_t>& levels, const Eigen::Vector2d& centre_px,
                         double radius_px, int min_level, int max_level,
                         std::vector<int>& out) const {
   if (cell_start_.empty()) return;
@@ -232,7 +232,7 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
   features.angles_deg.resize(keypoints.size());
   for (size_t i = 0; i < keypoints.size(); ++i) {
     features.distorted_px[i] = keypoints[i].pt;
-    features.levels[i] = keypoints[i].octave;
+    features.levels[i] = static_cast<int8_t>(keypoints[i].octave);
     features.angles_deg[i] = keypoints[i].angle;
   }
   features.points_px = undistorter_.Undistort(features.distorted_px);

@@ -29,7 +29,7 @@ class FeatureGrid {
               const Eigen::Vector2d& max_px, double cell_px);
   // Indices of the points within radius_px of centre whose level is in [min_level, max_level]
   // (a negative max_level: no limit), appended to out.
-  void Query(const std::vector<Eigen::Vector2d>& points_px, const std::vector<int>& levels,
+  void Query(const std::vector<Eigen::Vector2d>& points_px, const std::vector<int8_t>& levels,
              const Eigen::Vector2d& centre_px, double radius_px, int min_level, int max_level,
              std::vector<int>& out) const;
   bool Contains(const Eigen::Vector2d& p_px) const {
@@ -46,9 +46,9 @@ class FeatureGrid {
 };
 
 struct Features {
-  std::vector<cv::Point2f> distorted_px;   // as the camera saw them, at level 0
+  std::vector<cv::Point2f> distorted_px;   // as the camera saw them, at level 0 (frames only)
   std::vector<Eigen::Vector2d> points_px;  // undistorted pixel coordinates
-  std::vector<int> levels;
+  std::vector<int8_t> levels;
   std::vector<float> angles_deg;  // orientation
   cv::Mat descriptors;            // N x 32 bytes
   FeatureGrid grid;

@@ -100,7 +100,7 @@ TEST(OrbExtractor, UndistortsKeypoints) {
 
 TEST(FeatureGrid, FindsPointsWithinRadiusAndLevels) {
   const std::vector<Eigen::Vector2d> points{{10, 10}, {12, 10}, {50, 50}, {11, 30}};
-  const std::vector<int> levels{0, 1, 0, 0};
+  const std::vector<int8_t> levels{0, 1, 0, 0};
   const FeatureGrid grid(points, {0, 0}, {100, 100}, 16);
   std::vector<int> found;
   grid.Query(points, levels, {10, 10}, 5, 0, -1, found);

@@ -20,6 +20,21 @@ MapPoint* Current(MapPoint* point) {
   return point != nullptr && point->bad ? nullptr : point;
 }
 
+// A keyframe of a tracked frame, without the distorted pixels that only the frame's own
+// result needs.
+std::unique_ptr<KeyFrame> KeyFrameOf(const TrackingFrame& frame,
+                                     const Eigen::Isometry3d& cam_from_world) {
+  auto keyframe = std::make_unique<KeyFrame>();
+  keyframe->frame_index = frame.index;
+  keyframe->t_s = frame.t_s;
+  keyframe->cam_from_world = cam_from_world;
+  keyframe->features = frame.features;
+  keyframe->features.distorted_px.clear();
+  keyframe->features.distorted_px.shrink_to_fit();
+  keyframe->points.assign(frame.features.size(), nullptr);
+  return keyframe;
+}
+
 }  // namespace
 
 Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbExtractor& orb,
@@ -146,17 +161,8 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
     return outcome;
   }
   std::lock_guard lock(map.mutex);
-  auto make_keyframe = [&](const TrackingFrame& source, const Eigen::Isometry3d& cam_from_world) {
-    auto kf = std::make_unique<KeyFrame>();
-    kf->frame_index = source.index;
-    kf->t_s = source.t_s;
-    kf->cam_from_world = cam_from_world;
-    kf->features = source.features;
-    kf->points.assign(source.features.size(), nullptr);
-    return map.AddKeyFrame(std::move(kf));
-  };
-  KeyFrame* first = make_keyframe(*init_reference_, Eigen::Isometry3d::Identity());
-  KeyFrame* second = make_keyframe(frame, attempt.reconstruction->cam2_from_cam1);
+  KeyFrame* first = map.AddKeyFrame(KeyFrameOf(*init_reference_, Eigen::Isometry3d::Identity()));
+  KeyFrame* second = map.AddKeyFrame(KeyFrameOf(frame, attempt.reconstruction->cam2_from_cam1));
   for (size_t k = 0; k < pairs.size(); ++k) {
     const auto& point = attempt.reconstruction->points_cam1[k];
     if (!point) continue;
@@ -460,13 +466,7 @@ bool Tracker::NeedKeyFrame(Map& map, const TrackingFrame& frame) const {
 }
 
 KeyFrame* Tracker::CreateKeyFrame(Map& map, const TrackingFrame& frame) {
-  auto keyframe = std::make_unique<KeyFrame>();
-  keyframe->frame_index = frame.index;
-  keyframe->t_s = frame.t_s;
-  keyframe->cam_from_world = frame.cam_from_world;
-  keyframe->features = frame.features;
-  keyframe->points.assign(frame.features.size(), nullptr);
-  KeyFrame* kf = map.AddKeyFrame(std::move(keyframe));
+  KeyFrame* kf = map.AddKeyFrame(KeyFrameOf(frame, frame.cam_from_world));
   for (size_t i = 0; i < frame.points.size(); ++i)
     if (MapPoint* p = frame.points[i]; p != nullptr && !p->bad && !frame.outlier[i])
       map.AddObservation(p, kf, static_cast<int>(i));
