@@ -61,10 +61,9 @@ MapPoint* Map::AddPoint(const Eigen::Vector3d& position_world, KeyFrame* referen
 }
 
 void Map::AddObservation(MapPoint* point, KeyFrame* keyframe, int keypoint) {
-  // A keyframe sees a point once: a second keypoint matched to it takes the first one's place.
   auto [observation, added] = point->observations.try_emplace(keyframe, keypoint);
-  if (!added) {
-    keyframe->points[static_cast<size_t>(observation->second)] = nullptr;
+  if (!added && observation->second != keypoint) {
+    point->held_twice = true;  // the earlier keypoint keeps it too, unrecorded
     observation->second = keypoint;
   }
   keyframe->points[static_cast<size_t>(keypoint)] = point;
@@ -113,8 +112,11 @@ size_t Map::FreeRetiredPoints() {
   // so a chain of replacements is freed from its start.
   size_t freed = 0;
   while (!retired_.empty() && retired_.front().tracked_frame + 2 <= tracked_frames_) {
-    freed += points_.erase(retired_.front().point_id);
+    const auto it = points_.find(retired_.front().point_id);
     retired_.pop_front();
+    if (it == points_.end() || it->second->held_twice) continue;
+    points_.erase(it);
+    ++freed;
   }
   return freed;
 }

@@ -42,6 +42,9 @@ struct MapPoint {
   int found = 1;    // frames that matched it
   bool bad = false;
   MapPoint* replaced_by = nullptr;
+  // A keyframe holds it at two keypoints (two matched in the frame it was made of); only the
+  // later one is among the observations, so it is never freed.
+  bool held_twice = false;
 
   double FoundRatio() const { return static_cast<double>(found) / visible; }
   // The pyramid level at which a camera at distance_m would see it.
@@ -92,9 +95,9 @@ class Map {
   // Descriptor (median of the observations), normal and distance range of a point.
   void UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb);
 
-  // A point that goes bad is freed once nothing can hold it: keyframes let go of it at once,
-  // the tracker's last frame as the next frame begins (the tracker calls BeginTrackedFrame
-  // then), the local mapper once it is done with a keyframe.
+  // A point that goes bad is freed once nothing can hold it: keyframes let go of it at once
+  // (but see held_twice), the tracker's last frame as the next frame begins (the tracker calls
+  // BeginTrackedFrame then), the local mapper once it is done with a keyframe.
   void BeginTrackedFrame() { ++tracked_frames_; }
   // Frees the points that went bad two or more tracked frames ago; for the local mapper,
   // between keyframes. Returns how many.

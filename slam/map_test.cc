@@ -91,17 +91,21 @@ TEST(Map, PointWithTooFewObservationsIsErased) {
   EXPECT_EQ(map.Counters().points, 0u);
 }
 
-TEST(Map, AKeyFrameSeesAPointOnce) {
+TEST(Map, APointAKeyFrameHoldsTwiceIsNeverFreed) {
   Map map;
   KeyFrame* kf = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 2);
   MapPoint* p = map.AddPoint({0, 0, 1}, kf);
   map.AddObservation(p, kf, 0);
   map.AddObservation(p, kf, 1);  // a second keypoint matched to the same point
-  EXPECT_EQ(kf->points[0], nullptr);
+  EXPECT_EQ(kf->points[0], p);
   EXPECT_EQ(kf->points[1], p);
   EXPECT_EQ(p->observations.at(kf), 1);
   map.ErasePoint(p);
-  EXPECT_EQ(kf->points[1], nullptr);  // no keyframe keeps a point that went bad
+  EXPECT_EQ(kf->points[0], p);  // unrecorded: the keyframe still points at it
+  map.BeginTrackedFrame();
+  map.BeginTrackedFrame();
+  EXPECT_EQ(map.FreeRetiredPoints(), 0u);
+  EXPECT_TRUE(kf->points[0]->bad);
 }
 
 TEST(Map, FreesABadPointOnceTheTrackerHasMovedOn) {
