@@ -25,7 +25,8 @@ int main() {
       const MapRun run = RunMapping(dir, settings, camera, options);
       std::string modes;
       for (const Refinement* r : {&run.map.paper, &run.map.amaius}) {
-        const ObjectMetrics m = EvaluateObjects(truth, ObjectsAsMapFile(*r));
+        const ObjectMetrics m =
+            EvaluateObjects(truth, ObjectsAsMapFile(*r), settings.detector.obstacle_classes);
         const ThresholdScore& s = m.all.scores[1];
         modes += fmt::format("{:.2f}/{:.2f}/{:.2f} {:.3f} ({:>2})       ", s.precision, s.recall,
                              s.f1, m.duplicate_rate, m.all.estimated);

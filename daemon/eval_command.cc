@@ -87,7 +87,8 @@ CommandLine ObjectsSpec() {
   return MapSpec("objects",
                  "Per-class Hungarian matching of estimated to true objects on centroid distance:\n"
                  "precision, recall and F1 at 0.25, 0.5 and 1 m, IoU, centroid and size errors,\n"
-                 "duplicates and phantoms.");
+                 "duplicates and phantoms. True objects of a class the detector does not report\n"
+                 "(detector.obstacle_classes) get their own rows, marked *, outside the totals.");
 }
 
 CommandLine PassagesSpec() {
@@ -114,7 +115,7 @@ int Print(const CommandLine& cli, const Metrics& metrics) {
 
 int Objects(const CommandLine& cli) {
   const auto [truth, estimate] = ReadMaps(cli);
-  return Print(cli, EvaluateObjects(truth, estimate));
+  return Print(cli, EvaluateObjects(truth, estimate, LoadCommon(cli).settings.detector.obstacle_classes));
 }
 
 int Passages(const CommandLine& cli) {

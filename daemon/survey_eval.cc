@@ -62,7 +62,8 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   const ViewMapping mapped =
       MapTrackedViews(s.views, s.detections, s.slam.snapshot, s.slam.frames, to_truth, s.camera,
                       s.settings.mapping, ReadRoutes(flight / "objects.json"));
-  e.objects = EvaluateObjects(truth_map, ObjectsAsMapFile(mapped.map.objects()));
+  e.objects = EvaluateObjects(truth_map, ObjectsAsMapFile(mapped.map.objects()),
+                              s.settings.detector.obstacle_classes);
   e.passages = EvaluatePassages(truth_map, PassagesAsMapFile(mapped.map));
   return e;
 }

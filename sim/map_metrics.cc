@@ -59,7 +59,8 @@ double FootprintIoU(const MapObject& a, const MapObject& b) { return FootprintIo
 
 double BoxIoU3d(const MapObject& a, const MapObject& b) { return BoxIoU3d(BoxOf(a), BoxOf(b)); }
 
-ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate) {
+ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate,
+                              const std::vector<std::string>& detector_classes) {
   std::set<std::string> classes;
   for (const MapObject& o : truth.objects) classes.insert(o.class_name);
   for (const MapObject& o : estimate.objects) classes.insert(o.class_name);
@@ -73,6 +74,8 @@ ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate) {
     for (const MapObject& o : estimate.objects) if (o.class_name == name) e.push_back(&o);
     ObjectClassMetrics m;
     m.class_name = name;
+    m.scored = detector_classes.empty() ||
+               std::find(detector_classes.begin(), detector_classes.end(), name) != detector_classes.end();
     m.ground_truth = static_cast<int>(t.size());
     m.estimated = static_cast<int>(e.size());
     std::vector<int> true_positives;
@@ -101,6 +104,8 @@ ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate) {
       for (const MapObject* o : t) nearest = std::min(nearest, Distance(*o, *e[j]));
       (nearest <= kMatchM ? m.duplicates : m.phantoms)++;
     }
+    metrics.per_class.push_back(m);
+    if (!m.scored) continue;
     metrics.all.ground_truth += m.ground_truth;
     metrics.all.estimated += m.estimated;
     metrics.all.matched += m.matched;
@@ -108,7 +113,6 @@ ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate) {
     metrics.all.phantoms += m.phantoms;
     for (size_t k = 0; k < true_positives.size(); ++k) all_true_positives[k] += true_positives[k];
     all_iou_3d += iou_3d, all_iou_footprint += iou_footprint, all_centroid += centroid, all_size += size;
-    metrics.per_class.push_back(m);
   }
   Score(metrics.all, all_true_positives);
   if (metrics.all.matched > 0) {
@@ -177,7 +181,8 @@ std::string FormatText(const ObjectMetrics& metrics) {
                                  "class", "gt", "est", "P/R/F1 @0.25m", "P/R/F1 @0.5m", "P/R/F1 @1m",
                                  "IoU3d", "IoU2d", "cent_m", "size_m", "dup", "phan");
   auto row = [&](const ObjectClassMetrics& m) {
-    text += fmt::format("{:<14} {:>3} {:>3} ", m.class_name, m.ground_truth, m.estimated);
+    text += fmt::format("{:<14} {:>3} {:>3} ", m.scored ? m.class_name : m.class_name + " *", m.ground_truth,
+                        m.estimated);
     for (const ThresholdScore& s : m.scores) text += fmt::format(" {:.2f}/{:.2f}/{:.2f}", s.precision, s.recall, s.f1);
     text += fmt::format("  {:>5.2f} {:>5.2f} {:>6.3f} {:>6.3f} {:>4} {:>4}\n", m.mean_iou_3d, m.mean_iou_footprint,
                         m.mean_centroid_error_m, m.mean_size_error_m, m.duplicates, m.phantoms);
@@ -185,6 +190,10 @@ std::string FormatText(const ObjectMetrics& metrics) {
   for (const auto& m : metrics.per_class) row(m);
   row(metrics.all);
   text += fmt::format("duplicate rate {:.3f}\n", metrics.duplicate_rate);
+  if (std::any_of(metrics.per_class.begin(), metrics.per_class.end(),
+                  [](const ObjectClassMetrics& m) { return !m.scored; })) {
+    text += "* not a class the detector reports: not in the totals\n";
+  }
   return text;
 }
 
@@ -196,10 +205,10 @@ std::string FormatJson(const ObjectMetrics& metrics) {
                                    s.threshold_m, s.true_positives, s.precision, s.recall, s.f1));
     }
     return fmt::format(
-        R"({{"class": "{}", "ground_truth": {}, "estimated": {}, "count_error": {}, "scores": [{}], "matched": {}, )"
+        R"({{"class": "{}", "scored": {}, "ground_truth": {}, "estimated": {}, "count_error": {}, "scores": [{}], "matched": {}, )"
         R"("mean_iou_3d": {:.4f}, "mean_iou_footprint": {:.4f}, "mean_centroid_error_m": {:.4f}, )"
         R"("mean_size_error_m": {:.4f}, "duplicates": {}, "phantoms": {}}})",
-        m.class_name, m.ground_truth, m.estimated, m.estimated - m.ground_truth, fmt::join(scores, ", "), m.matched,
+        m.class_name, m.scored, m.ground_truth, m.estimated, m.estimated - m.ground_truth, fmt::join(scores, ", "), m.matched,
         m.mean_iou_3d, m.mean_iou_footprint, m.mean_centroid_error_m, m.mean_size_error_m, m.duplicates, m.phantoms);
   };
   std::vector<std::string> classes;

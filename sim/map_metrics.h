@@ -3,7 +3,9 @@
 // Objects: per class, Hungarian matching on centroid distance; precision, recall and F1 at
 // 0.25, 0.5 and 1.0 m; for pairs matched within 1 m, 3D and top-down footprint IoU, centroid
 // and size errors; duplicates (unmatched estimates within 1 m of a true object of their class)
-// and phantoms (estimates farther than 1 m from every true object of their class).
+// and phantoms (estimates farther than 1 m from every true object of their class). True objects
+// of a class the detector cannot report (a waste bin for a COCO detector) are listed on their own
+// rows but left out of the totals: no object map could name them.
 // Passages: each true passage takes the estimated passage nearest its narrowest point (within
 // 1 m); clear-width error and the pass / pinch / fail confusion (ADA 403.5.1 widths).
 #pragma once
@@ -27,6 +29,7 @@ struct ThresholdScore {
 
 struct ObjectClassMetrics {
   std::string class_name;
+  bool scored = true;  // false: not a class the detector reports, so not in the totals
   int ground_truth = 0, estimated = 0;
   std::vector<ThresholdScore> scores;  // at 0.25, 0.5, 1.0 m
   int matched = 0;                     // within 1 m
@@ -42,7 +45,9 @@ struct ObjectMetrics {
   double duplicate_rate = 0;  // duplicates / estimated
 };
 
-ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate);
+// detector_classes: the classes the map's detector reports; empty: every class is scored.
+ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate,
+                              const std::vector<std::string>& detector_classes = {});
 
 // Top-down intersection over union of two yawed footprints, and in 3D with the z extents.
 double FootprintIoU(const MapObject& a, const MapObject& b);

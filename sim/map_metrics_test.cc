@@ -49,6 +49,21 @@ TEST(MapMetrics, ClassesNeverMatchEachOther) {
   EXPECT_EQ(metrics.all.phantoms, 1);
 }
 
+TEST(MapMetrics, AClassTheDetectorCannotReportStaysOutOfTheTotals) {
+  MapFile truth, estimate;
+  truth.objects = {Chair(0, 0), {"waste bin", {3, 0, 0.3}, {0.35, 0.35, 0.6}, 0}};
+  estimate.objects = {Chair(0.1, 0)};
+  const ObjectMetrics all_scored = EvaluateObjects(truth, estimate);
+  EXPECT_DOUBLE_EQ(all_scored.all.scores[1].recall, 0.5);
+  const ObjectMetrics metrics = EvaluateObjects(truth, estimate, {"chair", "couch"});
+  EXPECT_EQ(metrics.all.ground_truth, 1);
+  EXPECT_DOUBLE_EQ(metrics.all.scores[1].recall, 1.0);
+  ASSERT_EQ(metrics.per_class.size(), 2u);
+  EXPECT_FALSE(metrics.per_class[1].scored);  // still reported, with its miss
+  EXPECT_EQ(metrics.per_class[1].ground_truth, 1);
+  EXPECT_NE(FormatText(metrics).find("waste bin *"), std::string::npos);
+}
+
 TEST(MapMetrics, IoUOfShiftedAndRotatedBoxes) {
   const MapObject a{"chair", {0, 0, 0.5}, {1, 1, 1}, 0};
   const MapObject shifted{"chair", {0.5, 0, 0.5}, {1, 1, 1}, 0};

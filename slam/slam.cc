@@ -35,7 +35,8 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
                            return MeasuredDisplacementBetween(from_t_s, to_t_s);
                          },
                          [this](double t_s) { return MeasuredHeightAt(t_s); }}),
-      tracker_(settings, camera_, orb_, mapper_) {
+      tracker_(settings, camera_, orb_, mapper_),
+      telemetry_(camera.body_from_cam.translation()) {
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
   tracker_.SetRotationSource([this](double t_s) -> std::optional<Eigen::Matrix3d> {
@@ -46,10 +47,8 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
   });
   tracker_.SetPositionSource([this](double t_s) -> std::optional<Eigen::Vector3d> {
     std::lock_guard lock(telemetry_mutex_);
-    auto position = telemetry_.PositionNear(t_s, 0.5);
-    // Only differences are used: the bias integrates with time.
-    if (position) position->head<2>() -= velocity_bias_m_s_ * t_s;
-    return position;
+    // Only differences are used: the bias's drift is taken off from the first sample on.
+    return telemetry_.PositionNear(t_s, 0.5, velocity_bias_m_s_);
   });
   mapping_thread_ = std::thread([this] { mapper_.Run(); });
 }
@@ -215,12 +214,12 @@ std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double fro
                                                                       double to_t_s) const {
   if (!settings_.telemetry_in_bundle_adjustment) return std::nullopt;
   std::lock_guard lock(telemetry_mutex_);
-  const auto from = telemetry_.PositionAt(from_t_s), to = telemetry_.PositionAt(to_t_s);
+  const auto from = telemetry_.PositionAt(from_t_s, velocity_bias_m_s_),
+             to = telemetry_.PositionAt(to_t_s, velocity_bias_m_s_);
   if (!from || !to) return std::nullopt;
   const double dt = to_t_s - from_t_s;
   MeasuredDisplacement measured;
   measured.displacement_m = *to - *from;
-  measured.displacement_m.head<2>() -= velocity_bias_m_s_ * dt;
   // Velocity noise and the wire's rounding integrate to about 1 cm plus 3 cm per second; the
   // height is measured directly.
   measured.sigma_m = Eigen::Vector3d(0.01 + 0.03 * dt, 0.01 + 0.03 * dt, 0.015);
@@ -263,6 +262,7 @@ void Slam::AlignWithTelemetry(Map& map) {
     } else {
       AlignmentSettings alignment;
       alignment.min_path_m = settings_.scale_min_path_m;
+      alignment.bias_sigma_m_s = settings_.telemetry_bias_sigma_m_s;
       alignment.anchor = anchor;
       estimate = EstimateWindowAlignment(poses, telemetry_, body_from_cam, alignment);
     }

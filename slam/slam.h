@@ -119,7 +119,8 @@ class Slam {
 
   mutable std::mutex telemetry_mutex_;
   TelemetryTrack telemetry_;
-  Eigen::Vector2d velocity_bias_m_s_ = Eigen::Vector2d::Zero();  // the alignment's latest estimate
+  Eigen::Vector2d velocity_bias_m_s_ =
+      Eigen::Vector2d::Zero();  // the alignment's latest, heading frame
 
   struct FrameRecord {
     double t_s;

@@ -21,6 +21,9 @@ Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
+// The heading frame (x forward, y left, level) in T.
+Eigen::Matrix2d Heading(double yaw) { return Eigen::Rotation2Dd(yaw).toRotationMatrix(); }
+
 double AngleDeg(const Eigen::Matrix3d& r) { return Eigen::AngleAxisd(r).angle() * 180 / M_PI; }
 
 struct Rotations {
@@ -71,7 +74,9 @@ void TelemetryTrack::Add(const TelemetrySample& sample) {
                             sample.velocity_up_m_s);
   Sample s{t,
            Eigen::Vector3d(0, 0, sample.height_m),
+           Eigen::Vector3d::Zero(),
            velocity,
+           Eigen::Matrix2d::Zero(),
            sample.roll_rad,
            sample.pitch_rad,
            sample.yaw_rad};
@@ -79,22 +84,40 @@ void TelemetryTrack::Add(const TelemetrySample& sample) {
     const Sample& last = samples_.back();
     if (t <= last.t_s) return;
     // Trapezoid rule in x and y; the height is measured.
-    const Eigen::Vector3d step = 0.5 * (last.velocity_T + velocity) * (t - last.t_s);
-    s.position_T.head<2>() = last.position_T.head<2>() + step.head<2>();
+    const double dt = t - last.t_s;
+    s.body_T.head<2>() = last.body_T.head<2>() + 0.5 * (last.velocity_T + velocity).head<2>() * dt;
+    s.heading_integral_s =
+        last.heading_integral_s + 0.5 * (Heading(last.yaw) + Heading(s.yaw)) * dt;
   }
+  s.position_T = s.body_T + Attitude(s.roll, s.pitch, s.yaw) * cam_in_body_m_;
   samples_.push_back(s);
 }
 
-std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s) const {
+std::optional<TelemetryTrack::Interpolated> TelemetryTrack::InterpolatedAt(double t_s) const {
   if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s)
     return std::nullopt;
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
                              [](const Sample& s, double t) { return s.t_s < t; });
-  if (it == samples_.begin()) return it->position_T;
+  if (it == samples_.begin()) return Interpolated{it->position_T, it->heading_integral_s};
   const Sample& b = *it;
   const Sample& a = *(it - 1);
   const double f = (t_s - a.t_s) / (b.t_s - a.t_s);
-  return Eigen::Vector3d((1 - f) * a.position_T + f * b.position_T);
+  return Interpolated{(1 - f) * a.position_T + f * b.position_T,
+                      (1 - f) * a.heading_integral_s + f * b.heading_integral_s};
+}
+
+std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s,
+                                                          const Eigen::Vector2d& bias_m_s) const {
+  auto at = InterpolatedAt(t_s);
+  if (!at) return std::nullopt;
+  at->position_T.head<2>() -= at->heading_integral_s * bias_m_s;
+  return at->position_T;
+}
+
+std::optional<Eigen::Matrix2d> TelemetryTrack::HeadingIntegralAt(double t_s) const {
+  const auto at = InterpolatedAt(t_s);
+  if (!at) return std::nullopt;
+  return at->heading_integral_s;
 }
 
 std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
@@ -119,14 +142,17 @@ std::optional<Eigen::Matrix3d> TelemetryTrack::RotationNear(double t_s, double m
   return RotationAt(t_s);
 }
 
-std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double t_s, double max_age_s) const {
+std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double t_s, double max_age_s,
+                                                            const Eigen::Vector2d& bias_m_s) const {
   if (!samples_.empty() && t_s > samples_.back().t_s && t_s - samples_.back().t_s <= max_age_s) {
     const Sample& last = samples_.back();
+    const double dt = t_s - last.t_s;
     Eigen::Vector3d position = last.position_T;
-    position.head<2>() += last.velocity_T.head<2>() * (t_s - last.t_s);
+    position.head<2>() += (last.velocity_T.head<2>() - Heading(last.yaw) * bias_m_s) * dt -
+                          last.heading_integral_s * bias_m_s;
     return position;
   }
-  return PositionAt(t_s);
+  return PositionAt(t_s, bias_m_s);
 }
 
 std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
@@ -135,13 +161,16 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
                                                          const AlignmentSettings& settings) {
   std::vector<KeyframePose> used;
   std::vector<Eigen::Vector3d> q;
+  std::vector<Eigen::Matrix2d> heading_integral;
   std::vector<Eigen::Matrix3d> rotation_samples;
   for (const KeyframePose& kf : keyframes) {
     const auto position = track.PositionAt(kf.t_s);
     const auto attitude = track.RotationAt(kf.t_s);
-    if (!position || !attitude) continue;
+    const auto heading = track.HeadingIntegralAt(kf.t_s);
+    if (!position || !attitude || !heading) continue;
     used.push_back(kf);
     q.push_back(*position);
+    heading_integral.push_back(*heading);
     rotation_samples.push_back(*attitude * body_from_cam * kf.world_from_cam.linear().transpose());
   }
   if (used.size() < 3) return std::nullopt;
@@ -151,7 +180,7 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
 
   struct Pair {
     Eigen::Vector3d dq, a;
-    double dt;
+    Eigen::Matrix2d dh;  // heading integral over the pair
   };
   std::vector<Pair> pairs;
   double path = 0;
@@ -162,16 +191,17 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
       if (dt < settings.min_pair_s) continue;
       pairs.push_back(
           {q[j] - q[i],
-           R * (used[j].world_from_cam.translation() - used[i].world_from_cam.translation()), dt});
+           R * (used[j].world_from_cam.translation() - used[i].world_from_cam.translation()),
+           heading_integral[j] - heading_integral[i]});
       break;
     }
   }
   if (pairs.size() < 3 || path < settings.min_path_m) return std::nullopt;
 
-  // x = (s, bx, by); three rows per pair, Huber weights from the residuals' MAD.
+  // x = (s, b_forward, b_left); three rows per pair, Huber weights from the residuals' MAD.
   Eigen::Vector3d x(1, 0, 0);
   std::vector<double> weight(pairs.size(), 1.0);
-  double sigma_residual = 0;
+  double sigma_residual = 0.01;
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   for (int iteration = 0; iteration < 8; ++iteration) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
@@ -179,17 +209,24 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
     for (size_t k = 0; k < pairs.size(); ++k) {
       const Pair& p = pairs[k];
       Eigen::Matrix3d J;  // d(residual)/dx, rows x y z
-      J << p.a.x(), p.dt, 0, p.a.y(), 0, p.dt, p.a.z(), 0, 0;
+      J << p.a.x(), p.dh(0, 0), p.dh(0, 1), p.a.y(), p.dh(1, 0), p.dh(1, 1), p.a.z(), 0, 0;
       A += weight[k] * J.transpose() * J;
       b += weight[k] * J.transpose() * p.dq;
+    }
+    if (settings.bias_sigma_m_s > 0) {
+      // In the rows' units: a residual component's variance is sigma_residual^2 / 3.
+      const double prior =
+          sigma_residual * sigma_residual / 3 / std::pow(settings.bias_sigma_m_s, 2);
+      A(1, 1) += prior;
+      A(2, 2) += prior;
     }
     if (std::abs(A.determinant()) < 1e-12) return std::nullopt;
     x = A.ldlt().solve(b);
     information = A;
     std::vector<double> residuals;
     for (const Pair& p : pairs) {
-      const Eigen::Vector3d predicted(x(0) * p.a.x() + x(1) * p.dt, x(0) * p.a.y() + x(2) * p.dt,
-                                      x(0) * p.a.z());
+      Eigen::Vector3d predicted = x(0) * p.a;
+      predicted.head<2>() += p.dh * x.tail<2>();
       residuals.push_back((p.dq - predicted).norm());
     }
     std::vector<double> sorted = residuals;
@@ -209,14 +246,15 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   const Eigen::Matrix3d covariance = information.inverse() * (sigma_residual * sigma_residual / 3);
   estimate.scale_sigma = std::sqrt(std::max(0.0, covariance(0, 0)));
   estimate.velocity_bias_m_s = x.tail<2>();
-  const auto anchor_q = settings.anchor ? track.PositionAt(settings.anchor->t_s) : std::nullopt;
+  const auto anchor_q = settings.anchor
+                            ? track.PositionAt(settings.anchor->t_s, estimate.velocity_bias_m_s)
+                            : std::nullopt;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < used.size(); ++i) {
     Eigen::Vector3d target = q[i];
     if (anchor_q) {
-      const double dt = used[i].t_s - settings.anchor->t_s;
       target.head<2>() = settings.anchor->centre_T.head<2>() + (q[i] - *anchor_q).head<2>() -
-                         estimate.velocity_bias_m_s * dt;
+                         heading_integral[i] * estimate.velocity_bias_m_s;
     }
     offset += target - x(0) * (R * used[i].world_from_cam.translation());
   }

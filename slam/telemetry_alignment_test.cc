@@ -21,28 +21,35 @@ struct Flight {
 
 constexpr double kRadiusM = 1.5, kSpeedM_s = 0.3;
 
+// The drone of MakeFlight goes round a loop at 0.3 m/s on average, 0.15 m/s faster or slower.
+double PathAngle(double t_s) { return (kSpeedM_s * t_s + 0.3 * std::sin(0.5 * t_s)) / kRadiusM; }
+double Speed(double t_s) { return kSpeedM_s + 0.15 * std::cos(0.5 * t_s); }
+
 // Where the drone of MakeFlight is at t_s (frame T, which starts under it).
 Eigen::Vector3d TruePosition(double t_s) {
-  const double angle = kSpeedM_s * t_s / kRadiusM;
+  const double angle = PathAngle(t_s);
   return {kRadiusM * std::sin(angle), kRadiusM * (1 - std::cos(angle)), 1.2 + 0.1 * std::sin(t_s)};
 }
 
-// A drone flying a loop at 0.3 m/s with yaw following the path; the SLAM sees it at 1/scale
-// in a frame turned by slam_from_world.
+struct FlightLook {
+  double facing_rad = 0;  // heading against the path's direction (pi/2: facing the loop's centre)
+  double look_around_rad = 0;  // amplitude of a slow swing of the heading about it
+};
+
+// A drone flying the loop; its velocity sensor has a constant bias in its heading frame
+// (forward, left). The SLAM sees it at 1/scale in a frame turned by slam_from_world.
 Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
-                  const Eigen::Vector2d& bias_m_s, double noise_m_s) {
+                  const Eigen::Vector2d& bias_m_s, double noise_m_s, const FlightLook& look = {}) {
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0, noise_m_s);
   Flight flight;
-  const double radius = kRadiusM, speed = kSpeedM_s;
   for (double t = 0; t <= 40; t += 0.1) {
-    const double angle = speed * t / radius;
-    const double yaw = angle;  // heading along the path
+    const double off_path = look.facing_rad + look.look_around_rad * std::sin(0.25 * t);
+    const double yaw = PathAngle(t) + off_path;
     TelemetrySample s;
     s.t = FromSeconds(t);
-    s.velocity_forward_m_s =
-        speed + bias_m_s.x() * std::cos(yaw) + bias_m_s.y() * std::sin(yaw) + noise(rng);
-    s.velocity_left_m_s = -bias_m_s.x() * std::sin(yaw) + bias_m_s.y() * std::cos(yaw) + noise(rng);
+    s.velocity_forward_m_s = Speed(t) * std::cos(off_path) + bias_m_s.x() + noise(rng);
+    s.velocity_left_m_s = -Speed(t) * std::sin(off_path) + bias_m_s.y() + noise(rng);
     s.velocity_up_m_s = 0.1 * std::cos(t);
     s.height_m = 1.2 + 0.1 * std::sin(t);
     s.yaw_rad = yaw;
@@ -65,20 +72,34 @@ Flight MakeFlight(double scale, const Eigen::Matrix3d& slam_from_world,
 TEST(TelemetryAlignment, RecoversScaleAndGravityOverAWindow) {
   const Eigen::Matrix3d slam_from_world =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
-  const Flight flight = MakeFlight(4.0, slam_from_world, {0.02, -0.01}, 0.03);
+  const Flight flight = MakeFlight(4.0, slam_from_world, {0.012, -0.008}, 0.03, {0, 0.6});
   TelemetryTrack track;
   for (const auto& s : flight.telemetry) track.Add(s);
   const auto estimate = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {});
   ASSERT_TRUE(estimate);
-  EXPECT_NEAR(estimate->world_T_from_slam.scale, 4.0, 0.04);
+  EXPECT_NEAR(estimate->world_T_from_slam.scale, 4.0, 0.06);
   EXPECT_LT(estimate->scale_sigma, 0.04);
   EXPECT_GT(estimate->scale_sigma, 0);
   // The map's z lands on the vertical.
   const Eigen::Vector3d up =
       estimate->world_T_from_slam.rotation * slam_from_world * Eigen::Vector3d::UnitZ();
   EXPECT_LT(std::acos(std::min(1.0, up.z())) * 180 / M_PI, 0.5);
-  EXPECT_NEAR(estimate->velocity_bias_m_s.x(), 0.02, 0.01);
-  EXPECT_NEAR(estimate->velocity_bias_m_s.y(), -0.01, 0.01);
+  EXPECT_NEAR(estimate->velocity_bias_m_s.x(), 0.012, 0.006);
+  EXPECT_NEAR(estimate->velocity_bias_m_s.y(), -0.008, 0.006);
+}
+
+// Facing the loop's centre, the drone moves sideways all along: a bias of its sideways velocity
+// lengthens or shortens every displacement alike, which a bias in the world frame cannot
+// describe and the scale would take up (5 % here).
+TEST(TelemetryAlignment, ABiasThatTurnsWithTheDroneIsNotTakenForScale) {
+  const Flight flight =
+      MakeFlight(4.0, Eigen::Matrix3d::Identity(), {0, 0.015}, 0.03, {M_PI / 2, 0});
+  TelemetryTrack track;
+  for (const auto& s : flight.telemetry) track.Add(s);
+  const auto estimate = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {});
+  ASSERT_TRUE(estimate);
+  EXPECT_NEAR(estimate->world_T_from_slam.scale, 4.0, 0.04);
+  EXPECT_NEAR(estimate->velocity_bias_m_s.y(), 0.015, 0.005);
 }
 
 // A later map of the flight, after the dead reckoning drifted 20 cm (a gust, not a bias):
@@ -155,6 +176,27 @@ TEST(TelemetryTrack, IntegratesVelocityAndKeepsHeight) {
   EXPECT_NEAR(ahead->z(), 2.0, 1e-9);
   EXPECT_NEAR(track.PositionNear(0.55, 0.5)->y(), 0.55, 1e-9);
   EXPECT_FALSE(track.PositionNear(1.8, 0.5));
+  // A forward bias of 0.1 m/s, taken off: the drone went 0.9 m along +y by 1 s, 1.17 m by 1.3 s.
+  const Eigen::Vector2d bias(0.1, 0);
+  EXPECT_NEAR(track.PositionAt(1.0, bias)->y(), 0.9, 1e-9);
+  EXPECT_NEAR(track.PositionNear(1.3, 0.5, bias)->y(), 1.17, 1e-9);
+  EXPECT_NEAR(track.HeadingIntegralAt(1.0)->col(0).y(), 1.0, 1e-9);
+}
+
+TEST(TelemetryTrack, GivesTheCameraPositionAsTheDroneTurns) {
+  TelemetryTrack track(Eigen::Vector3d(0.04, 0, 0.01));  // the lens 4 cm ahead, 1 cm up
+  for (int i = 0; i <= 10; ++i) {
+    TelemetrySample s;
+    s.t = FromSeconds(i * 0.1);
+    s.yaw_rad = i * 0.1 * M_PI;  // turning on the spot, half a turn in 1 s
+    s.height_m = 1.0;
+    track.Add(s);
+  }
+  const auto start = track.PositionAt(0.0), end = track.PositionAt(1.0);
+  ASSERT_TRUE(start && end);
+  EXPECT_NEAR((*end - *start).x(), -0.08, 1e-9);
+  EXPECT_NEAR((*end - *start).y(), 0, 1e-9);
+  EXPECT_NEAR(end->z(), 1.01, 1e-9);
 }
 
 }  // namespace

@@ -37,8 +37,9 @@ TEST(MappingOnSimulatedFlight, FindsTheBenchJudgesThePassageAndWritesTheExports)
   EXPECT_EQ(run.map.paper.stages.raw, run.map.amaius.stages.raw);  // the same volumes, both ways
 
   const MapFile truth = ReadMapFile(dir / "objects.json");
-  const ObjectMetrics amaius = EvaluateObjects(truth, ObjectsAsMapFile(run.map.amaius));
-  const ObjectMetrics paper = EvaluateObjects(truth, ObjectsAsMapFile(run.map.paper));
+  const auto& classes = settings.detector.obstacle_classes;
+  const ObjectMetrics amaius = EvaluateObjects(truth, ObjectsAsMapFile(run.map.amaius), classes);
+  const ObjectMetrics paper = EvaluateObjects(truth, ObjectsAsMapFile(run.map.paper), classes);
   const auto bench =
       std::find_if(amaius.per_class.begin(), amaius.per_class.end(),
                    [](const ObjectClassMetrics& m) { return m.class_name == "bench"; });
