@@ -146,7 +146,7 @@ mapping:
   cell_m: 0.05                  # occupancy grid cell
   floor_clearance_m: 0.05       # map points this far above the floor are obstacles
   headroom_m: 2.03              # up to this height (ADA 307.4)
-  min_points_per_cell: 2        # map points that make a cell occupied
+  min_points_per_cell: 4        # map points that make a cell occupied
   passage_max_width_m: 1.8      # free space narrower than this is a passage
   passage_min_length_m: 0.3
   turning_diameter_m: 1.525     # ADA 304.3 turning space

@@ -195,7 +195,7 @@ struct MappingSettings {
   double cell_m = 0.05;                  // occupancy grid
   double floor_clearance_m = 0.05;       // map points this far above the floor count as obstacles
   double headroom_m = 2.03;              // up to this height (ADA 307.4)
-  int min_points_per_cell = 2;
+  int min_points_per_cell = 4;
   double passage_max_width_m = 1.8;      // free space narrower than this is a passage
   double passage_min_length_m = 0.3;
   double turning_diameter_m = 1.525;     // ADA 304.3
