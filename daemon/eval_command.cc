@@ -97,11 +97,16 @@ CommandLine PassagesSpec() {
                  "(pass >= 915 mm, pinch >= 815 mm, fail below).");
 }
 
-std::pair<MapFile, MapFile> ReadMaps(const CommandLine& cli) {
+struct MapsToCompare {
+  MapFile truth, estimate;
+  Settings settings;
+};
+
+MapsToCompare ReadMaps(const CommandLine& cli) {
   if (!cli.Has("gt") || !cli.Has("est")) throw UsageError("--gt and --est are required");
-  LoadCommon(cli);
+  Settings settings = LoadCommon(cli).settings;
   try {
-    return {ReadMapFile(cli.Get("gt")), ReadMapFile(cli.Get("est"))};
+    return {ReadMapFile(cli.Get("gt")), ReadMapFile(cli.Get("est")), std::move(settings)};
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
@@ -114,13 +119,13 @@ int Print(const CommandLine& cli, const Metrics& metrics) {
 }
 
 int Objects(const CommandLine& cli) {
-  const auto [truth, estimate] = ReadMaps(cli);
-  return Print(cli, EvaluateObjects(truth, estimate, LoadCommon(cli).settings.detector.obstacle_classes));
+  const MapsToCompare maps = ReadMaps(cli);
+  return Print(cli, EvaluateObjects(maps.truth, maps.estimate, maps.settings.detector.obstacle_classes));
 }
 
 int Passages(const CommandLine& cli) {
-  const auto [truth, estimate] = ReadMaps(cli);
-  return Print(cli, EvaluatePassages(truth, estimate));
+  const MapsToCompare maps = ReadMaps(cli);
+  return Print(cli, EvaluatePassages(maps.truth, maps.estimate));
 }
 
 CommandLine SurveySpec() {

@@ -119,8 +119,8 @@ class Slam {
 
   mutable std::mutex telemetry_mutex_;
   TelemetryTrack telemetry_;
-  Eigen::Vector2d velocity_bias_m_s_ =
-      Eigen::Vector2d::Zero();  // the alignment's latest, heading frame
+  // The alignment's latest estimate of the velocity bias, in the heading frame.
+  Eigen::Vector2d velocity_bias_m_s_ = Eigen::Vector2d::Zero();
 
   struct FrameRecord {
     double t_s;
