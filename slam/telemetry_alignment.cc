@@ -201,7 +201,7 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   // x = (s, b_forward, b_left); three rows per pair, Huber weights from the residuals' MAD.
   Eigen::Vector3d x(1, 0, 0);
   std::vector<double> weight(pairs.size(), 1.0);
-  double sigma_residual = 0.01;
+  double sigma_residual = 0.01;  // a first guess, for the bias prior's weight on the first pass
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   for (int iteration = 0; iteration < 8; ++iteration) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
