@@ -138,6 +138,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("telemetry_height_sigma_m", slam.telemetry_height_sigma_m, 0.0, 10.0);
   reader.Read("telemetry_bias_sigma_m_s", slam.telemetry_bias_sigma_m_s, 0.0, 1.0);
   reader.Read("loop_closure", slam.loop_closure);
+  reader.Read("final_adjustment_iterations", slam.final_adjustment_iterations, 0, 1000);
 }
 
 void Bind(ConfigReader& reader, MappingSettings& m) {

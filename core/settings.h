@@ -152,6 +152,7 @@ struct SlamSettings {
   double telemetry_height_sigma_m = 0.02;  // metric maps: frame and keyframe centres held to the measured height (0: off)
   double telemetry_bias_sigma_m_s = 0.01;  // prior on the velocity sensor's bias in the heading frame (0: none)
   bool loop_closure = true;        // at the end, keyframes that see again what older ones saw are tied to them
+  int final_adjustment_iterations = 20;  // at the end, metric maps adjusted whole with the telemetry (0: off)
   bool operator==(const SlamSettings&) const = default;
 };
 

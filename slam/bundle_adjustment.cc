@@ -164,6 +164,34 @@ Problem Collect(const std::vector<KeyFrame*>& free_keyframes,
   return problem;
 }
 
+// Ties consecutive keyframes in time (at least one of each pair free) to the telemetry's
+// displacement between them and, with `heights`, each free keyframe to its measured height.
+void AddTelemetryTerms(const TelemetryTerms& telemetry, bool heights, Problem& problem,
+                       BaReport& report) {
+  if (telemetry.displacements) {
+    std::vector<size_t> order(problem.poses.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return problem.keyframes[a]->t_s < problem.keyframes[b]->t_s;
+    });
+    for (size_t k = 0; k + 1 < order.size(); ++k) {
+      const size_t a = order[k], b = order[k + 1];
+      if (problem.pose_fixed[a] && problem.pose_fixed[b]) continue;
+      if (const auto measured =
+              telemetry.displacements(problem.keyframes[a]->t_s, problem.keyframes[b]->t_s))
+        problem.displacements.push_back({a, b, *measured});
+    }
+    report.displacements = static_cast<int>(problem.displacements.size());
+  }
+  if (heights && telemetry.heights) {
+    for (size_t i = 0; i < problem.poses.size(); ++i)
+      if (!problem.pose_fixed[i])
+        if (const auto measured = telemetry.heights(problem.keyframes[i]->t_s))
+          problem.heights.push_back({i, *measured});
+    report.heights = static_cast<int>(problem.heights.size());
+  }
+}
+
 void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::atomic<bool>* abort,
            double max_seconds) {
   ceres::Problem::Options problem_options;
@@ -351,31 +379,11 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
     report.observations = static_cast<int>(problem.observations.size());
   }
   if (problem.observations.empty()) return report;
-  if (metric && telemetry.displacements) {
-    // Consecutive keyframes of the window in time, at least one of each pair free.
-    std::vector<size_t> order(problem.poses.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      return problem.keyframes[a]->t_s < problem.keyframes[b]->t_s;
-    });
-    for (size_t k = 0; k + 1 < order.size(); ++k) {
-      const size_t a = order[k], b = order[k + 1];
-      if (problem.pose_fixed[a] && problem.pose_fixed[b]) continue;
-      if (const auto measured =
-              telemetry.displacements(problem.keyframes[a]->t_s, problem.keyframes[b]->t_s))
-        problem.displacements.push_back({a, b, *measured});
-    }
-    report.displacements = static_cast<int>(problem.displacements.size());
-  }
-  // One fixed keyframe (a young map, whose keyframes all see each other) leaves the window
-  // free to scale about it: measured heights would then set its scale from centimetres of
-  // height change, so they join only a window that two or more fixed keyframes hold.
-  if (metric && telemetry.heights && report.fixed_keyframes >= 2) {
-    for (size_t i = 0; i < problem.poses.size(); ++i)
-      if (!problem.pose_fixed[i])
-        if (const auto measured = telemetry.heights(problem.keyframes[i]->t_s))
-          problem.heights.push_back({i, *measured});
-    report.heights = static_cast<int>(problem.heights.size());
+  if (metric) {
+    // One fixed keyframe (a young map, whose keyframes all see each other) leaves the window
+    // free to scale about it: measured heights would then set its scale from centimetres of
+    // height change, so they join only a window that two or more fixed keyframes hold.
+    AddTelemetryTerms(telemetry, report.fixed_keyframes >= 2, problem, report);
   }
   Solve(problem, camera, settings.max_iterations, abort, settings.max_seconds);
   std::lock_guard lock(map.mutex);
@@ -386,13 +394,14 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
 }
 
 BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,
-                                int iterations) {
+                                int iterations, const TelemetryTerms& telemetry) {
   BaReport report;
   std::vector<KeyFrame*> keyframes = map.KeyFrames();
   if (keyframes.empty()) return report;
   std::vector<KeyFrame*> fixed{keyframes.front()};
   keyframes.erase(keyframes.begin());
   Problem problem = Collect(keyframes, fixed, map.Points(), orb);
+  if (map.metric) AddTelemetryTerms(telemetry, true, problem, report);
   // Offline and bounded by its iterations; the time limit only guards against a runaway.
   constexpr double kMaxSolverS = 120;
   Solve(problem, camera, iterations, nullptr, kMaxSolverS);

@@ -75,8 +75,11 @@ BaReport LocalBundleAdjustment(Map& map, KeyFrame* keyframe, const Pinhole& came
                                const std::atomic<bool>* abort,
                                const TelemetryTerms& telemetry = {});
 
-// Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex.
+// Adjusts every keyframe (the first fixed) and point; the caller holds the map mutex. On a
+// metric map the telemetry (when given) ties every pair of consecutive keyframes and holds
+// each keyframe's height, so drift the images alone cannot see (two legs of a flight that
+// never see the same things) is pulled back to what the drone measured.
 BaReport GlobalBundleAdjustment(Map& map, const Pinhole& camera, const OrbExtractor& orb,
-                                int iterations);
+                                int iterations, const TelemetryTerms& telemetry = {});
 
 }  // namespace amaius::slam

@@ -280,5 +280,35 @@ TEST(GlobalBundleAdjustment, ReducesTheReprojectionError) {
   EXPECT_EQ(keyframes[0]->cam_from_world.translation(), Eigen::Vector3d::Zero());  // held fixed
 }
 
+// The line of keyframes, with the telemetry measuring every step 5 % longer than the map has
+// it: the images leave a map's scale free, so adjusted whole it takes the telemetry's; without
+// it, or on a map not yet metric, it keeps its own.
+double LengthAfterTelemetry5PercentLonger(bool with_telemetry, bool metric) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  LineOfKeyFrames line;
+  line.map.metric = metric;
+  std::vector<Eigen::Vector3d> centre_m;
+  for (KeyFrame* kf : line.keyframes) centre_m.push_back(kf->CentreWorld());
+  const double length_m = line.Length();
+  TelemetryTerms telemetry;
+  if (with_telemetry)
+    telemetry.displacements = [&](double from_t_s,
+                                  double to_t_s) -> std::optional<MeasuredDisplacement> {
+      const Eigen::Vector3d step_m =
+          centre_m[static_cast<size_t>(to_t_s)] - centre_m[static_cast<size_t>(from_t_s)];
+      return MeasuredDisplacement{1.05 * step_m, Eigen::Vector3d::Constant(0.005)};
+    };
+  const BaReport report = GlobalBundleAdjustment(line.map, kCamera, orb, 20, telemetry);
+  EXPECT_TRUE(report.applied);
+  EXPECT_EQ(report.displacements, with_telemetry && metric ? 7 : 0);  // one per step
+  return line.Length() / length_m;
+}
+
+TEST(GlobalBundleAdjustment, TheTelemetrySetsTheScaleOfAMetricMap) {
+  EXPECT_NEAR(LengthAfterTelemetry5PercentLonger(false, true), 1.0, 1e-3);
+  EXPECT_NEAR(LengthAfterTelemetry5PercentLonger(true, true), 1.05, 0.005);
+  EXPECT_NEAR(LengthAfterTelemetry5PercentLonger(true, false), 1.0, 1e-3);
+}
+
 }  // namespace
 }  // namespace amaius::slam

@@ -190,7 +190,7 @@ std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
 }  // namespace
 
 LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor& orb,
-                             const HeightSource& heights, const LoopClosureSettings& settings) {
+                             const TelemetryTerms& telemetry, const LoopClosureSettings& settings) {
   LoopClosureReport report;
   const std::vector<KeyFrame*> keyframes = map.KeyFrames();
   const MatchContext context{camera, orb};
@@ -204,7 +204,8 @@ LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor
   report.loops = static_cast<int>(loops.size());
   if (loops.empty()) return report;
 
-  const auto corrected = OptimisePoseGraph(keyframes, map.keyframe_origin(), loops, heights);
+  const auto corrected =
+      OptimisePoseGraph(keyframes, map.keyframe_origin(), loops, telemetry.heights);
   // Each point moves with the keyframe that made it (or its first one left).
   for (MapPoint* point : map.Points()) {
     KeyFrame* reference = point->reference;
@@ -232,7 +233,7 @@ LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor
   for (KeyFrame* kf : map.KeyFrames()) map.UpdateConnections(kf);
   for (MapPoint* point : map.Points()) map.UpdatePointAppearance(point, orb);
   report.bundle_adjustment =
-      GlobalBundleAdjustment(map, camera, orb, settings.bundle_adjustment_iterations);
+      GlobalBundleAdjustment(map, camera, orb, settings.bundle_adjustment_iterations, telemetry);
   return report;
 }
 

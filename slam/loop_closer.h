@@ -30,8 +30,9 @@ struct LoopClosureReport {
   BaReport bundle_adjustment;
 };
 
-// Closes the loops of `map` (the caller holds its mutex); heights may be empty.
+// Closes the loops of `map` (the caller holds its mutex); the telemetry (either part may be
+// empty) holds the pose graph's heights and joins the global adjustment.
 LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor& orb,
-                             const HeightSource& heights, const LoopClosureSettings& settings);
+                             const TelemetryTerms& telemetry, const LoopClosureSettings& settings);
 
 }  // namespace amaius::slam

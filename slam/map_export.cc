@@ -61,7 +61,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   out += fmt::format("scale_contradictions: {}\n", s.scale_contradictions);
   out += fmt::format("loops_closed: {}\n", s.loops_closed);
   out += fmt::format("loop_points_fused: {}\n", s.loop_points_fused);
-  out += fmt::format("loop_closure_ms: {:.0f}\n", s.loop_closure_ms);
+  out += fmt::format("finish_ms: {:.0f}\n", s.finish_ms);
   out += fmt::format("maps: {}\n", s.maps);
   out += fmt::format("keyframes: {}\n", s.keyframes);
   out += fmt::format("points: {}\n", s.points);

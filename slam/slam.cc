@@ -31,10 +31,9 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
           Pinhole::FromProfile(camera, orb_.undistorter().min_px(), orb_.undistorter().max_px())),
       mapper_(
           settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
-          TelemetryTerms{[this](double from_t_s, double to_t_s) {
-                           return MeasuredDisplacementBetween(from_t_s, to_t_s);
-                         },
-                         [this](double t_s) { return MeasuredHeightAt(t_s); }}),
+          TelemetryTerms{settings.telemetry_in_bundle_adjustment ? Telemetry().displacements
+                                                                 : DisplacementSource{},
+                         Telemetry().heights}),
       tracker_(settings, camera_, orb_, mapper_),
       telemetry_(camera.body_from_cam.translation()) {
   maps_.push_back(std::make_unique<Map>());
@@ -65,28 +64,35 @@ void Slam::AddTelemetry(const TelemetrySample& sample) {
 
 void Slam::Finish() {
   mapper_.WaitIdle();
-  if (!settings_.loop_closure) return;
-  const HeightSource heights = [this](double t_s) { return MeasuredHeightAt(t_s); };
+  const TelemetryTerms telemetry = Telemetry();
   for (size_t index = 0; index < maps_.size(); ++index) {
     Map& map = *maps_[index];
     const auto start = std::chrono::steady_clock::now();
     LoopClosureReport report;
+    BaReport adjustment;
     {
       std::lock_guard lock(map.mutex);
-      report = CloseLoops(map, camera_, orb_, map.metric ? heights : HeightSource{}, {});
+      if (settings_.loop_closure)
+        report = CloseLoops(map, camera_, orb_, map.metric ? telemetry : TelemetryTerms{}, {});
+      // Without a loop's adjustment, a metric map still gets one with the telemetry.
+      if (report.loops == 0 && map.metric && settings_.final_adjustment_iterations > 0)
+        adjustment = GlobalBundleAdjustment(map, camera_, orb_,
+                                            settings_.final_adjustment_iterations, telemetry);
     }
-    // The corrected map, aligned with the telemetry once more (the adjustment leaves its
-    // scale and tilt free).
-    if (report.loops > 0) AlignWithTelemetry(map);
+    // The corrected map, aligned with the telemetry once more.
+    if (report.loops > 0 || adjustment.applied) AlignWithTelemetry(map);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const BaReport& whole = report.loops > 0 ? report.bundle_adjustment : adjustment;
     ModuleLogger("slam")->info(
-        "map {}: {} loops closed, {} points fused, keyframes moved up to {:.3f} m, {:.0f} ms",
-        index, report.loops, report.points_fused, report.max_correction_m, ms);
+        "map {}: {} loops closed, {} points fused, keyframes moved up to {:.3f} m; {} keyframes "
+        "adjusted with {} telemetry displacements; {:.0f} ms",
+        index, report.loops, report.points_fused, report.max_correction_m, whole.keyframes,
+        whole.displacements, ms);
     std::lock_guard summary_lock(summary_mutex_);
     summary_.loops_closed += report.loops;
     summary_.loop_points_fused += report.points_fused;
-    summary_.loop_closure_ms += ms;
+    summary_.finish_ms += ms;
   }
 }
 
@@ -210,19 +216,29 @@ TrackResult Slam::Track(const Frame& frame) {
   return result;
 }
 
+TelemetryTerms Slam::Telemetry() const {
+  return {[this](double from_t_s, double to_t_s) {
+            return MeasuredDisplacementBetween(from_t_s, to_t_s);
+          },
+          [this](double t_s) { return MeasuredHeightAt(t_s); }};
+}
+
 std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s,
                                                                       double to_t_s) const {
-  if (!settings_.telemetry_in_bundle_adjustment) return std::nullopt;
   std::lock_guard lock(telemetry_mutex_);
   const auto from = telemetry_.PositionAt(from_t_s, velocity_bias_m_s_),
              to = telemetry_.PositionAt(to_t_s, velocity_bias_m_s_);
   if (!from || !to) return std::nullopt;
-  const double dt = to_t_s - from_t_s;
+  // The dead reckoning wanders as a random walk (kDeadReckoningWalkM, 2 cm over a second), over
+  // the fraction of a second its errors hold for at least. The images' drift is not the
+  // independent noise their reprojection terms claim, so they would outweigh it: the terms
+  // take half the walk (1 cm measured better than 2 on the bench's corridor and passage
+  // flights). The height is measured directly.
+  constexpr double kWalkM = kDeadReckoningWalkM / 2, kMinCorrelatedS = 0.25;
+  const double sigma_xy_m = kWalkM * std::sqrt(std::max(to_t_s - from_t_s, kMinCorrelatedS));
   MeasuredDisplacement measured;
   measured.displacement_m = *to - *from;
-  // Velocity noise and the wire's rounding integrate to about 1 cm plus 3 cm per second; the
-  // height is measured directly.
-  measured.sigma_m = Eigen::Vector3d(0.01 + 0.03 * dt, 0.01 + 0.03 * dt, 0.015);
+  measured.sigma_m = Eigen::Vector3d(sigma_xy_m, sigma_xy_m, 0.015);
   return measured;
 }
 
@@ -290,6 +306,11 @@ void Slam::AlignWithTelemetry(Map& map) {
     std::lock_guard telemetry_lock(telemetry_mutex_);
     velocity_bias_m_s_ = estimate->velocity_bias_m_s;
   }
+  ModuleLogger("slam")->debug(
+      "alignment at {:.2f} s: scale x{:.4f} (sigma {:.2f} %), velocity bias forward {:+.4f} "
+      "left {:+.4f} m/s over {} keyframes{}",
+      poses.back().t_s, s.scale, 100 * relative_sigma, estimate->velocity_bias_m_s.x(),
+      estimate->velocity_bias_m_s.y(), estimate->keyframes, apply ? "" : ", not applied");
   std::lock_guard lock(summary_mutex_);
   if (confident && !plausible) ++summary_.scale_corrections_refused;
   summary_.scale.push_back(

@@ -67,7 +67,8 @@ struct SlamSummary {
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
-  double loop_closure_ms = 0;  // all maps, at Finish
+  double finish_ms = 0;  // loop closure and the final adjustment, all maps
+
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
   size_t keyframes = 0, points = 0;
@@ -87,7 +88,8 @@ class Slam {
   TrackResult Track(const Frame& frame);
   void AddTelemetry(const TelemetrySample& sample);
   // Waits until local mapping has processed every keyframe, then closes the maps' loops
-  // (settings.loop_closure).
+  // (settings.loop_closure) or, where none closed, adjusts each metric map as a whole with
+  // the telemetry (settings.final_adjustment_iterations).
   void Finish();
 
   // The exported maps' keyframes and points (see ExportedMaps).
@@ -102,6 +104,7 @@ class Slam {
   void AlignWithTelemetry(Map& map);  // on the mapping thread
   // The last keyframe of the latest metric map before `map`, unless the scale watch ended it.
   std::optional<AlignmentAnchor> AnchorBefore(const Map& map) const;
+  TelemetryTerms Telemetry() const;  // what the telemetry adds to bundle adjustment
   std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s,
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;

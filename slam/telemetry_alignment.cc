@@ -249,16 +249,25 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   const auto anchor_q = settings.anchor
                             ? track.PositionAt(settings.anchor->t_s, estimate.velocity_bias_m_s)
                             : std::nullopt;
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  // The offset, a weighted mean over the keyframes: from an anchor, the dead reckoning drifts
+  // as a random walk, so a keyframe's horizontal target is worth less the longer after the
+  // anchor it is; the height is measured, and every keyframe counts alike.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero(), weights = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < used.size(); ++i) {
     Eigen::Vector3d target = q[i];
+    Eigen::Vector3d w = Eigen::Vector3d::Ones();
     if (anchor_q) {
       target.head<2>() = settings.anchor->centre_T.head<2>() + (q[i] - *anchor_q).head<2>() -
                          heading_integral[i] * estimate.velocity_bias_m_s;
+      const double variance_m2 =
+          settings.anchor_sigma_m * settings.anchor_sigma_m +
+          kDeadReckoningWalkM * kDeadReckoningWalkM * std::abs(used[i].t_s - settings.anchor->t_s);
+      w.head<2>().setConstant(1 / variance_m2);
     }
-    offset += target - x(0) * (R * used[i].world_from_cam.translation());
+    offset += w.cwiseProduct(target - x(0) * (R * used[i].world_from_cam.translation()));
+    weights += w;
   }
-  estimate.world_T_from_slam.translation = offset / static_cast<double>(used.size());
+  estimate.world_T_from_slam.translation = offset.cwiseQuotient(weights);
   estimate.rotation_spread_deg = rotations->spread_deg;
   estimate.keyframes = static_cast<int>(used.size());
   estimate.pairs = static_cast<int>(pairs.size());

@@ -88,6 +88,10 @@ struct AlignmentEstimate {
   Eigen::Vector2d velocity_bias_m_s = Eigen::Vector2d::Zero();  // forward, left
 };
 
+// How far the dead reckoning's horizontal position wanders, per square root of a second (its
+// velocity's noise and the wire's rounding, as measured on the simulator's Tello flights).
+constexpr double kDeadReckoningWalkM = 0.02;
+
 // Where an earlier map of the flight last put the camera centre (frame T): a new map continues
 // from there by the telemetry's displacement since, rather than from the dead reckoning's
 // absolute position, which has drifted over the whole flight.
@@ -104,6 +108,7 @@ struct AlignmentSettings {
   // the prior keeps the bias to what the sensor plausibly has.
   double bias_sigma_m_s = 0.01;
   std::optional<AlignmentAnchor> anchor;  // horizontal position only; the height is measured
+  double anchor_sigma_m = 0.02;           // how well the earlier map placed its last keyframe
 };
 
 // nullopt without enough keyframes inside the telemetry, motion or a sane solution.

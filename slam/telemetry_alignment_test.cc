@@ -102,19 +102,31 @@ TEST(TelemetryAlignment, ABiasThatTurnsWithTheDroneIsNotTakenForScale) {
   EXPECT_NEAR(estimate->velocity_bias_m_s.y(), 0.015, 0.005);
 }
 
-// A later map of the flight, after the dead reckoning drifted 20 cm (a gust, not a bias):
-// anchored at where the earlier map left the camera, it lands where the drone is.
-TEST(TelemetryAlignment, AnAnchorPlacesALaterMapWhereTheEarlierOneLeftOff) {
-  Flight flight = MakeFlight(2.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+// The flight's telemetry with 2 s of a gust from gust_s: 10 cm/s forward that the images do not
+// see, so the dead reckoning drifts 20 cm.
+TelemetryTrack TrackWithAGust(const Flight& flight, double gust_s) {
   TelemetryTrack track;
   for (TelemetrySample s : flight.telemetry) {
     const double t_s = ToSeconds(s.t);
-    if (t_s >= 5 && t_s < 7) s.velocity_forward_m_s += 0.1;
+    if (t_s >= gust_s && t_s < gust_s + 2) s.velocity_forward_m_s += 0.1;
     track.Add(s);
   }
+  return track;
+}
+
+std::vector<KeyframePose> KeyFramesFrom(const Flight& flight, double from_s) {
   std::vector<KeyframePose> later;
   for (const KeyframePose& kf : flight.keyframes)
-    if (kf.t_s >= 20) later.push_back(kf);
+    if (kf.t_s >= from_s) later.push_back(kf);
+  return later;
+}
+
+// A later map of the flight, after the dead reckoning drifted 20 cm (a gust, not a bias):
+// anchored at where the earlier map left the camera, it lands where the drone is.
+TEST(TelemetryAlignment, AnAnchorPlacesALaterMapWhereTheEarlierOneLeftOff) {
+  const Flight flight = MakeFlight(2.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+  const TelemetryTrack track = TrackWithAGust(flight, 5);
+  const std::vector<KeyframePose> later = KeyFramesFrom(flight, 20);
   auto worst_error_m = [&](const AlignmentSettings& settings) {
     const auto estimate = EstimateWindowAlignment(later, track, BodyFromCam(), settings);
     EXPECT_TRUE(estimate);
@@ -129,6 +141,24 @@ TEST(TelemetryAlignment, AnAnchorPlacesALaterMapWhereTheEarlierOneLeftOff) {
   AlignmentSettings anchored;
   anchored.anchor = AlignmentAnchor{19.5, TruePosition(19.5)};
   EXPECT_LT(worst_error_m(anchored), 0.02);
+}
+
+// The dead reckoning drifts 20 cm (a gust) late in the later map: its first keyframes, next to
+// the anchor, stay near where the drone was rather than moving a third of the way with it.
+TEST(TelemetryAlignment, AnAnchoredMapTrustsTheDeadReckoningNearTheAnchorMost) {
+  const Flight flight = MakeFlight(2.0, Eigen::Matrix3d::Identity(), {0, 0}, 0);
+  const TelemetryTrack track = TrackWithAGust(flight, 32);
+  const std::vector<KeyframePose> later = KeyFramesFrom(flight, 20);
+  AlignmentSettings anchored;
+  anchored.anchor = AlignmentAnchor{19.5, TruePosition(19.5)};
+  const auto estimate = EstimateWindowAlignment(later, track, BodyFromCam(), anchored);
+  ASSERT_TRUE(estimate);
+  for (const KeyframePose& kf : later) {
+    if (kf.t_s >= 25) continue;
+    const Eigen::Vector3d error_m =
+        estimate->world_T_from_slam * kf.world_from_cam.translation() - TruePosition(kf.t_s);
+    EXPECT_LT(error_m.norm(), 0.04) << kf.t_s;  // 6.7 cm with every keyframe alike
+  }
 }
 
 TEST(TelemetryAlignment, NeedsMotion) {
