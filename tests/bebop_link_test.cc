@@ -4,7 +4,6 @@
 #include "drivers/bebop/bebop_link.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -29,17 +28,17 @@ namespace fs = std::filesystem;
 
 // A 2-second simulated Bebop survey (856x480, 5 Hz navdata), rendered once per test process.
 const fs::path& Recording() {
-  static const fs::path folder = [] {
-    const fs::path out =
-        fs::temp_directory_path() / ("amaius_bebop_link_recording_" + std::to_string(getpid()));
+  static const ProcessTempFolder folder("amaius_bebop_link_recording_");
+  static const bool rendered = [] {
     const Scene scene =
         LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
     const CameraProfile camera =
         LoadCameraProfile(ResolveCameraProfilePath("bebop2", DefaultConfigDir()));
-    RenderSurvey(scene, camera, {.drone = Drone::kBebop, .duration_s = 2}, out);
-    return out;
+    RenderSurvey(scene, camera, {.drone = Drone::kBebop, .duration_s = 2}, folder.path());
+    return true;
   }();
-  return folder;
+  (void)rendered;
+  return folder.path();
 }
 
 std::vector<uint64_t> Checksums(const std::vector<std::vector<uint8_t>>& units) {

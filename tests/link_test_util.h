@@ -1,9 +1,15 @@
-// What the drone link tests share: waiting for a condition, and a command's result awaited.
+// What the drone link tests share: waiting for a condition, a command's result awaited, and a
+// folder of their own.
 #pragma once
 
+#include <unistd.h>
+
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <future>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include "drivers/drone_link.h"
@@ -24,5 +30,23 @@ inline CommandResult Await(const std::function<void(DroneLink::ResultHandler)>& 
   send([&](const CommandResult& r) { result.set_value(r); });
   return result.get_future().get();
 }
+
+// A folder in the temp directory named for this process, removed with all it holds when the
+// object goes (a static one: when the test process ends).
+class ProcessTempFolder {
+ public:
+  explicit ProcessTempFolder(const std::string& prefix)
+      : path_(std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()))) {}
+  ~ProcessTempFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ProcessTempFolder(const ProcessTempFolder&) = delete;
+  ProcessTempFolder& operator=(const ProcessTempFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace amaius

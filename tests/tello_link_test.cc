@@ -2,7 +2,6 @@
 // emulator listens on 127.0.0.1 as the drone would on 192.168.10.1).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <future>
@@ -28,14 +27,15 @@ namespace fs = std::filesystem;
 
 // A 2-second simulated survey, rendered once per test process (CTest runs them in parallel).
 const fs::path& Recording() {
-  static const fs::path folder = [] {
-    const fs::path out = fs::temp_directory_path() / ("amaius_tello_link_recording_" + std::to_string(getpid()));
+  static const ProcessTempFolder folder("amaius_tello_link_recording_");
+  static const bool rendered = [] {
     const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
     const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
-    RenderSurvey(scene, camera, {.duration_s = 2}, out);
-    return out;
+    RenderSurvey(scene, camera, {.duration_s = 2}, folder.path());
+    return true;
   }();
-  return folder;
+  (void)rendered;
+  return folder.path();
 }
 
 std::vector<std::string> RecordedFrames() {
