@@ -176,7 +176,7 @@ TrackResult Slam::Track(const Frame& frame) {
     for (uint64_t g = tracker_.seen_generation(); g < map.generation(); ++g)
       tracking.cam_from_world =
           TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
-    // The frame's pose as tracked now; its trajectory entry follows its reference keyframe.
+    // The frame's pose as tracked now.
     result.has_pose = true;
     result.world_from_cam = tracking.cam_from_world.inverse();
     result.metric = map.metric;
@@ -186,7 +186,10 @@ TrackResult Slam::Track(const Frame& frame) {
       const cv::Point2f& px = tracking.features.distorted_px[i];
       result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
     }
-    KeyFrame* reference = tracker_.reference();
+    // The trajectory entry follows the newest keyframe, its neighbour in time: the tracker's
+    // reference, the keyframe sharing the most points, may come from an earlier pass over the
+    // same place, which closing the loop moves by another correction.
+    KeyFrame* reference = tracker_.last_keyframe();
     if (reference != nullptr)
       frames_.push_back({result.t_s, maps_.size() - 1, reference,
                          tracking.cam_from_world * reference->CamFromWorld().inverse(),
