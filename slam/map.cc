@@ -46,6 +46,11 @@ KeyFrame* Map::AddKeyFrame(std::unique_ptr<KeyFrame> keyframe) {
   KeyFrame* raw = keyframe.get();
   keyframes_[raw->id] = std::move(keyframe);
   if (origin_ == nullptr) origin_ = raw;
+  // The parent is the keyframe before it in time, not its strongest covisible one, which may
+  // be from an earlier pass over the same place that closing the loop moves by another
+  // correction: a culled keyframe's pose stays relative to its parent.
+  raw->parent = newest_;
+  newest_ = raw;
   return raw;
 }
 
@@ -130,11 +135,10 @@ void Map::EraseKeyFrame(KeyFrame* keyframe) {
   }
   for (size_t i = 0; i < keyframe->points.size(); ++i)
     if (MapPoint* p = keyframe->points[i]; p != nullptr) EraseObservation(p, keyframe);
-  // The strongest neighbour adopts it, and its children follow.
+  // Its nearest good ancestor adopts it, and its children follow.
   KeyFrame* parent = keyframe->parent;
-  if (parent == nullptr || parent->bad)
-    parent =
-        keyframe->covisible_by_weight.empty() ? origin_ : keyframe->covisible_by_weight.front();
+  while (parent != nullptr && parent->bad) parent = parent->parent;
+  if (parent == nullptr) parent = origin_;
   // Good children move to the new parent; culled ones keep theirs, since their pose is
   // stored relative to it (and it stays resolvable through its own parent).
   for (auto& [id, other] : keyframes_)
@@ -185,8 +189,6 @@ void Map::UpdateConnections(KeyFrame* keyframe) {
       return other->covisibility[a] > other->covisibility[b];
     });
   }
-  if (keyframe->parent == nullptr && keyframe != origin_ && !edges.empty())
-    keyframe->parent = edges.front().second;
 }
 
 void Map::UpdatePointAppearance(MapPoint* point, const OrbExtractor& orb) {

@@ -60,7 +60,7 @@ struct KeyFrame {
   std::vector<MapPoint*> points;                // per keypoint; nullptr where none
   std::map<KeyFrame*, int, ById> covisibility;  // shared points, edges of weight >= 15
   std::vector<KeyFrame*> covisible_by_weight;   // the same, strongest first
-  KeyFrame* parent = nullptr;                   // spanning tree (for culled keyframes' frames)
+  KeyFrame* parent = nullptr;                   // the keyframe before it (for culled ones' poses)
   bool bad = false;
   Eigen::Isometry3d cam_from_parent = Eigen::Isometry3d::Identity();  // set when culled
 
@@ -132,6 +132,7 @@ class Map {
   uint64_t tracked_frames_ = 0;
   uint64_t next_keyframe_id_ = 0, next_point_id_;
   KeyFrame* origin_ = nullptr;
+  KeyFrame* newest_ = nullptr;
   uint64_t generation_ = 0;
   std::vector<Similarity3> transforms_;
 };

@@ -60,8 +60,8 @@ TEST(Map, CulledKeyFrameFollowsItsParent) {
   KeyFrame* origin = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 20);
   KeyFrame* middle = AddKeyFrame(map, Pose(0.1, {0.3, 0, 0}), 20);
   KeyFrame* last = AddKeyFrame(map, Pose(0.2, {0.6, 0, 0}), 20);
-  middle->parent = origin;
-  last->parent = middle;
+  EXPECT_EQ(origin->parent, nullptr);
+  EXPECT_EQ(middle->parent, origin);
   const Eigen::Isometry3d middle_pose = middle->cam_from_world;
   map.EraseKeyFrame(middle);
   EXPECT_TRUE(middle->bad);
@@ -74,6 +74,35 @@ TEST(Map, CulledKeyFrameFollowsItsParent) {
   EXPECT_LT((middle->CamFromWorld().translation() - 2 * middle_pose.translation()).norm(), 1e-9);
   map.EraseKeyFrame(origin);  // the origin is never culled
   EXPECT_FALSE(origin->bad);
+}
+
+TEST(Map, AKeyFrameHangsFromTheOneBeforeItNotFromAnEarlierPass) {
+  Map map;
+  KeyFrame* first_pass = AddKeyFrame(map, Eigen::Isometry3d::Identity(), 40);
+  KeyFrame* before = AddKeyFrame(map, Pose(0.5, {1, 0, 0}), 40);
+  KeyFrame* second_pass = AddKeyFrame(map, Pose(0.05, {0.05, 0, 0}), 40);
+  KeyFrame* after = AddKeyFrame(map, Pose(0.1, {0.1, 0, 0}), 40);
+  // The second pass sees what the first saw, and little of the keyframe before it.
+  for (int i = 0; i < 40; ++i) {
+    MapPoint* p = map.AddPoint({0, 0, 3}, first_pass);
+    for (KeyFrame* kf : {first_pass, second_pass, after}) map.AddObservation(p, kf, i);
+    if (i < 16) map.AddObservation(p, before, i);
+  }
+  map.UpdateConnections(second_pass);
+  ASSERT_EQ(second_pass->BestCovisible(1).front(), first_pass);
+  EXPECT_EQ(second_pass->parent, before);
+  EXPECT_EQ(after->parent, second_pass);
+  // Culled in turn, each resolves through its nearest good ancestor.
+  const Eigen::Isometry3d second_pose = second_pass->cam_from_world,
+                          after_pose = after->cam_from_world;
+  map.EraseKeyFrame(second_pass);
+  map.EraseKeyFrame(after);
+  EXPECT_EQ(after->parent, before);
+  // Closing the loop moves the second pass with the keyframe before it, not with the first.
+  const Eigen::Isometry3d correction = Pose(0.02, {0.1, 0, 0});
+  before->cam_from_world = before->cam_from_world * correction.inverse();
+  EXPECT_TRUE(second_pass->CamFromWorld().isApprox(second_pose * correction.inverse()));
+  EXPECT_TRUE(after->CamFromWorld().isApprox(after_pose * correction.inverse()));
 }
 
 TEST(Map, PointWithTooFewObservationsIsErased) {

@@ -174,7 +174,6 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   }
   map.UpdateConnections(first);
   map.UpdateConnections(second);
-  second->parent = first;
   GlobalBundleAdjustment(map, camera_, orb_, 20);
   const double median_depth = first->MedianDepth();
   if (median_depth <= 0 || second->TrackedPoints(1) < init_settings_.min_triangulated) {
@@ -471,7 +470,6 @@ KeyFrame* Tracker::CreateKeyFrame(Map& map, const TrackingFrame& frame) {
     if (MapPoint* p = frame.points[i]; p != nullptr && !p->bad && !frame.outlier[i])
       map.AddObservation(p, kf, static_cast<int>(i));
   map.UpdateConnections(kf);
-  if (kf->parent == nullptr) kf->parent = reference_;
   reference_ = last_keyframe_ = kf;
   last_keyframe_t_s_ = frame.t_s;
   mapper_.Enqueue({kf});
