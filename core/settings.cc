@@ -164,6 +164,14 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
   reader.Read("merge_min_shared_points", m.merge_min_shared_points, 0.0, 1.0);
   reader.Read("min_observations", m.min_observations, 1, 1000000);
   reader.Read("min_confidence", m.min_confidence, 0.0, 1.0);
+  reader.Read("floor_standing_classes", m.floor_standing_classes);
+  for (const auto& name : m.floor_standing_classes) {
+    if (!CocoClassId(name)) {
+      reader.Fail("floor_standing_classes", "COCO class names ('" + name + "' is not one)");
+      break;
+    }
+  }
+  reader.Read("max_floor_gap_m", m.max_floor_gap_m, 0.0, 10.0);
   reader.Read("cell_m", m.cell_m, 0.005, 1.0);
   reader.Read("floor_clearance_m", m.floor_clearance_m, 0.0, 1.0);
   reader.Read("headroom_m", m.headroom_m, 0.5, 10.0);

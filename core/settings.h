@@ -193,6 +193,11 @@ struct MappingSettings {
   double merge_min_shared_points = 0.3;  // or this share of its points already in the object
   int min_observations = 5;              // objects seen fewer times are not reported
   double min_confidence = 0.3;
+  // amaius mode: objects of these classes stand on the floor; one whose underside is higher than
+  // max_floor_gap_m is not reported (a pattern on a wall that the detector took for one).
+  std::vector<std::string> floor_standing_classes = {"bench", "chair", "couch", "bed",
+                                                     "dining table", "toilet", "refrigerator"};
+  double max_floor_gap_m = 0.3;
   double cell_m = 0.05;                  // occupancy grid
   double floor_clearance_m = 0.05;       // map points this far above the floor count as obstacles
   double headroom_m = 2.03;              // up to this height (ADA 307.4)

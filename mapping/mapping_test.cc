@@ -146,10 +146,28 @@ TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
   EXPECT_EQ(r.stages.merged, 2);
 }
 
+TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 10; ++i) {
+    map.Add(Volume("chair", {1, 1, 0.45}, {0.5, 0.5, 0.9}));
+    map.Add(Volume("chair", {3, 1, 0.2 + 0.45}, {0.5, 0.5, 0.9}));  // 20 cm up: a noisy floor
+    map.Add(Volume("chair", {5, 1, 1.2}, {0.5, 0.5, 0.6}));         // underside 0.9 m up
+    map.Add(Volume("tv", {7, 1, 1.3}, {1.0, 0.1, 0.6}));
+  }
+  const Refinement r = map.Objects();
+  ASSERT_EQ(r.objects.size(), 3u);
+  for (const ObjectVolume& o : r.objects) EXPECT_NE(o.box.centre_m.x(), 5);
+  settings.max_floor_gap_m = 0.1;
+  ObjectMap strict(kCamera, settings);
+  for (int i = 0; i < 10; ++i) strict.Add(Volume("chair", {3, 1, 0.2 + 0.45}, {0.5, 0.5, 0.9}));
+  EXPECT_TRUE(strict.Objects().objects.empty());
+}
+
 TEST(ObjectMap, DropsAnObjectThatGoodViewsSeeThrough) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
-  for (int i = 0; i < 6; ++i) map.Add(Volume("chair", {3, 0, 1}, {0.5, 0.5, 0.6}));
+  for (int i = 0; i < 6; ++i) map.Add(Volume("backpack", {3, 0, 1}, {0.5, 0.5, 0.6}));
   ASSERT_EQ(map.Objects().objects.size(), 1u);
   const Eigen::Isometry3d pose = LookingAlongX();
   for (int frame = 100; frame < 110; ++frame) {

@@ -223,6 +223,14 @@ double ObjectMap::Confidence(const Tracked& object) const {
   return detector * support * (1 - std::exp(-n / settings_.min_observations));
 }
 
+bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
+  const auto& standing = settings_.floor_standing_classes;
+  if (std::find(standing.begin(), standing.end(), object.class_name) == standing.end())
+    return false;
+  const double underside_m = object.box.centre_m.z() - object.box.size_m.z() / 2;  // floor: z = 0
+  return underside_m > settings_.max_floor_gap_m;
+}
+
 Refinement ObjectMap::Objects() const {
   Refinement result;
   result.stages.raw = raw_;
@@ -236,6 +244,7 @@ Refinement ObjectMap::Objects() const {
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
     if (copy.estimate.confidence < settings_.min_confidence) continue;
+    if (FloatsAboveTheFloor(copy.estimate)) continue;
     kept.push_back(std::move(copy));
   }
   // Duplicates that grew apart and together again: the better-seen one absorbs the other.

@@ -6,7 +6,8 @@
 // yaw), not the biggest; a side of a view cut by the image border does not bound it (an underside
 // no view bounds is taken to be the floor, z = 0). Frames in which an object should be visible and
 // is not detected are checked against the map points: points seen clearly behind where the object
-// would be (through it) contradict it; contradicted objects are dropped.
+// would be (through it) contradict it; contradicted objects are dropped, and so are objects of
+// a floor-standing class (a chair, a toilet) whose underside floats above the floor.
 #pragma once
 
 #include <map>
@@ -51,6 +52,7 @@ class ObjectMap {
   void Recompute(Tracked& object) const;
   void File(int index);
   double Confidence(const Tracked& object) const;
+  bool FloatsAboveTheFloor(const ObjectVolume& object) const;  // of a floor-standing class
 
   CameraProfile camera_;
   MappingSettings settings_;
