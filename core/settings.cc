@@ -21,6 +21,16 @@ void Bind(ConfigReader& reader, VideoSettings& video) {
   reader.Read("error_log_interval_s", video.error_log_interval_s, 0.0, 3600.0);
 }
 
+void ReadCocoClasses(ConfigReader& reader, const char* key, std::vector<std::string>& names) {
+  reader.Read(key, names);
+  for (const auto& name : names) {
+    if (!CocoClassId(name)) {
+      reader.Fail(key, "COCO class names ('" + name + "' is not one)");
+      break;
+    }
+  }
+}
+
 void Bind(ConfigReader& reader, DetectorSettings& detector) {
   reader.Read("model", detector.model);
   if (detector.model.empty()) reader.Fail("model", "a model name or a .cfg path");
@@ -36,13 +46,7 @@ void Bind(ConfigReader& reader, DetectorSettings& detector) {
   reader.Read("nms_per_class", detector.nms_per_class);
   reader.Read("workers", detector.workers, 1, 64);
   reader.Read("threads_per_worker", detector.threads_per_worker, 1, 64);
-  reader.Read("obstacle_classes", detector.obstacle_classes);
-  for (const auto& name : detector.obstacle_classes) {
-    if (!CocoClassId(name)) {
-      reader.Fail("obstacle_classes", "COCO class names ('" + name + "' is not one)");
-      break;
-    }
-  }
+  ReadCocoClasses(reader, "obstacle_classes", detector.obstacle_classes);
 }
 
 void Bind(ConfigReader& reader, LinkSettings& link) { reader.Read("flight_control", link.flight_control); }
@@ -164,13 +168,7 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
   reader.Read("merge_min_shared_points", m.merge_min_shared_points, 0.0, 1.0);
   reader.Read("min_observations", m.min_observations, 1, 1000000);
   reader.Read("min_confidence", m.min_confidence, 0.0, 1.0);
-  reader.Read("floor_standing_classes", m.floor_standing_classes);
-  for (const auto& name : m.floor_standing_classes) {
-    if (!CocoClassId(name)) {
-      reader.Fail("floor_standing_classes", "COCO class names ('" + name + "' is not one)");
-      break;
-    }
-  }
+  ReadCocoClasses(reader, "floor_standing_classes", m.floor_standing_classes);
   reader.Read("max_floor_gap_m", m.max_floor_gap_m, 0.0, 10.0);
   reader.Read("cell_m", m.cell_m, 0.005, 1.0);
   reader.Read("floor_clearance_m", m.floor_clearance_m, 0.0, 1.0);

@@ -69,6 +69,8 @@ TEST(Settings, OutOfRangeSaysTheRange) {
               HasSubstr("log.level: expected one of trace, debug, info"));
   EXPECT_THAT(ErrorOf("detector:\n  obstacle_classes: [chair, door]\n"),
               HasSubstr("'door' is not one"));
+  EXPECT_THAT(ErrorOf("mapping:\n  floor_standing_classes: [wardrobe]\n"),
+              HasSubstr("mapping.floor_standing_classes: expected COCO class names ('wardrobe'"));
 }
 
 TEST(Settings, ReportsEveryErrorAtOnce) {
