@@ -50,7 +50,6 @@ class Tracker {
   void Reset();  // back to initialisation (a new map)
 
   TrackingState state() const { return state_; }
-  KeyFrame* reference() const { return reference_; }
   KeyFrame* last_keyframe() const { return last_keyframe_; }  // the newest this map made
   double lost_since_s() const { return lost_since_s_; }
   const std::string& last_init_failure() const { return last_init_failure_; }
