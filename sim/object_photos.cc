@@ -7,15 +7,19 @@ namespace amaius {
 
 ObjectPhotos::ObjectPhotos(const std::filesystem::path& detection_dir) {
   std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator(detection_dir, error)) {
-    const auto csv = entry.path() / "gt_boxes.csv";
+  std::vector<std::filesystem::path> sets;  // sorted, so that crop k is the same everywhere
+  for (const auto& entry : std::filesystem::directory_iterator(detection_dir, error))
+    sets.push_back(entry.path());
+  std::sort(sets.begin(), sets.end());
+  for (const std::filesystem::path& set : sets) {
+    const auto csv = set / "gt_boxes.csv";
     if (!std::filesystem::exists(csv)) continue;
     for (const GroundTruthBox& box : ReadGroundTruthCsv(csv)) {
       // Tiny or partly hidden objects make poor textures; the largest come first below.
       if (box.class_name.empty() || box.difficult || box.box_px.width < 24 || box.box_px.height < 24) {
         continue;
       }
-      by_class_[box.class_name].push_back({entry.path() / "images" / box.image, cv::Rect(box.box_px)});
+      by_class_[box.class_name].push_back({set / "images" / box.image, cv::Rect(box.box_px)});
     }
   }
   for (auto& [name, sources] : by_class_) {
@@ -33,7 +37,19 @@ size_t ObjectPhotos::CropCount(const std::string& class_name) const {
 cv::Mat ObjectPhotos::Crop(const std::string& class_name, size_t k) const {
   const auto it = by_class_.find(class_name);
   if (it == by_class_.end() || it->second.empty()) return {};
-  const Source& source = it->second[k % it->second.size()];
+  return Load(it->second[k % it->second.size()]);
+}
+
+cv::Mat ObjectPhotos::CropOf(const std::string& class_name, const std::string& image_name) const {
+  const auto it = by_class_.find(class_name);
+  if (it == by_class_.end()) return {};
+  for (const Source& source : it->second) {  // largest first
+    if (source.image.filename() == image_name) return Load(source);
+  }
+  return {};
+}
+
+cv::Mat ObjectPhotos::Load(const Source& source) {
   const cv::Mat image = cv::imread(source.image.string());
   if (image.empty()) return {};
   return image(source.box_px & cv::Rect(0, 0, image.cols, image.rows)).clone();

@@ -20,12 +20,16 @@ class ObjectPhotos {
   // Crop number k (wrapping) of the class, or an empty image when there is none.
   cv::Mat Crop(const std::string& class_name, size_t k) const;
   size_t CropCount(const std::string& class_name) const;
+  // The largest box of the class in the photo with that file name, or an empty image.
+  cv::Mat CropOf(const std::string& class_name, const std::string& image_name) const;
 
  private:
   struct Source {
     std::filesystem::path image;
     cv::Rect box_px;
   };
+  static cv::Mat Load(const Source& source);
+
   std::map<std::string, std::vector<Source>> by_class_;
 };
 

@@ -67,6 +67,7 @@ Scene LoadScene(const std::filesystem::path& path) {
     if (object.size_m.minCoeff() <= 0) r.Fail("size_m", "three positive sizes");
     r.Read("bottom_m", object.bottom_m, 0.0, 20.0);
     r.Read("photo", object.photo);
+    r.Read("photo_of", object.photo_of);
   });
   reader.List("passages", [&](ConfigReader& r, size_t) {
     Passage& passage = scene.passages.emplace_back();

@@ -38,7 +38,9 @@ struct SceneObject {
   double yaw_rad = 0;                // rotation of the footprint about z
   Eigen::Vector3d size_m{0.5, 0.5, 0.9};  // width (along its x), depth (along its y), height
   double bottom_m = 0;                    // height of its underside (wall shelves, signs)
-  std::string photo;  // explicit picture for its faces; empty picks a labelled photo of the class
+  std::string photo;                      // explicit picture for its faces
+  std::string photo_of;  // else a detection photo's file name: its largest box of the class
+                         // textures the faces; both empty pick one of the class's photos
 };
 
 struct Passage {

@@ -134,7 +134,14 @@ Mesh BuildSceneMesh(const Scene& scene, const ObjectPhotos& photos) {
   }
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& object = scene.objects[i];
-    cv::Mat photo = object.photo.empty() ? photos.Crop(object.class_name, i) : builder.Load(object.photo);
+    cv::Mat photo = !object.photo.empty()      ? builder.Load(object.photo)
+                    : !object.photo_of.empty() ? photos.CropOf(object.class_name, object.photo_of)
+                                               : photos.Crop(object.class_name, i);
+    if (photo.empty() && !object.photo_of.empty()) {
+      throw std::runtime_error("scene " + scene.source.string() + ": no labelled " +
+                               object.class_name + " in a detection photo named " +
+                               object.photo_of);
+    }
     if (photo.empty()) photo = cv::Mat(8, 8, CV_8UC3, cv::Scalar(90, 110, 130));
     const int sides = builder.PhotoMaterial(photo, std::max(object.size_m.x(), object.size_m.y()));
     const cv::Scalar mean = cv::mean(photo);

@@ -36,6 +36,34 @@ TEST(Scene, FurnitureWearsPhotosOfItsClass) {
   }
 }
 
+TEST(Scene, AnObjectCanWearTheLargestBoxOfItsClassInANamedPhoto) {
+  const ObjectPhotos photos(DataDir() / "detection");
+  // 2007_000713.jpg shows a couch (460 x 297 px) and, smaller, a chair.
+  const cv::Mat couch = photos.CropOf("couch", "2007_000713.jpg");
+  EXPECT_EQ(couch.size(), cv::Size(460, 297));
+  const cv::Mat chair = photos.CropOf("chair", "2007_000713.jpg");
+  EXPECT_FALSE(chair.empty());
+  EXPECT_LT(chair.total(), couch.total());
+  EXPECT_TRUE(photos.CropOf("couch", "2007_000727.jpg").empty());  // a photo with no couch
+
+  const fs::path path = fs::temp_directory_path() / "amaius_photo_of_scene.yaml";
+  std::ofstream(path)
+      << "name: x\nfloor_m: [[0, 0], [3, 0], [3, 3], [0, 3]]\n"
+         "floor: {texture: gimp_patterns/paper.png}\nceiling: {texture: gimp_patterns/paper.png}\n"
+         "objects:\n  - {class: couch, position_m: [1, 1], photo_of: 2007_000727.jpg}\n"
+         "flight:\n  - {position_m: [2, 2, 1]}\n";
+  const Scene scene = LoadScene(path);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  EXPECT_EQ(scene.objects[0].photo_of, "2007_000727.jpg");
+  try {
+    BuildSceneMesh(scene, photos);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("no labelled couch in a detection photo named 2007_000727.jpg"));
+  }
+}
+
 TEST(Scene, ErrorsNameTheFileLineAndKey) {
   const fs::path path = fs::temp_directory_path() / "amaius_bad_scene.yaml";
   std::ofstream(path) << "name: x\nfloor_m: [[0, 0], [1, 0], [1, 1]]\n"
