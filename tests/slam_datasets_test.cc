@@ -78,8 +78,7 @@ TEST(SlamOnEuroc, MakesNoMapFromACameraThatDoesNotMove) {
 
 TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
   const fs::path dir = TempDir("flight");
-  // Seed 2 of this flight loses track at 17 s with the default settings and starts a second
-  // map (an open SLAM item, measured by slam_accuracy_bench); seed 3 tracks throughout.
+  // Most of the first lap round the lab.
   RenderLabFlight(3, 25, dir);
   const CameraProfile camera = TelloCamera();
   const SlamRun run = RunSlamOnRecording(dir, Defaults(), camera, {});
@@ -92,8 +91,8 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
   // are repeatable now (checked below). What this test guards is the metric, gravity-aligned
   // map; the tracking figures are measured by slam_accuracy_bench.
   EXPECT_GT(static_cast<double>(run.summary.tracked) / after_init, 0.85);
-  // Guards against regressions (this flight measured 2.4 cm after Sim(3), 3.0 cm after SE(3), 2.4 %
-  // scale); the figures to judge by come from slam_accuracy_bench on whole flights.
+  // Guards against regressions; the figures to judge by come from slam_accuracy_bench on whole
+  // flights.
   const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
   const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
   const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
@@ -122,11 +121,11 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
 
 TEST(SlamOnSimulatedFlight, RelocalisesInItsMapWithinASecondOfAVideoBlackout) {
   const fs::path dir = TempDir("blackout");
-  RenderLabFlight(1, 25, dir / "flight");
+  RenderLabFlight(1, 40, dir / "flight");
   const CameraProfile camera = TelloCamera();
-  // No video for 2 s (the telemetry goes on) while the drone turns 23 degrees and flies 33 cm
-  // along the wall it was filming.
-  constexpr double kFromS = 20, kToS = 22;
+  // No video for 2 s (the telemetry goes on) while the drone flies 70 cm of its second lap and
+  // turns about 25 degrees, past furniture its first lap filmed.
+  constexpr double kFromS = 36, kToS = 38;
   WriteWithVideoBlackout(dir / "flight", dir / "blackout", kFromS, kToS);
   double start_s = -1, returned_s = -1, resumed_s = -1;
   int64_t frames_after = 0, tracked_after = 0;
