@@ -70,8 +70,9 @@ void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
 
 void Blackout(const Settings& settings) {
   const fs::path source = RenderOnce("lab_room", 1, 60);
+  constexpr double kFromS = 36, kToS = 38;  // in the second lap, over ground the first filmed
   const fs::path dir = source.string() + "_blackout_36_38";
-  WriteWithVideoBlackout(source, dir, 36, 38);  // in the second lap, over ground the first filmed
+  WriteWithVideoBlackout(source, dir, kFromS, kToS);
   const CameraProfile camera =
       LoadCameraProfile(ResolveCameraProfilePath("tello", DefaultConfigDir()));
   double first_after_s = -1, tracked_after_s = -1, start_s = -1;
@@ -79,7 +80,7 @@ void Blackout(const Settings& settings) {
   options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
     const double t = ToSeconds(frame.t);
     if (start_s < 0) start_s = t;
-    if (t - start_s >= 38 && first_after_s < 0) first_after_s = t;
+    if (t - start_s >= kToS && first_after_s < 0) first_after_s = t;
     if (first_after_s >= 0 && tracked_after_s < 0 && result.state == slam::TrackingState::kOk)
       tracked_after_s = t;
   };
