@@ -41,8 +41,8 @@ double TrackedShare(const slam::SlamSummary& s) {
 }
 
 void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
-  std::printf("%-16s %4s %8s %9s %10s %10s %9s %9s %4s %6s\n", "scene", "seed", "tracked", "init_s",
-              "ate_sim3", "ate_se3", "scale_err", "gravity", "maps", "reloc");
+  std::printf("%-16s %4s %8s %9s %10s %10s %9s %9s %4s %6s %6s\n", "scene", "seed", "tracked",
+              "init_s", "ate_sim3", "ate_se3", "scale_err", "gravity", "maps", "joined", "reloc");
   for (const std::string& scene : scenes) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const fs::path dir = RenderOnce(scene, seed, 60);
@@ -52,12 +52,12 @@ void Flights(const std::vector<std::string>& scenes, const Settings& settings) {
       try {
         const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
         const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
-        std::printf("%-16s %4llu %7.1f%% %8.2fs %8.2fcm %8.2fcm %8.2f%% %7.2fdeg %4d %6lld\n",
+        std::printf("%-16s %4llu %7.1f%% %8.2fs %8.2fcm %8.2fcm %8.2f%% %7.2fdeg %4d %6d %6lld\n",
                     scene.c_str(), static_cast<unsigned long long>(seed),
                     100 * TrackedShare(run.summary),
                     run.summary.initialised_t_s - MotionStart(truth), 100 * sim3.ate_m.rmse,
                     100 * se3.ate_m.rmse, 100 * std::abs(sim3.ground_truth_from_estimate.scale - 1),
-                    se3.gravity_error_deg, run.summary.maps,
+                    se3.gravity_error_deg, run.summary.maps, run.summary.maps_joined,
                     static_cast<long long>(run.summary.relocalisations));
       } catch (const std::runtime_error& e) {
         std::printf("%-16s %4llu failed: %s\n", scene.c_str(),

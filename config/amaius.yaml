@@ -108,6 +108,7 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   local_ba_iterations: 10     # local bundle adjustment per keyframe
   local_ba_max_s: 0.3         # its solver time limit
   new_map_after_lost_s: 3.0   # relocalisation failing this long starts a new map (the old one is kept)
+  join_maps_within_s: 2.0     # once the flight is mapped, a metric map begun within this of the last one's last keyframe is joined to it (0: never)
   wait_for_mapping: false     # true: tracking waits for each keyframe's local mapping (offline, repeatable)
   scale: window               # window (sliding-window alignment with telemetry), initialisation (once, the paper's way) or none
   scale_window_keyframes: 300 # keyframes in the sliding window (a 60 s flight fits whole)

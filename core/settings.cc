@@ -133,6 +133,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("local_ba_iterations", slam.local_ba_iterations, 0, 100);
   reader.Read("local_ba_max_s", slam.local_ba_max_s, 0.001, 10.0);
   reader.Read("new_map_after_lost_s", slam.new_map_after_lost_s, 0.1, 3600.0);
+  reader.Read("join_maps_within_s", slam.join_maps_within_s, 0.0, 3600.0);
   reader.Read("wait_for_mapping", slam.wait_for_mapping);
   reader.ReadChoice("scale", slam.scale, {"window", "initialisation", "none"});
   reader.Read("scale_window_keyframes", slam.scale_window_keyframes, 3, 10000);

@@ -143,6 +143,7 @@ struct SlamSettings {
   int local_ba_iterations = 10;
   double local_ba_max_s = 0.3;     // solver time per local bundle adjustment
   double new_map_after_lost_s = 3.0;  // relocalisation failing this long starts a new map
+  double join_maps_within_s = 2.0;  // at Finish: a metric map begun this soon after joins the last
   bool wait_for_mapping = false;   // true: tracking waits for each keyframe's local mapping (offline, repeatable)
   std::string scale = "window";    // metric scale and gravity: window, initialisation or none
   int scale_window_keyframes = 300;  // keyframes of the sliding window (a 60 s flight fits)

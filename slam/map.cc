@@ -126,6 +126,29 @@ size_t Map::FreeRetiredPoints() {
   return freed;
 }
 
+void Map::Absorb(Map& later) {
+  // Ids shifted by one offset keep their order, so the by-id containers stay sorted.
+  const uint64_t keyframe_id_offset = next_keyframe_id_;
+  for (auto& [id, keyframe] : later.keyframes_) {
+    keyframe->id += keyframe_id_offset;
+    if (keyframe->parent == nullptr) keyframe->parent = newest_;
+    keyframes_[keyframe->id] = std::move(keyframe);
+  }
+  for (auto& [id, point] : later.points_) {
+    point->first_keyframe_id += keyframe_id_offset;
+    points_[id] = std::move(point);
+  }
+  for (const Retired& retired : later.retired_)
+    retired_.push_back({tracked_frames_, retired.point_id});
+  next_keyframe_id_ += later.next_keyframe_id_;
+  next_point_id_ = std::max(next_point_id_, later.next_point_id_);
+  if (later.newest_ != nullptr) newest_ = later.newest_;
+  later.keyframes_.clear();
+  later.points_.clear();
+  later.retired_.clear();
+  later.origin_ = later.newest_ = nullptr;
+}
+
 void Map::EraseKeyFrame(KeyFrame* keyframe) {
   if (keyframe == origin_ || keyframe->bad) return;
   for (auto& [other, weight] : keyframe->covisibility) {

@@ -103,6 +103,11 @@ class Map {
   // between keyframes. Returns how many.
   size_t FreeRetiredPoints();
 
+  // Takes every keyframe and point of `later`, a map of the same flight begun after this one
+  // and placed in the same world frame; its keyframes keep their order after this map's, the
+  // first with this map's newest as its parent. `later` is left empty.
+  void Absorb(Map& later);
+
   // Moves the map by world_new_from_old (points, keyframe poses); bumps the generation.
   void Transform(const Similarity3& world_new_from_old);
   uint64_t generation() const { return generation_; }

@@ -59,6 +59,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   out += fmt::format("relocalisations: {}\n", s.relocalisations);
   out += fmt::format("relocalisations_refused: {}\n", s.relocalisations_refused);
   out += fmt::format("scale_contradictions: {}\n", s.scale_contradictions);
+  out += fmt::format("maps_joined: {}\n", s.maps_joined);
   out += fmt::format("loops_closed: {}\n", s.loops_closed);
   out += fmt::format("loop_points_fused: {}\n", s.loop_points_fused);
   out += fmt::format("finish_ms: {:.0f}\n", s.finish_ms);

@@ -174,5 +174,27 @@ TEST(Map, PointIdsContinueFromAnEarlierMap) {
   EXPECT_EQ(second.AddPoint({0, 0, 1}, other)->id, 2u);  // the views of both maps name points by id
 }
 
+TEST(Map, AbsorbsALaterMapAfterItsOwnKeyFrames) {
+  Map earlier;
+  KeyFrame* a = AddKeyFrame(earlier, Eigen::Isometry3d::Identity(), 1);
+  KeyFrame* b = AddKeyFrame(earlier, Pose(0.1, {0.1, 0, 0}), 1);
+  earlier.AddPoint({0, 0, 1}, a);
+  Map later(earlier.next_point_id());
+  KeyFrame* c = AddKeyFrame(later, Pose(0.2, {0.2, 0, 0}), 1);
+  KeyFrame* d = AddKeyFrame(later, Pose(0.3, {0.3, 0, 0}), 1);
+  MapPoint* seen_later = later.AddPoint({0, 0, 2}, d);
+  earlier.Absorb(later);
+  EXPECT_EQ(earlier.KeyFrames(), (std::vector<KeyFrame*>{a, b, c, d}));
+  EXPECT_EQ(c->parent, b);  // the later map's first keyframe hangs from the earlier's newest
+  EXPECT_EQ(d->parent, c);
+  EXPECT_EQ(seen_later->first_keyframe_id, d->id);
+  EXPECT_EQ(earlier.Counters().points, 2u);
+  EXPECT_EQ(earlier.Counters().keyframes, 4u);
+  EXPECT_EQ(later.Counters().keyframes, 0u);
+  // New keyframes and points follow both maps'.
+  EXPECT_EQ(AddKeyFrame(earlier, Eigen::Isometry3d::Identity(), 1)->id, d->id + 1);
+  EXPECT_EQ(earlier.AddPoint({0, 0, 1}, a)->id, seen_later->id + 1);
+}
+
 }  // namespace
 }  // namespace amaius::slam

@@ -64,6 +64,7 @@ void Slam::AddTelemetry(const TelemetrySample& sample) {
 
 void Slam::Finish() {
   mapper_.WaitIdle();
+  JoinMapsAcrossShortLosses();
   const TelemetryTerms telemetry = Telemetry();
   for (size_t index = 0; index < maps_.size(); ++index) {
     Map& map = *maps_[index];
@@ -94,6 +95,58 @@ void Slam::Finish() {
     summary_.loop_points_fused += report.points_fused;
     summary_.finish_ms += ms;
   }
+}
+
+void Slam::JoinMapsAcrossShortLosses() {
+  // Metric maps share the telemetry's frame, a later one placed from where the one before
+  // left off. Each map's own alignment with the telemetry tells a forward velocity bias from
+  // the scale poorly on a straight leg; joined, two maps are adjusted and aligned as one, tied
+  // by the telemetry's displacement across the gap between them. That tie is off by the dead
+  // reckoning's walk (1 cm over a second in the adjustment) plus the bias's error (about
+  // 1 cm/s, slam.telemetry_bias_sigma_m_s) times the gap: a few centimetres over 2 s, but over
+  // longer gaps it bends the joint map (the bench's corridor, seed 1, joined across 5 s:
+  // 3.5 -> 6.1 cm SE(3) ATE), hence slam.join_maps_within_s.
+  const auto time_span = [](const Map& map) -> std::optional<std::pair<double, double>> {
+    const std::vector<KeyFrame*> keyframes = map.KeyFrames();
+    if (keyframes.empty()) return std::nullopt;
+    const auto [first, last] =
+        std::minmax_element(keyframes.begin(), keyframes.end(),
+                            [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
+    return std::pair{(*first)->t_s, (*last)->t_s};
+  };
+  for (size_t later_index = maps_.size() - 1; later_index >= 1; --later_index) {
+    const std::optional<size_t> earlier_index = LatestMetricMapBefore(later_index);
+    if (!earlier_index) continue;
+    Map& earlier = *maps_[*earlier_index];
+    Map& later = *maps_[later_index];
+    {
+      std::scoped_lock lock(earlier.mutex, later.mutex);
+      if (!later.metric || earlier.scale_contradicted || later.scale_contradicted) continue;
+      const auto earlier_span = time_span(earlier), later_span = time_span(later);
+      if (!earlier_span || !later_span ||
+          later_span->first - earlier_span->second > settings_.join_maps_within_s ||
+          !MeasuredDisplacementBetween(earlier_span->second, later_span->first))
+        continue;
+      // The later map's frames, settled to its current scale, now follow the earlier map.
+      for (FrameRecord& r : frames_) {
+        if (r.map == later_index) {
+          for (uint64_t g = r.map_generation; g < later.generation(); ++g)
+            r.cam_from_reference.translation() *= later.transforms()[static_cast<size_t>(g)].scale;
+          r.map = *earlier_index;
+          r.map_generation = earlier.generation();
+        } else if (r.map > later_index) {
+          --r.map;
+        }
+      }
+      ModuleLogger("slam")->info("map {} joined to map {} across a {:.2f} s gap", later_index,
+                                 *earlier_index, later_span->first - earlier_span->second);
+      earlier.Absorb(later);
+    }
+    maps_.erase(maps_.begin() + static_cast<long>(later_index));
+    std::lock_guard lock(summary_mutex_);
+    ++summary_.maps_joined;
+  }
+  mapper_.SetMap(maps_.back().get());
 }
 
 void Slam::StartNewMap() {
@@ -321,21 +374,28 @@ void Slam::AlignWithTelemetry(Map& map) {
        relative_sigma, estimate->rotation_spread_deg, estimate->keyframes, apply});
 }
 
+std::optional<size_t> Slam::LatestMetricMapBefore(size_t index) const {
+  for (size_t earlier = index; earlier-- > 0;) {
+    std::lock_guard lock(maps_[earlier]->mutex);
+    if (maps_[earlier]->metric && maps_[earlier]->Counters().keyframes > 0) return earlier;
+  }
+  return std::nullopt;
+}
+
 std::optional<AlignmentAnchor> Slam::AnchorBefore(const Map& map) const {
   const auto it = std::find_if(maps_.begin(), maps_.end(),
                                [&](const std::unique_ptr<Map>& m) { return m.get() == &map; });
-  for (auto earlier = std::make_reverse_iterator(it); earlier != maps_.rend(); ++earlier) {
-    std::lock_guard lock((*earlier)->mutex);
-    if (!(*earlier)->metric) continue;
-    if ((*earlier)->scale_contradicted) return std::nullopt;
-    const std::vector<KeyFrame*> keyframes = (*earlier)->KeyFrames();
-    if (keyframes.empty()) continue;
-    const KeyFrame* last =
-        *std::max_element(keyframes.begin(), keyframes.end(),
-                          [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
-    return AlignmentAnchor{last->t_s, last->CentreWorld()};
-  }
-  return std::nullopt;
+  const std::optional<size_t> earlier =
+      LatestMetricMapBefore(static_cast<size_t>(it - maps_.begin()));
+  if (!earlier) return std::nullopt;
+  const Map& anchor_map = *maps_[*earlier];
+  std::lock_guard lock(anchor_map.mutex);
+  if (anchor_map.scale_contradicted) return std::nullopt;
+  const std::vector<KeyFrame*> keyframes = anchor_map.KeyFrames();
+  const KeyFrame* last =
+      *std::max_element(keyframes.begin(), keyframes.end(),
+                        [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
+  return AlignmentAnchor{last->t_s, last->CentreWorld()};
 }
 
 std::vector<size_t> Slam::ExportedMaps() const {
@@ -393,12 +453,12 @@ SlamSummary Slam::Summary() const {
     std::lock_guard lock(summary_mutex_);
     summary = summary_;
   }
-  const Map& map = *maps_.back();
-  {
+  for (size_t index : ExportedMaps()) {
+    const Map& map = *maps_[index];
     std::lock_guard lock(map.mutex);
     const MapCounters counters = map.Counters();
-    summary.keyframes = counters.keyframes;
-    summary.points = counters.points;
+    summary.keyframes += counters.keyframes;
+    summary.points += counters.points;
   }
   summary.mapping = mapper_.Stats();
   return summary;

@@ -65,13 +65,14 @@ struct SlamSummary {
   int relocalisations_refused = 0;    // fits that disagreed with the attitude
   int scale_corrections_refused = 0;  // window estimates too far from the metric map
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
+  int maps_joined = 0;  // maps joined to the one before across a short loss (at Finish)
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
   double finish_ms = 0;  // loop closure and the final adjustment, all maps
 
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;
-  size_t keyframes = 0, points = 0;
+  size_t keyframes = 0, points = 0;  // of the exported maps
   std::vector<ScaleRecord> scale;
   std::vector<double> tracking_ms;
   LocalMappingStats mapping;
@@ -87,7 +88,8 @@ class Slam {
   // frame.gray must be set.
   TrackResult Track(const Frame& frame);
   void AddTelemetry(const TelemetrySample& sample);
-  // Waits until local mapping has processed every keyframe, then closes the maps' loops
+  // Waits until local mapping has processed every keyframe, joins each metric map to the one
+  // before it where tracking was lost between them only briefly, then closes the maps' loops
   // (settings.loop_closure) or, where none closed, adjusts each metric map as a whole with
   // the telemetry (settings.final_adjustment_iterations).
   void Finish();
@@ -102,6 +104,8 @@ class Slam {
 
  private:
   void AlignWithTelemetry(Map& map);  // on the mapping thread
+  // The latest metric map with keyframes before maps_[index].
+  std::optional<size_t> LatestMetricMapBefore(size_t index) const;
   // The last keyframe of the latest metric map before `map`, unless the scale watch ended it.
   std::optional<AlignmentAnchor> AnchorBefore(const Map& map) const;
   TelemetryTerms Telemetry() const;  // what the telemetry adds to bundle adjustment
@@ -109,6 +113,7 @@ class Slam {
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   void StartNewMap();
+  void JoinMapsAcrossShortLosses();  // at Finish, with the mapper idle
   uint64_t NextPointId() const;  // the first id of the next map's points
 
   SlamSettings settings_;

@@ -155,5 +155,46 @@ TEST(SlamOnSimulatedFlight, RelocalisesInItsMapWithinASecondOfAVideoBlackout) {
   fs::remove_all(dir);
 }
 
+TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
+  const fs::path dir = TempDir("join");
+  RenderLabFlight(1, 25, dir / "flight");
+  // 6 s without video early in the first lap, while the drone turns 90 degrees to face what it
+  // has not filmed: tracking starts a new map, which the telemetry's dead reckoning across the
+  // gap joins to the first once the flight is mapped.
+  constexpr double kFromS = 8, kToS = 14;
+  WriteWithVideoBlackout(dir / "flight", dir / "blackout", kFromS, kToS);
+  Settings settings = Defaults();
+  settings.slam.join_maps_within_s = 10;  // the default joins across 2 s, less than this gap
+  const SlamRun run = RunSlamOnRecording(dir / "blackout", settings, TelloCamera(), {});
+  EXPECT_EQ(run.summary.maps, 2);
+  EXPECT_EQ(run.summary.maps_joined, 1);
+  EXPECT_TRUE(run.snapshot.metric);
+  ASSERT_FALSE(run.frames.empty());
+  // The render's first video unit is at 0 s: its frames' stamps are flight times.
+  const auto after_gap = std::find_if(run.frames.begin(), run.frames.end(),
+                                      [&](const StampedPose& p) { return p.t_s >= kToS; });
+  ASSERT_GT(run.frames.end() - after_gap, 90) << "the later map's frames were lost in the join";
+  ASSERT_NE(after_gap, run.frames.begin());
+  // Both sides of the gap in one frame: the camera's move across it is the true one, as well
+  // as the dead reckoning knows it over the 9 s from the first map's last keyframe to the
+  // second's first.
+  const Trajectory truth = ReadTumTrajectory(dir / "flight/groundtruth.txt");
+  const auto true_centre = [&](double t_s) {
+    return std::min_element(truth.begin(), truth.end(),
+                            [&](const StampedPose& a, const StampedPose& b) {
+                              return std::abs(a.t_s - t_s) < std::abs(b.t_s - t_s);
+                            })
+        ->world_from_cam.translation();
+  };
+  const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
+  EXPECT_LT(se3.ate_m.rmse, 0.05);
+  const StampedPose& before = *(after_gap - 1);
+  const Eigen::Vector3d moved_m =
+      se3.ground_truth_from_estimate.rotation *
+      (after_gap->world_from_cam.translation() - before.world_from_cam.translation());
+  EXPECT_LT((moved_m - (true_centre(after_gap->t_s) - true_centre(before.t_s))).norm(), 0.10);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace amaius
