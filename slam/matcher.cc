@@ -246,24 +246,17 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
   const Eigen::Vector3d centre1_in_2 = kf2.cam_from_world * kf1.CentreWorld();
   const Eigen::Vector2d epipole = context.camera.Project(centre1_in_2);
   const bool epipole_valid = centre1_in_2.z() > 0;
-  // All Hamming distances between the free keypoints at once (vectorised), then the
-  // epipolar test only for descriptor-close pairs.
+  // The Hamming distance of every pair of free keypoints, then the epipolar test only for
+  // descriptor-close pairs. (cv::batchDistance spent more in OpenCV's per-call tracing and
+  // thread pool than in the distances.)
   std::vector<int> free1, free2;
   for (size_t i = 0; i < kf1.points.size(); ++i)
     if (kf1.points[i] == nullptr) free1.push_back(static_cast<int>(i));
   for (size_t j = 0; j < kf2.points.size(); ++j)
     if (kf2.points[j] == nullptr) free2.push_back(static_cast<int>(j));
   if (free1.empty() || free2.empty()) return {};
-  auto gather = [](const cv::Mat& descriptors, const std::vector<int>& rows) {
-    cv::Mat out(static_cast<int>(rows.size()), descriptors.cols, CV_8U);
-    for (size_t r = 0; r < rows.size(); ++r)
-      descriptors.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
-    return out;
-  };
-  cv::Mat distances;
-  cv::batchDistance(gather(kf1.features.descriptors, free1),
-                    gather(kf2.features.descriptors, free2), distances, CV_32S, cv::noArray(),
-                    cv::NORM_HAMMING);
+  std::vector<const uint8_t*> descriptors2;
+  for (int j : free2) descriptors2.push_back(kf2.features.descriptors.ptr<uint8_t>(j));
   std::vector<int> best_of_second(kf2.points.size(), -1),
       best_distance_of_second(kf2.points.size(), 256);
   std::vector<int> match_of_first(kf1.points.size(), -1);
@@ -273,10 +266,11 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
     const Eigen::Vector3d line = F21 * x1.homogeneous();
     const double line_norm2 = line.x() * line.x() + line.y() * line.y();
     if (line_norm2 <= 0) continue;
-    const int* row = distances.ptr<int>(static_cast<int>(r));
+    const uint8_t* descriptor1 = kf1.features.descriptors.ptr<uint8_t>(free1[r]);
     int best = -1, best_d = kHammingLow + 1;
     for (size_t c = 0; c < free2.size(); ++c) {
-      if (row[c] >= best_d) continue;
+      const int d = DescriptorDistance(descriptor1, descriptors2[c]);
+      if (d >= best_d) continue;
       const auto uj = static_cast<size_t>(free2[c]);
       const Eigen::Vector2d& x2 = kf2.features.points_px[uj];
       const double num = line.dot(x2.homogeneous());
@@ -284,7 +278,7 @@ std::vector<std::pair<int, int>> SearchForTriangulation(const MatchContext& cont
       if (num * num / line_norm2 > 3.84 * context.orb.sigma2(level2)) continue;
       if (epipole_valid && (x2 - epipole).squaredNorm() < 100 * context.orb.sigma2(level2))
         continue;
-      best_d = row[c];
+      best_d = d;
       best = free2[c];
     }
     if (best < 0) continue;
