@@ -113,7 +113,7 @@ class Map {
   uint64_t generation() const { return generation_; }
   const std::vector<Similarity3>& transforms() const { return transforms_; }
 
-  std::vector<KeyFrame*> KeyFrames() const;  // good ones, by id
+  std::vector<KeyFrame*> KeyFrames() const;  // good ones, by id: in time order
   std::vector<MapPoint*> Points() const;     // good ones, by id
   MapCounters Counters() const;
   uint64_t next_point_id() const { return next_point_id_; }

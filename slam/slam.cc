@@ -109,10 +109,7 @@ void Slam::JoinMapsAcrossShortLosses() {
   const auto time_span = [](const Map& map) -> std::optional<std::pair<double, double>> {
     const std::vector<KeyFrame*> keyframes = map.KeyFrames();
     if (keyframes.empty()) return std::nullopt;
-    const auto [first, last] =
-        std::minmax_element(keyframes.begin(), keyframes.end(),
-                            [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
-    return std::pair{(*first)->t_s, (*last)->t_s};
+    return std::pair{keyframes.front()->t_s, keyframes.back()->t_s};
   };
   for (size_t later_index = maps_.size() - 1; later_index >= 1; --later_index) {
     const std::optional<size_t> earlier_index = LatestMetricMapBefore(later_index);
@@ -391,10 +388,7 @@ std::optional<AlignmentAnchor> Slam::AnchorBefore(const Map& map) const {
   const Map& anchor_map = *maps_[*earlier];
   std::lock_guard lock(anchor_map.mutex);
   if (anchor_map.scale_contradicted) return std::nullopt;
-  const std::vector<KeyFrame*> keyframes = anchor_map.KeyFrames();
-  const KeyFrame* last =
-      *std::max_element(keyframes.begin(), keyframes.end(),
-                        [](const KeyFrame* a, const KeyFrame* b) { return a->t_s < b->t_s; });
+  const KeyFrame* last = anchor_map.KeyFrames().back();
   return AlignmentAnchor{last->t_s, last->CentreWorld()};
 }
 
