@@ -54,7 +54,7 @@ void RefinementSpeed(const MappingSettings& settings) {
     start = std::chrono::steady_clock::now();
     ObjectMap map(camera, settings);
     for (const ObjectVolume& v : volumes) map.Add(v);
-    const auto amaius = map.Objects();
+    const auto amaius = map.Objects({});
     const double amaius_s = Since(start);
     std::printf(
         "mapping_refinement volumes=%zu paper_s=%.4f paper_objects=%lld amaius_s=%.4f "

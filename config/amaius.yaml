@@ -145,6 +145,7 @@ mapping:
   merge_min_shared_points: 0.3  # amaius mode: or this share of its map points already in the object
   min_observations: 5           # amaius mode: objects seen fewer times are not reported
   min_confidence: 0.3           # amaius mode: nor objects below this confidence
+  keep_confidence: 0.2          # amaius mode: an object already reported (live) stays down to this
   floor_standing_classes: [bench, chair, couch, bed, dining table, toilet, refrigerator]
   max_floor_gap_m: 0.3          # amaius mode: nor those of the classes above whose underside is higher above the floor
   cell_m: 0.05                  # occupancy grid cell

@@ -169,6 +169,9 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
   reader.Read("merge_min_shared_points", m.merge_min_shared_points, 0.0, 1.0);
   reader.Read("min_observations", m.min_observations, 1, 1000000);
   reader.Read("min_confidence", m.min_confidence, 0.0, 1.0);
+  reader.Read("keep_confidence", m.keep_confidence, 0.0, 1.0);
+  if (m.keep_confidence > m.min_confidence)
+    reader.Fail("keep_confidence", "at most min_confidence");
   ReadCocoClasses(reader, "floor_standing_classes", m.floor_standing_classes);
   reader.Read("max_floor_gap_m", m.max_floor_gap_m, 0.0, 10.0);
   reader.Read("cell_m", m.cell_m, 0.005, 1.0);

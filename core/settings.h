@@ -194,6 +194,9 @@ struct MappingSettings {
   double merge_min_shared_points = 0.3;  // or this share of its points already in the object
   int min_observations = 5;              // objects seen fewer times are not reported
   double min_confidence = 0.3;
+  // An object a map has already reported (live, or before a crash) stays while its confidence is
+  // at least this, so that one more view does not make it flicker off and on.
+  double keep_confidence = 0.2;
   // amaius mode: objects of these classes stand on the floor; one whose underside is higher than
   // max_floor_gap_m is not reported (a pattern on a wall that the detector took for one).
   std::vector<std::string> floor_standing_classes = {"bench", "chair", "couch", "bed",

@@ -71,6 +71,8 @@ TEST(Settings, OutOfRangeSaysTheRange) {
               HasSubstr("'door' is not one"));
   EXPECT_THAT(ErrorOf("mapping:\n  floor_standing_classes: [wardrobe]\n"),
               HasSubstr("mapping.floor_standing_classes: expected COCO class names ('wardrobe'"));
+  EXPECT_THAT(ErrorOf("mapping:\n  keep_confidence: 0.5\n"),
+              HasSubstr("mapping.keep_confidence: expected at most min_confidence"));
 }
 
 TEST(Settings, ReportsEveryErrorAtOnce) {

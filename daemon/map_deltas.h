@@ -21,8 +21,6 @@ class MapDeltas {
   std::string PassagesJson() const;
   std::string HazardsJson() const { return hazards_; }
 
-  static constexpr double kSameObjectM = 0.5;
-
  private:
   struct Known {
     int64_t id;

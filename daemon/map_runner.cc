@@ -73,7 +73,7 @@ SurveyMap MapWithGroundTruth(const std::filesystem::path& dir, const Settings& s
     seen.push_back(surfaces.points()[id]);
     ids.push_back(id);
   }
-  return mapper.Finish(seen, ids, options.routes);
+  return mapper.Finish(seen, ids, options.routes, {});
 }
 
 SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings,
@@ -110,7 +110,7 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
     to_truth.translation() = fit->translation;
   }
   ViewMapping mapped = MapTrackedViews(tracked, detections, run.snapshot, run.frames, to_truth, camera,
-                                       settings.mapping, options.routes);
+                                       settings.mapping, options.routes, {});
   if (mapped.views_skipped > 0)
     warnings.push_back(fmt::format("{} tracked frames not in the exported map", mapped.views_skipped));
   return std::move(mapped.map);

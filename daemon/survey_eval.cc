@@ -61,7 +61,7 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   const MapFile truth_map = ReadMapFile(flight / "objects.json");
   const ViewMapping mapped =
       MapTrackedViews(s.views, s.detections, s.slam.snapshot, s.slam.frames, to_truth, s.camera,
-                      s.settings.mapping, ReadRoutes(flight / "objects.json"));
+                      s.settings.mapping, ReadRoutes(flight / "objects.json"), s.reported);
   e.objects = EvaluateObjects(truth_map, ObjectsAsMapFile(mapped.map.objects()),
                               s.settings.detector.obstacle_classes);
   e.passages = EvaluatePassages(truth_map, PassagesAsMapFile(mapped.map));

@@ -162,9 +162,11 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
     views = views_;
     detections = detections_;
   }
+  const std::shared_ptr<const SurveyMap> previous = map();
   auto map = std::make_shared<SurveyMap>(
       MapTrackedViews(views, detections, input.snapshot, input.frames,
-                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {})
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {},
+                      previous ? ReportedObjects(*previous) : std::vector<ReportedObject>{})
           .map);
   malloc_trim(0);  // a rebuild's working memory goes back to the system, not to this thread's arena
   map_meter_.Done(MsSince(start));
@@ -213,10 +215,12 @@ SurveyResult SurveyPipeline::Finish() {
   SurveyResult result;
   result.slam = CollectSlamRun(slam_);
   result.video = video_stats_;
+  const std::shared_ptr<const SurveyMap> previous = map();  // the last live map
   std::lock_guard lock(views_mutex_);
   ViewMapping mapped =
       MapTrackedViews(views_, detections_, result.slam.snapshot, result.slam.frames,
-                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {});
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {},
+                      previous ? ReportedObjects(*previous) : std::vector<ReportedObject>{});
   result.map = std::move(mapped.map);
   result.views = static_cast<int64_t>(views_.size());
   result.views_skipped = mapped.views_skipped;

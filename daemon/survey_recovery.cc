@@ -54,6 +54,10 @@ JournalSurvey SurveyFromJournal(const journal::JournalContents& j) {
   }
   for (const auto& [t_s, pose] : frames) s.slam.frames.push_back({t_s, pose});
   s.detections = j.detections;
+  if (j.last_objects) {
+    for (const journal::ObjectRow& o : j.last_objects->objects)
+      s.reported.push_back({o.class_name, o.centre_world});
+  }
   return s;
 }
 
@@ -62,7 +66,7 @@ RecoveredSurvey RecoverSurvey(const journal::JournalContents& j) {
   const JournalSurvey& s = r.survey;
   ViewMapping mapped =
       MapTrackedViews(s.views, s.detections, s.slam.snapshot, s.slam.frames,
-                      Eigen::Isometry3d::Identity(), s.camera, s.settings.mapping, {});
+                      Eigen::Isometry3d::Identity(), s.camera, s.settings.mapping, {}, s.reported);
   r.map = std::move(mapped.map);
   r.views_skipped = mapped.views_skipped;
   return r;

@@ -28,6 +28,7 @@ struct JournalSurvey {
   SlamRun slam;
   ViewList views;
   std::map<int64_t, std::vector<Detection>> detections;
+  std::vector<ReportedObject> reported;  // by the live map at its last rebuild
 };
 
 // Throws std::runtime_error (ConfigError) when the journal lacks its survey record or what it

@@ -17,7 +17,8 @@ ViewMapping MapTrackedViews(const ViewList& views,
                             const std::map<int64_t, std::vector<Detection>>& detections,
                             const slam::MapSnapshot& snapshot, const Trajectory& frames,
                             const Eigen::Isometry3d& to_world, const CameraProfile& camera,
-                            const MappingSettings& settings, const std::vector<Route>& routes) {
+                            const MappingSettings& settings, const std::vector<Route>& routes,
+                            const std::vector<ReportedObject>& reported) {
   std::unordered_map<uint64_t, Eigen::Vector3d> position;
   for (const auto& p : snapshot.points) position[p.id] = p.position_world;
   std::map<double, Eigen::Isometry3d> pose;
@@ -54,8 +55,17 @@ ViewMapping MapTrackedViews(const ViewList& views,
     points.push_back(to_world * p.position_world);
     ids.push_back(p.id);
   }
-  result.map = mapper.Finish(points, ids, routes);
+  std::vector<ReportedObject> reported_in_map = reported;
+  for (ReportedObject& r : reported_in_map) r.centre_m = to_world * r.centre_m;
+  result.map = mapper.Finish(points, ids, routes, reported_in_map);
   return result;
+}
+
+std::vector<ReportedObject> ReportedObjects(const SurveyMap& map) {
+  std::vector<ReportedObject> reported;
+  for (const ObjectVolume& o : map.objects().objects)
+    reported.push_back({o.class_name, o.box.centre_m});
+  return reported;
 }
 
 }  // namespace amaius

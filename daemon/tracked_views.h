@@ -38,10 +38,15 @@ struct ViewMapping {
 };
 
 // Maps the views with their detections; to_world carries the SLAM's world into the map's.
+// `reported`: the objects this survey's last map reported, in the SLAM's world (hysteresis).
 ViewMapping MapTrackedViews(const ViewList& views,
                             const std::map<int64_t, std::vector<Detection>>& detections,
                             const slam::MapSnapshot& snapshot, const Trajectory& frames,
                             const Eigen::Isometry3d& to_world, const CameraProfile& camera,
-                            const MappingSettings& settings, const std::vector<Route>& routes);
+                            const MappingSettings& settings, const std::vector<Route>& routes,
+                            const std::vector<ReportedObject>& reported);
+
+// A map's objects as the next map of the same survey takes them.
+std::vector<ReportedObject> ReportedObjects(const SurveyMap& map);
 
 }  // namespace amaius

@@ -121,7 +121,7 @@ TEST(ObjectMap, MergesRepeatedViewsKeepsNeighboursApartAndVotesTheClass) {
     map.Add(Volume("chair", {2 + j, 1, 0.45}, {0.5, 0.5, 0.9}, {7, 8, 9}));
   }
   map.Add(Volume("chair", {5, 5, 0.45}, {0.5, 0.5, 0.9}));  // seen once: not reported
-  const Refinement r = map.Objects();
+  const Refinement r = map.Objects({});
   ASSERT_EQ(r.objects.size(), 2u);
   EXPECT_EQ(r.stages.merged, 3);
   for (const ObjectVolume& o : r.objects) {
@@ -139,7 +139,7 @@ TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
   for (int i = 0; i < 30; ++i) map.Add(Volume("dining table", {2, 1, 0.375}, {1.2, 0.8, 0.75}));
   // Smaller boxes inside it (IoU about 0.2: too weak to join across classes as they come).
   for (int i = 0; i < 6; ++i) map.Add(Volume("backpack", {2.2, 1, 0.3}, {0.6, 0.5, 0.6}));
-  const Refinement r = map.Objects();
+  const Refinement r = map.Objects({});
   ASSERT_EQ(r.objects.size(), 1u);
   EXPECT_EQ(r.objects[0].class_name, "dining table");
   EXPECT_EQ(r.objects[0].appearances, 36);
@@ -155,20 +155,45 @@ TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {
     map.Add(Volume("chair", {5, 1, 1.2}, {0.5, 0.5, 0.6}));         // underside 0.9 m up
     map.Add(Volume("tv", {7, 1, 1.3}, {1.0, 0.1, 0.6}));
   }
-  const Refinement r = map.Objects();
+  const Refinement r = map.Objects({});
   ASSERT_EQ(r.objects.size(), 3u);
   for (const ObjectVolume& o : r.objects) EXPECT_NE(o.box.centre_m.x(), 5);
   settings.max_floor_gap_m = 0.1;
   ObjectMap strict(kCamera, settings);
   for (int i = 0; i < 10; ++i) strict.Add(Volume("chair", {3, 1, 0.2 + 0.45}, {0.5, 0.5, 0.9}));
-  EXPECT_TRUE(strict.Objects().objects.empty());
+  EXPECT_TRUE(strict.Objects({}).objects.empty());
+}
+
+TEST(ObjectMap, AnObjectAlreadyReportedStaysDownToTheKeepConfidence) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 8; ++i) {
+    ObjectVolume v = Volume("potted plant", {3, 0, 0.5}, {0.4, 0.4, 1.0});
+    v.confidence = 0.27;  // 0.27 (1 - exp(-8 / 5)) = 0.22: under min_confidence, over keep
+    map.Add(v);
+  }
+  EXPECT_TRUE(map.Objects({}).objects.empty());
+  const Refinement kept = map.Objects({{"potted plant", {3.3, 0, 0.5}}});
+  ASSERT_EQ(kept.objects.size(), 1u);
+  EXPECT_GT(kept.objects[0].confidence, settings.keep_confidence);
+  EXPECT_LT(kept.objects[0].confidence, settings.min_confidence);
+  EXPECT_TRUE(map.Objects({{"vase", {3, 0, 0.5}}}).objects.empty());          // another class
+  EXPECT_TRUE(map.Objects({{"potted plant", {3.6, 0, 0.5}}}).objects.empty());  // elsewhere
+  settings.keep_confidence = 0.25;
+  ObjectMap strict(kCamera, settings);
+  for (int i = 0; i < 8; ++i) {
+    ObjectVolume v = Volume("potted plant", {3, 0, 0.5}, {0.4, 0.4, 1.0});
+    v.confidence = 0.27;
+    strict.Add(v);
+  }
+  EXPECT_TRUE(strict.Objects({{"potted plant", {3, 0, 0.5}}}).objects.empty());
 }
 
 TEST(ObjectMap, DropsAnObjectThatGoodViewsSeeThrough) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
   for (int i = 0; i < 6; ++i) map.Add(Volume("backpack", {3, 0, 1}, {0.5, 0.5, 0.6}));
-  ASSERT_EQ(map.Objects().objects.size(), 1u);
+  ASSERT_EQ(map.Objects({}).objects.size(), 1u);
   const Eigen::Isometry3d pose = LookingAlongX();
   for (int frame = 100; frame < 110; ++frame) {
     MapObservation observation;
@@ -181,7 +206,7 @@ TEST(ObjectMap, DropsAnObjectThatGoodViewsSeeThrough) {
     }
     map.Observe(observation);
   }
-  EXPECT_TRUE(map.Objects().objects.empty());
+  EXPECT_TRUE(map.Objects({}).objects.empty());
 }
 
 TEST(FloorPlane, FindsTheFloorBelowATableTop) {
@@ -326,7 +351,7 @@ TEST(MapExports, WritesEveryFileAndTheReportReadsBack) {
   for (const MapObservation& view : corridor.views) mapper.Add(view);
   std::vector<uint64_t> ids(corridor.points.size());
   std::iota(ids.begin(), ids.end(), 0);
-  const SurveyMap map = mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}});
+  const SurveyMap map = mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}}, {});
   const auto out = std::filesystem::temp_directory_path() /
                    ("amaius-mapping-test-" + std::to_string(::getpid()));
   WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z"}, MappingSettings{},

@@ -56,6 +56,13 @@ void Bounds(const OrientedBox& box, Eigen::Vector2d& low, Eigen::Vector2d& high)
   }
 }
 
+bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& reported) {
+  return std::any_of(reported.begin(), reported.end(), [&](const ReportedObject& r) {
+    return r.class_name == object.class_name &&
+           (r.centre_m - object.box.centre_m).norm() < kSameObjectM;
+  });
+}
+
 }  // namespace
 
 ObjectMap::ObjectMap(const CameraProfile& camera, const MappingSettings& settings)
@@ -231,7 +238,7 @@ bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
   return underside_m > settings_.max_floor_gap_m;
 }
 
-Refinement ObjectMap::Objects() const {
+Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const {
   Refinement result;
   result.stages.raw = raw_;
   result.stages.valid = valid_;
@@ -243,7 +250,9 @@ Refinement ObjectMap::Objects() const {
     copy.estimate.confidence = Confidence(copy);
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
-    if (copy.estimate.confidence < settings_.min_confidence) continue;
+    const double min_confidence = WasReported(copy.estimate, reported) ? settings_.keep_confidence
+                                                                        : settings_.min_confidence;
+    if (copy.estimate.confidence < min_confidence) continue;
     if (FloatsAboveTheFloor(copy.estimate)) continue;
     kept.push_back(std::move(copy));
   }

@@ -7,7 +7,8 @@
 // no view bounds is taken to be the floor, z = 0). Frames in which an object should be visible and
 // is not detected are checked against the map points: points seen clearly behind where the object
 // would be (through it) contradict it; contradicted objects are dropped, and so are objects of
-// a floor-standing class (a chair, a toilet) whose underside floats above the floor.
+// a floor-standing class (a chair, a toilet) whose underside floats above the floor. An object
+// an earlier map reported stays reported down to a lower confidence (hysteresis).
 #pragma once
 
 #include <map>
@@ -23,6 +24,14 @@
 
 namespace amaius {
 
+// An object as an earlier map reported it. A new map's object is the same one when its class
+// agrees and its centre lies within kSameObjectM of this one.
+struct ReportedObject {
+  std::string class_name;
+  Eigen::Vector3d centre_m;
+};
+inline constexpr double kSameObjectM = 0.5;
+
 class ObjectMap {
  public:
   ObjectMap(const CameraProfile& camera, const MappingSettings& settings);
@@ -32,8 +41,9 @@ class ObjectMap {
   void Observe(const MapObservation& observation);
 
   // The objects worth reporting (enough observations and confidence, not contradicted), after
-  // a last merge of duplicates, with the stage counts.
-  Refinement Objects() const;
+  // a last merge of duplicates, with the stage counts. Those in `reported` need only
+  // keep_confidence.
+  Refinement Objects(const std::vector<ReportedObject>& reported) const;
 
  private:
   struct Tracked {

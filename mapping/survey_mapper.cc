@@ -40,13 +40,14 @@ void SurveyMapper::Add(const MapObservation& observation) {
 
 SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
                                const std::vector<uint64_t>& point_ids,
-                               const std::vector<Route>& routes) const {
+                               const std::vector<Route>& routes,
+                               const std::vector<ReportedObject>& reported) const {
   SurveyMap map;
   map.frames = frames_;
   map.duration_s = last_t_s_ - first_t_s_;
   map.volumes = builder_.stats();
   map.paper = RefinePaper(raw_, settings_);
-  map.amaius = object_map_.Objects();
+  map.amaius = object_map_.Objects(reported);
   map.paper_chosen = settings_.refine == "paper";
   map.points_world = points_world;
 

@@ -34,9 +34,11 @@ class SurveyMapper {
 
   void Add(const MapObservation& observation);
 
-  // The final map points (from the SLAM's last snapshot, or the true surfaces) and their ids.
+  // The final map points (from the SLAM's last snapshot, or the true surfaces) and their ids;
+  // the objects an earlier map of this survey reported (ObjectMap::Objects).
   SurveyMap Finish(const std::vector<Eigen::Vector3d>& points_world,
-                   const std::vector<uint64_t>& point_ids, const std::vector<Route>& routes) const;
+                   const std::vector<uint64_t>& point_ids, const std::vector<Route>& routes,
+                   const std::vector<ReportedObject>& reported) const;
 
   // The ids of every map point a frame has seen.
   const std::unordered_set<uint64_t>& seen_points() const { return seen_; }
