@@ -109,8 +109,8 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
     to_truth.linear() = fit->rotation;
     to_truth.translation() = fit->translation;
   }
-  ViewMapping mapped = MapTrackedViews(tracked, detections, run.snapshot, run.frames, to_truth, camera,
-                                       settings.mapping, options.routes, {});
+  ViewMapping mapped = MapTrackedViews(tracked, detections, run.snapshot, run.frames, to_truth,
+                                       camera, settings.mapping, options.routes, {});
   if (mapped.views_skipped > 0)
     warnings.push_back(fmt::format("{} tracked frames not in the exported map", mapped.views_skipped));
   return std::move(mapped.map);

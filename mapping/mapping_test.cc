@@ -177,7 +177,7 @@ TEST(ObjectMap, AnObjectAlreadyReportedStaysDownToTheKeepConfidence) {
   ASSERT_EQ(kept.objects.size(), 1u);
   EXPECT_GT(kept.objects[0].confidence, settings.keep_confidence);
   EXPECT_LT(kept.objects[0].confidence, settings.min_confidence);
-  EXPECT_TRUE(map.Objects({{"vase", {3, 0, 0.5}}}).objects.empty());          // another class
+  EXPECT_TRUE(map.Objects({{"vase", {3, 0, 0.5}}}).objects.empty());            // another class
   EXPECT_TRUE(map.Objects({{"potted plant", {3.6, 0, 0.5}}}).objects.empty());  // elsewhere
   settings.keep_confidence = 0.25;
   ObjectMap strict(kCamera, settings);
@@ -351,7 +351,8 @@ TEST(MapExports, WritesEveryFileAndTheReportReadsBack) {
   for (const MapObservation& view : corridor.views) mapper.Add(view);
   std::vector<uint64_t> ids(corridor.points.size());
   std::iota(ids.begin(), ids.end(), 0);
-  const SurveyMap map = mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}}, {});
+  const SurveyMap map =
+      mapper.Finish(corridor.points, ids, {{"corridor", {0.3, 0.6}, {5.7, 0.6}}}, {});
   const auto out = std::filesystem::temp_directory_path() /
                    ("amaius-mapping-test-" + std::to_string(::getpid()));
   WriteSurvey(map, {"test", "groundtruth", "oracle", "2026-01-01T00:00:00Z"}, MappingSettings{},

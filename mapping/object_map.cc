@@ -250,8 +250,8 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
     copy.estimate.confidence = Confidence(copy);
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
-    const double min_confidence = WasReported(copy.estimate, reported) ? settings_.keep_confidence
-                                                                        : settings_.min_confidence;
+    const double min_confidence =
+        WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
     if (copy.estimate.confidence < min_confidence) continue;
     if (FloatsAboveTheFloor(copy.estimate)) continue;
     kept.push_back(std::move(copy));
