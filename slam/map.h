@@ -45,6 +45,7 @@ struct MapPoint {
   // A keyframe holds it at two keypoints (two matched in the frame it was made of); only the
   // later one is among the observations, so it is never freed.
   bool held_twice = false;
+  uint64_t local_search = 0;  // the tracker's: the last local-map search that listed it
 
   double FoundRatio() const { return static_cast<double>(found) / visible; }
   // The pyramid level at which a camera at distance_m would see it.
@@ -63,6 +64,9 @@ struct KeyFrame {
   KeyFrame* parent = nullptr;                   // the keyframe before it (for culled ones' poses)
   bool bad = false;
   Eigen::Isometry3d cam_from_parent = Eigen::Isometry3d::Identity();  // set when culled
+  // The tracker's: the last local-map search that counted its points shared with the frame.
+  uint64_t local_search = 0;
+  int shared_with_frame = 0;
 
   Eigen::Vector3d CentreWorld() const { return cam_from_world.inverse().translation(); }
   // The pose, through the parent chain once this keyframe is culled.

@@ -1,7 +1,6 @@
 #include "slam/tracker.h"
 
 #include <algorithm>
-#include <map>
 #include <set>
 
 #include "slam/bundle_adjustment.h"
@@ -230,17 +229,26 @@ bool Tracker::TrackReferenceKeyFrame(TrackingFrame& frame) {
 
 bool Tracker::TrackLocalMap(TrackingFrame& frame) {
   // Local keyframes: those that see the frame's points, and their best neighbours.
-  std::map<KeyFrame*, int, ById> sharing;
+  const uint64_t search = ++local_searches_;
+  std::vector<KeyFrame*> sharing;
   for (MapPoint* p : frame.points) {
     if (p == nullptr || p->bad) continue;
-    for (auto& [kf, index] : p->observations) ++sharing[kf];
+    for (auto& [kf, index] : p->observations) {
+      if (kf->local_search != search) {
+        kf->local_search = search;
+        kf->shared_with_frame = 0;
+        sharing.push_back(kf);
+      }
+      ++kf->shared_with_frame;
+    }
   }
   if (sharing.empty()) return false;
   std::vector<std::pair<int, KeyFrame*>> ranked;
-  for (auto& [kf, count] : sharing)
-    if (!kf->bad) ranked.emplace_back(count, kf);
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](auto& a, auto& b) { return a.first > b.first; });
+  for (KeyFrame* kf : sharing)
+    if (!kf->bad) ranked.emplace_back(kf->shared_with_frame, kf);
+  std::sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second->id < b.second->id;
+  });
   std::set<KeyFrame*, ById> local;
   local_keyframes_.clear();
   for (auto& [count, kf] : ranked) {
@@ -259,18 +267,19 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
     if (kf->parent != nullptr && !kf->parent->bad && local.insert(kf->parent).second)
       local_keyframes_.push_back(kf->parent);
   }
-  std::set<MapPoint*, ById> matched;
+  // The local keyframes' points not matched yet, each once.
   for (MapPoint* p : frame.points)
     if (p != nullptr) {
-      matched.insert(p);
+      p->local_search = search;
       ++p->visible;
     }
-  std::set<MapPoint*, ById> seen;
   std::vector<MapPoint*> candidates;
   for (KeyFrame* kf : local_keyframes_)
     for (MapPoint* p : kf->points)
-      if (p != nullptr && !p->bad && !matched.count(p) && seen.insert(p).second)
+      if (p != nullptr && !p->bad && p->local_search != search) {
+        p->local_search = search;
         candidates.push_back(p);
+      }
   const bool just_relocalised =
       frame.t_s - relocalised_t_s_ < 2 * settings_.keyframe_max_interval_s;
   const MatchContext context{camera_, orb_};

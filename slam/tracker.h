@@ -100,6 +100,7 @@ class Tracker {
   double lost_since_s_ = 0;
   uint64_t seen_generation_ = 0;
   std::vector<KeyFrame*> local_keyframes_;
+  uint64_t local_searches_ = 0;  // marks the points and keyframes a search has listed
   RotationSource rotation_source_;
   PositionSource position_source_;
   int relocalisations_refused_ = 0;
