@@ -1,5 +1,5 @@
-// SLAM figures: tracking time per frame at 960x720 with 1500 features (one core, mapping
-// waited for, so tracking has the core to itself), local mapping time per keyframe, and the
+// SLAM figures: tracking time per frame at 960x720 with 1500 features (one core: OpenCV without
+// its own worker threads, and mapping waited for, so tracking has the core to itself), local mapping time per keyframe, and the
 // keyframe queue over a flight fed at its real pace (mapping alongside, as live).
 // Renders a simulator flight first (cached under $TMPDIR/amaius-bench).
 #include <fmt/format.h>
@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/core/utility.hpp>
 
 #include "bench/sim_flights.h"
 #include "core/settings.h"
@@ -31,6 +32,7 @@ int main() {
   const auto dir = RenderOnce("lab_room", 1, 30);
   Settings settings = LoadSettings(DefaultConfigDir() / "amaius.yaml");
   const CameraProfile camera = RecordingCamera(dir, settings, DefaultConfigDir());
+  cv::setNumThreads(1);
 
   // 1. Offline: every keyframe mapped before the next frame, so tracking runs alone.
   std::vector<double> tracking_ms;

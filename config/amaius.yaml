@@ -23,7 +23,7 @@ detector:
   nms_iou_threshold: 0.45     # boxes overlapping more than this are suppressed
   nms_per_class: true         # suppress only within a class; false suppresses across classes
   workers: 1                  # detector threads, one network each (1..64)
-  threads_per_worker: 1       # OpenCV threads inside each network (1..64); cores used = product
+  threads_per_worker: 1       # OpenCV threads inside each call (a network's forward pass, a resize) (1..64)
   # COCO classes kept as obstacles; [] keeps all 80.
   obstacle_classes: [bench, chair, couch, potted plant, bed, dining table, toilet, tv,
                      refrigerator, oven, sink, suitcase, backpack, bicycle, umbrella, vase]

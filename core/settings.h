@@ -37,7 +37,7 @@ struct DetectorSettings {
   double nms_iou_threshold = 0.45;
   bool nms_per_class = true;
   int workers = 1;             // detector threads, one network each
-  int threads_per_worker = 1;  // OpenCV threads inside each network's forward pass
+  int threads_per_worker = 1;  // OpenCV threads inside each call: a forward pass, a resize
   std::vector<std::string> obstacle_classes = DefaultObstacleClasses();  // [] keeps all
   bool operator==(const DetectorSettings&) const = default;
 };

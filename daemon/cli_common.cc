@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <opencv2/core/utility.hpp>
 
 #include "core/config_reader.h"
 #include "core/logging.h"
@@ -32,6 +33,9 @@ CommonSetup LoadCommon(const CommandLine& cli, std::vector<std::string> override
   setup.config_file = file;
   setup.overrides = overrides;
   ConfigureLogging(setup.settings.log);
+  // Each stage (tracking, mapping, a detector worker) has its own thread; OpenCV's own worker
+  // threads beside them would only take turns with them on the cores.
+  cv::setNumThreads(setup.settings.detector.threads_per_worker);
   return setup;
 }
 

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <thread>
@@ -61,7 +60,6 @@ Run Prepare(const CommandLine& cli) {
   const DetectorSettings& detector = run.setup.settings.detector;
   run.model = FindModel(detector.model, detector.model_dir);
   run.options = YoloOptions::From(detector);
-  cv::setNumThreads(detector.threads_per_worker);
   ModuleLogger("detect")->info("model {} ({}), {} worker(s)", run.model.name,
                                run.model.cfg.string(), detector.workers);
   return run;
