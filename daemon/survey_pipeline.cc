@@ -162,11 +162,9 @@ void SurveyPipeline::Rebuild(const MapInput& input) {
     views = views_;
     detections = detections_;
   }
-  const std::shared_ptr<const SurveyMap> previous = map();
   auto map = std::make_shared<SurveyMap>(
       MapTrackedViews(views, detections, input.snapshot, input.frames,
-                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {},
-                      previous ? ReportedObjects(*previous) : std::vector<ReportedObject>{})
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {}, LastReported())
           .map);
   malloc_trim(0);  // a rebuild's working memory goes back to the system, not to this thread's arena
   map_meter_.Done(MsSince(start));
@@ -199,6 +197,11 @@ SurveyStatus SurveyPipeline::status() {
   return status;
 }
 
+std::vector<ReportedObject> SurveyPipeline::LastReported() const {
+  const std::shared_ptr<const SurveyMap> last = map();
+  return last ? ReportedObjects(*last) : std::vector<ReportedObject>{};
+}
+
 std::shared_ptr<const SurveyMap> SurveyPipeline::map() const {
   std::lock_guard lock(status_mutex_);
   return map_;
@@ -215,12 +218,11 @@ SurveyResult SurveyPipeline::Finish() {
   SurveyResult result;
   result.slam = CollectSlamRun(slam_);
   result.video = video_stats_;
-  const std::shared_ptr<const SurveyMap> previous = map();  // the last live map
+  const std::vector<ReportedObject> reported = LastReported();
   std::lock_guard lock(views_mutex_);
   ViewMapping mapped =
       MapTrackedViews(views_, detections_, result.slam.snapshot, result.slam.frames,
-                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {},
-                      previous ? ReportedObjects(*previous) : std::vector<ReportedObject>{});
+                      Eigen::Isometry3d::Identity(), camera_, Mapping(), {}, reported);
   result.map = std::move(mapped.map);
   result.views = static_cast<int64_t>(views_.size());
   result.views_skipped = mapped.views_skipped;

@@ -81,6 +81,8 @@ class SurveyPipeline {
 
   // The latest map (empty before the first rebuild).
   std::shared_ptr<const SurveyMap> map() const;
+  // The last live map's objects, which the next map keeps down to mapping.keep_confidence.
+  std::vector<ReportedObject> LastReported() const;
 
   // Stops taking input, lets every stage finish what it holds, and builds the final map.
   SurveyResult Finish();
