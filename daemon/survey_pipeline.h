@@ -81,8 +81,6 @@ class SurveyPipeline {
 
   // The latest map (empty before the first rebuild).
   std::shared_ptr<const SurveyMap> map() const;
-  // The last live map's objects, which the next map keeps down to mapping.keep_confidence.
-  std::vector<ReportedObject> LastReported() const;
 
   // Stops taking input, lets every stage finish what it holds, and builds the final map.
   SurveyResult Finish();
@@ -92,6 +90,9 @@ class SurveyPipeline {
   static constexpr size_t kDetectQueue = 2;  // tracked frames waiting for a detector
 
  private:
+  // The last live map's objects, which the next map keeps down to mapping.keep_confidence.
+  std::vector<ReportedObject> LastReported() const;
+
   struct Unit {
     std::vector<uint8_t> bytes;
     Timestamp arrival;
