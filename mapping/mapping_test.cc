@@ -92,6 +92,47 @@ TEST(VolumeBuilder, LiftsTheBoxAtTheNearPointsDepthAndCountsBoxesWithoutPoints) 
   EXPECT_NEAR(volumes[0].box.centre_m.x() - volumes[0].box.size_m.y() / 2, 3.0, 0.02);
 }
 
+TEST(VolumeBuilder, ANearerObjectsPointsDoNotPullAFartherOnesFrontForward) {
+  const Eigen::Isometry3d pose = LookingAlongX();
+  MapObservation observation;
+  observation.world_from_cam = pose;
+  // A chair's front at 2 m (y in [0, 0.5]) standing before a table's front at 3.5 m
+  // (y in [-0.5, 0.5]): the table's box holds the chair and the table's uncovered half.
+  uint64_t id = 0;
+  for (double y = 0.0; y <= 0.5; y += 0.05) {
+    for (double z = 0.6; z <= 1.2; z += 0.05)
+      observation.points.push_back(Seen(id++, {2.0, y, z}, pose));
+  }
+  for (double y = -0.5; y < 0.0; y += 0.05) {
+    for (double z = 0.6; z <= 1.2; z += 0.05)
+      observation.points.push_back(Seen(id++, {3.5, y, z}, pose));
+  }
+  // World y maps to -u: y in [0, 0.5] at 2 m is u in [255, 480]; y in [-0.5, 0.5] at 3.5 m
+  // is u in [351, 609].
+  observation.detections = {Box("dining table", {345, 280, 270, 160}),
+                            Box("chair", {250, 200, 235, 320})};
+  const auto front_of = [&](const std::vector<ObjectVolume>& volumes, const std::string& name) {
+    for (const ObjectVolume& v : volumes) {
+      if (v.class_name == name) return v.box.centre_m.x() - v.box.size_m.y() / 2;
+    }
+    return -1.0;
+  };
+  MappingSettings settings;
+  VolumeBuilder builder(kCamera, settings);
+  std::vector<ObjectVolume> volumes;
+  builder.Build(observation, volumes);
+  ASSERT_EQ(volumes.size(), 2u);
+  EXPECT_EQ(volumes[0].class_name, "dining table");  // in the detections' order
+  EXPECT_NEAR(front_of(volumes, "chair"), 2.0, 0.02);
+  EXPECT_NEAR(front_of(volumes, "dining table"), 3.5, 0.02);
+  // Without the chair's detection, its points are the table's nearest.
+  observation.detections.pop_back();
+  volumes.clear();
+  builder.Build(observation, volumes);
+  ASSERT_EQ(volumes.size(), 1u);
+  EXPECT_NEAR(front_of(volumes, "dining table"), 2.0, 0.05);
+}
+
 TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {
   MappingSettings settings;
   settings.paper_min_appearances = 3;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <opencv2/calib3d.hpp>
 
 namespace amaius {
@@ -57,77 +58,117 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
   std::vector<cv::Point2f> pinhole_px;
   cv::undistortPoints(corners_px, pinhole_px, camera_.K(), camera_.DistortionCoefficients(),
                       cv::noArray(), camera_.K());
-  // The box's sides turn with the camera's heading: x across the view, y along it.
-  const Eigen::Vector3d axis_world = observation.world_from_cam.linear().col(2);
-  const double yaw_rad = std::atan2(axis_world.y(), axis_world.x()) - M_PI / 2;
 
+  // Nearest first (by the median depth in the box: a box a nearer object only cuts into is
+  // mostly farther): an object in front of another claims its points inside the farther one's
+  // box (a chair before a table), so that they do not pull the farther one's front forward.
+  claimed_.assign(observation.points.size(), 0);
+  std::vector<std::pair<double, size_t>> order;  // (median depth, detection)
   for (size_t k = 0; k < observation.detections.size(); ++k) {
+    if (BoxDepths(observation.detections[k].box_px, observation))
+      order.emplace_back(Percentile(depths_, 0.5), k);
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::optional<ObjectVolume>> built(observation.detections.size());
+  for (const auto& [median_m, k] : order) {
     const Detection& detection = observation.detections[k];
-    const cv::Rect2f& box = detection.box_px;
-    const float mx = box.width * static_cast<float>(settings_.box_margin);
-    const float my = box.height * static_cast<float>(settings_.box_margin);
-    depths_.clear();
-    for (size_t i = 0; i < observation.points.size(); ++i) {
-      const Eigen::Vector2d& px = observation.points[i].pixel;
-      if (cam_[i].z() <= 0 || px.x() < box.x + mx || px.x() > box.x + box.width - mx ||
-          px.y() < box.y + my || px.y() > box.y + box.height - my) {
-        continue;
-      }
-      depths_.push_back(cam_[i].z());
-    }
-    if (static_cast<int>(depths_.size()) < settings_.min_points_in_box) {
+    if (!BoxDepths(detection.box_px, observation)) continue;  // all claimed by nearer objects
+    const double front_m = FrontDepth();
+    double rear_m = 0;
+    built[k] = Lift(detection, observation, pinhole_px[2 * k], pinhole_px[2 * k + 1], front_m,
+                    rear_m);
+    Claim(detection.box_px, observation, front_m - kSurfaceGapM, rear_m);
+  }
+  for (std::optional<ObjectVolume>& volume : built) {
+    if (!volume) {
       ++stats_.without_points;
       continue;
     }
-    const double front_m = settings_.front_depth == "closest"
-                               ? *std::min_element(depths_.begin(), depths_.end())
-                               : Percentile(depths_, settings_.front_depth_percentile);
-    const cv::Point2f& a = pinhole_px[2 * k];
-    const cv::Point2f& b = pinhole_px[2 * k + 1];
-    const auto lift = [&](double u, double v, double z) {
-      return Eigen::Vector3d((u - camera_.cx) * z / camera_.fx, (v - camera_.cy) * z / camera_.fy,
-                             z);
-    };
-    const Eigen::Vector3d front_low = lift(a.x, a.y, front_m), front_high = lift(b.x, b.y, front_m);
-    const double width_m = std::abs(front_high.x() - front_low.x());
-    const double height_m = std::abs(front_high.y() - front_low.y());
-    const double paper_rear_m = front_m + (width_m + height_m) / 2;
-    const double spread_rear_m =
-        std::max(front_m + kMinDepthM, Percentile(depths_, 1 - settings_.front_depth_percentile));
-    const double rear_m = settings_.rear_depth == "paper"    ? paper_rear_m
-                          : settings_.rear_depth == "spread" ? spread_rear_m
-                                                             : BoundedRear(front_m, paper_rear_m);
-    // A right prism: the front face pushed back along the optical axis.
-    std::array<Eigen::Vector3d, 8> corners_world;
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d& xy = (c & 1) ? front_high : front_low;
-      const double y = (c & 2) ? front_high.y() : front_low.y();
-      const double z = (c & 4) ? rear_m : front_m;
-      corners_world[static_cast<size_t>(c)] =
-          observation.world_from_cam * Eigen::Vector3d(xy.x(), y, z);
-    }
-    ObjectVolume volume;
-    volume.class_name = detection.class_name;
-    volume.confidence = detection.confidence;
-    volume.box = BoundingBox(corners_world.data(), corners_world.size(), yaw_rad);
-    volume.first_seen_s = volume.last_seen_s = observation.t_s;
-    volume.frame_index = observation.frame_index;
-    const float bx = kBorderShare * static_cast<float>(camera_.width_px);
-    const float by = kBorderShare * static_cast<float>(camera_.height_px);
-    volume.cut_sides = static_cast<uint8_t>(
-        (box.x <= bx ? ObjectVolume::kLeft : 0) |
-        (box.x + box.width >= static_cast<float>(camera_.width_px) - bx ? ObjectVolume::kRight
-                                                                        : 0) |
-        (box.y <= by ? ObjectVolume::kTop : 0) |
-        (box.y + box.height >= static_cast<float>(camera_.height_px) - by ? ObjectVolume::kBottom
-                                                                          : 0));
-    for (const ObservedPoint& p : observation.points) {
-      if (volume.box.Contains(p.position_world)) volume.point_ids.push_back(p.id);
-    }
-    std::sort(volume.point_ids.begin(), volume.point_ids.end());
-    volumes.push_back(std::move(volume));
+    volumes.push_back(std::move(*volume));
     ++stats_.volumes;
   }
+}
+
+bool VolumeBuilder::BoxDepths(const cv::Rect2f& box, const MapObservation& observation) {
+  const float mx = box.width * static_cast<float>(settings_.box_margin);
+  const float my = box.height * static_cast<float>(settings_.box_margin);
+  depths_.clear();
+  for (size_t i = 0; i < observation.points.size(); ++i) {
+    const Eigen::Vector2d& px = observation.points[i].pixel;
+    if (claimed_[i] || cam_[i].z() <= 0 || px.x() < box.x + mx ||
+        px.x() > box.x + box.width - mx || px.y() < box.y + my ||
+        px.y() > box.y + box.height - my) {
+      continue;
+    }
+    depths_.push_back(cam_[i].z());
+  }
+  return static_cast<int>(depths_.size()) >= settings_.min_points_in_box;
+}
+
+double VolumeBuilder::FrontDepth() {
+  return settings_.front_depth == "closest" ? *std::min_element(depths_.begin(), depths_.end())
+                                            : Percentile(depths_, settings_.front_depth_percentile);
+}
+
+void VolumeBuilder::Claim(const cv::Rect2f& box, const MapObservation& observation,
+                          double near_m, double far_m) {
+  for (size_t i = 0; i < observation.points.size(); ++i) {
+    const Eigen::Vector2d& px = observation.points[i].pixel;
+    if (cam_[i].z() >= near_m && cam_[i].z() <= far_m &&
+        box.contains(cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())))) {
+      claimed_[i] = 1;
+    }
+  }
+}
+
+ObjectVolume VolumeBuilder::Lift(const Detection& detection, const MapObservation& observation,
+                                 const cv::Point2f& a, const cv::Point2f& b, double front_m,
+                                 double& rear_m) {
+  const auto lift = [&](double u, double v, double z) {
+    return Eigen::Vector3d((u - camera_.cx) * z / camera_.fx, (v - camera_.cy) * z / camera_.fy,
+                           z);
+  };
+  const Eigen::Vector3d front_low = lift(a.x, a.y, front_m), front_high = lift(b.x, b.y, front_m);
+  const double width_m = std::abs(front_high.x() - front_low.x());
+  const double height_m = std::abs(front_high.y() - front_low.y());
+  const double paper_rear_m = front_m + (width_m + height_m) / 2;
+  const double spread_rear_m =
+      std::max(front_m + kMinDepthM, Percentile(depths_, 1 - settings_.front_depth_percentile));
+  rear_m = settings_.rear_depth == "paper"    ? paper_rear_m
+           : settings_.rear_depth == "spread" ? spread_rear_m
+                                              : BoundedRear(front_m, paper_rear_m);
+  // A right prism: the front face pushed back along the optical axis.
+  std::array<Eigen::Vector3d, 8> corners_world;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d& xy = (c & 1) ? front_high : front_low;
+    const double y = (c & 2) ? front_high.y() : front_low.y();
+    const double z = (c & 4) ? rear_m : front_m;
+    corners_world[static_cast<size_t>(c)] =
+        observation.world_from_cam * Eigen::Vector3d(xy.x(), y, z);
+  }
+  // The box's sides turn with the camera's heading: x across the view, y along it.
+  const Eigen::Vector3d axis_world = observation.world_from_cam.linear().col(2);
+  const double yaw_rad = std::atan2(axis_world.y(), axis_world.x()) - M_PI / 2;
+  ObjectVolume volume;
+  volume.class_name = detection.class_name;
+  volume.confidence = detection.confidence;
+  volume.box = BoundingBox(corners_world.data(), corners_world.size(), yaw_rad);
+  volume.first_seen_s = volume.last_seen_s = observation.t_s;
+  volume.frame_index = observation.frame_index;
+  const cv::Rect2f& box = detection.box_px;
+  const float bx = kBorderShare * static_cast<float>(camera_.width_px);
+  const float by = kBorderShare * static_cast<float>(camera_.height_px);
+  volume.cut_sides = static_cast<uint8_t>(
+      (box.x <= bx ? ObjectVolume::kLeft : 0) |
+      (box.x + box.width >= static_cast<float>(camera_.width_px) - bx ? ObjectVolume::kRight : 0) |
+      (box.y <= by ? ObjectVolume::kTop : 0) |
+      (box.y + box.height >= static_cast<float>(camera_.height_px) - by ? ObjectVolume::kBottom
+                                                                        : 0));
+  for (const ObservedPoint& p : observation.points) {
+    if (volume.box.Contains(p.position_world)) volume.point_ids.push_back(p.id);
+  }
+  std::sort(volume.point_ids.begin(), volume.point_ids.end());
+  return volume;
 }
 
 }  // namespace amaius

@@ -5,7 +5,9 @@
 // depth spread, or (default) the paper's rule cut at the points seen behind the object (a
 // wall it stands against) and carried on along a surface that continues from the front. The prism
 // goes to the world with world_from_cam and becomes a gravity-aligned box turned to the camera's
-// heading; the map points inside it are associated with it.
+// heading; the map points inside it are associated with it. The frame's boxes are lifted
+// nearest first, each claiming the points of its object, so that an object standing before
+// another (a chair before a table) does not lend its points to the farther one's box.
 #pragma once
 
 #include <vector>
@@ -32,13 +34,23 @@ class VolumeBuilder {
   const VolumeStats& stats() const { return stats_; }
 
  private:
+  // The depths of the unclaimed points inside the box less its margins, into depths_: enough?
+  bool BoxDepths(const cv::Rect2f& box, const MapObservation& observation);
+  double FrontDepth();                                      // of depths_
   double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
+  ObjectVolume Lift(const Detection& detection, const MapObservation& observation,
+                    const cv::Point2f& a_px, const cv::Point2f& b_px, double front_m,
+                    double& rear_m);
+  // The points inside the whole box between the two depths belong to its object.
+  void Claim(const cv::Rect2f& box, const MapObservation& observation, double near_m,
+             double far_m);
 
   CameraProfile camera_;
   MappingSettings settings_;
   VolumeStats stats_;
   std::vector<double> depths_;        // scratch
   std::vector<Eigen::Vector3d> cam_;  // scratch: the frame's points in the camera frame
+  std::vector<char> claimed_;         // scratch: points of an object nearer than the one lifted
 };
 
 }  // namespace amaius
