@@ -153,6 +153,7 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
   reader.ReadChoice("rear_depth", m.rear_depth, {"paper", "spread", "bounded"});
   reader.Read("box_margin", m.box_margin, 0.0, 0.45);
   reader.Read("min_points_in_box", m.min_points_in_box, 1, 100000);
+  reader.Read("max_floor_share", m.max_floor_share, 0.0, 1.0);
   reader.Read("min_volume_m3", m.min_volume_m3, 0.0, 1000.0);
   reader.Read("max_volume_m3", m.max_volume_m3, 0.0, 1000.0);
   if (reader.Has("size_limits")) m.size_limits.clear();

@@ -182,6 +182,9 @@ struct MappingSettings {
   std::string rear_depth = "bounded";   // paper (front + mean of metric width and height), spread, or bounded (paper, cut at the points behind)
   double box_margin = 0.1;              // share of the box ignored at each edge when picking points
   int min_points_in_box = 3;            // fewer: no volume
+  // No volume either when more than this share of the box's points lies on the floor (below
+  // floor_clearance_m): a pattern on the floor, not an obstacle. 1: off.
+  double max_floor_share = 0.5;
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
   double max_volume_m3 = 8.0;
   std::vector<ObjectSizeLimit> size_limits = {

@@ -162,8 +162,9 @@ std::string MapSummaryText(const SurveyMap& map) {
     return fmt::format("{:<7} raw {:>6}  valid {:>6}  merged {:>5}  reported {:>4}\n", name, s.raw, s.valid, s.merged,
                        s.reported);
   };
-  std::string text = fmt::format("frames {}  volumes {}  detections without map points {}\n", map.frames,
-                                 map.volumes.volumes, map.volumes.without_points);
+  std::string text =
+      fmt::format("frames {}  volumes {}  detections without map points {}  on the floor {}\n",
+                  map.frames, map.volumes.volumes, map.volumes.without_points, map.volumes.on_floor);
   text += stages("paper", map.paper.stages) + stages("amaius", map.amaius.stages);
   for (const PassageReport& p : map.access.passages) {
     text += fmt::format("passage {:<26} clear width {:.3f} m  {}\n", p.name, p.clear_width_m,

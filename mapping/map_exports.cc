@@ -98,7 +98,7 @@ std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
       "\n"
       R"( "frame": {{"units": "m", "z": "up, gravity-aligned", "floor": {{"found": {}, "height_m": {:.4f}, "tilt_deg": {:.3f}, "inliers": {}}}, "georeference": {}}},)"
       "\n"
-      R"( "stages": {{"volumes_built": {}, "detections_without_points": {}, "paper": {}, "amaius": {}}},)"
+      R"( "stages": {{"volumes_built": {}, "detections_without_points": {}, "detections_on_floor": {}, "paper": {}, "amaius": {}}},)"
       "\n"
       R"( "objects": [{}],)"
       "\n"
@@ -116,7 +116,8 @@ std::string ReportJson(const SurveyMap& map, const SurveyMetadata& meta,
                 R"({{"latitude_deg": {:.8f}, "longitude_deg": {:.8f}, "rotation_deg": {}}})",
                 settings.origin_latitude_deg, settings.origin_longitude_deg, settings.rotation_deg)
           : "null",
-      map.volumes.volumes, map.volumes.without_points, Stages(map.paper.stages),
+      map.volumes.volumes, map.volumes.without_points, map.volumes.on_floor,
+      Stages(map.paper.stages),
       Stages(map.amaius.stages), fmt::join(objects, ",\n  "), fmt::join(passages, ",\n  "),
       fmt::join(hazards, ", "), fmt::join(turning, ", "));
 }

@@ -133,6 +133,38 @@ TEST(VolumeBuilder, ANearerObjectsPointsDoNotPullAFartherOnesFrontForward) {
   EXPECT_NEAR(front_of(volumes, "dining table"), 2.0, 0.05);
 }
 
+TEST(VolumeBuilder, ABoxOfPointsOnTheFloorIsAPatternNotAnObstacle) {
+  const Eigen::Isometry3d pose = LookingAlongX();  // at 1 m above the floor (z = 0)
+  MapObservation observation;
+  observation.world_from_cam = pose;
+  // Floor points from 2 to 4 m ahead, and a 0.4 m high box on the floor at 3 m beside them.
+  uint64_t id = 0;
+  for (double x = 2.0; x <= 4.0; x += 0.1) {
+    for (double y = 0.1; y <= 0.9; y += 0.1)
+      observation.points.push_back(Seen(id++, {x, y, 0.0}, pose));
+  }
+  for (double y = -0.9; y <= -0.1; y += 0.1) {
+    for (double z = 0.1; z <= 0.4; z += 0.05)
+      observation.points.push_back(Seen(id++, {3.0, y, z}, pose));
+  }
+  // The floor patch's pixels: v = 360 + 900 / x, u = 480 - 900 y / x; the box's u in
+  // [510, 750], v in [540, 630].
+  observation.detections = {Box("bed", {240, 470, 200, 300}), Box("bed", {500, 470, 260, 200})};
+  MappingSettings settings;
+  VolumeBuilder builder(kCamera, settings);
+  std::vector<ObjectVolume> volumes;
+  builder.Build(observation, volumes);
+  ASSERT_EQ(volumes.size(), 1u);
+  EXPECT_LT(volumes[0].box.centre_m.y(), 0);  // the real one
+  EXPECT_EQ(builder.stats().on_floor, 1);
+  EXPECT_EQ(builder.stats().without_points, 0);
+  settings.max_floor_share = 1.0;  // off
+  VolumeBuilder keeps_all(kCamera, settings);
+  volumes.clear();
+  keeps_all.Build(observation, volumes);
+  EXPECT_EQ(volumes.size(), 2u);
+}
+
 TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {
   MappingSettings settings;
   settings.paper_min_appearances = 3;

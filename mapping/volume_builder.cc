@@ -67,42 +67,63 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
   for (size_t k = 0; k < observation.detections.size(); ++k) {
     if (BoxDepths(observation.detections[k].box_px, observation))
       order.emplace_back(Percentile(depths_, 0.5), k);
+    else
+      ++stats_.without_points;
   }
   std::sort(order.begin(), order.end());
   std::vector<std::optional<ObjectVolume>> built(observation.detections.size());
   for (const auto& [median_m, k] : order) {
     const Detection& detection = observation.detections[k];
-    if (!BoxDepths(detection.box_px, observation)) continue;  // all claimed by nearer objects
+    if (!BoxDepths(detection.box_px, observation)) {  // claimed by nearer objects
+      ++stats_.without_points;
+      continue;
+    }
     const double front_m = FrontDepth();
     double rear_m = 0;
     built[k] = Lift(detection, observation, pinhole_px[2 * k], pinhole_px[2 * k + 1], front_m,
                     rear_m);
+    if (FloorShare(detection.box_px, observation, front_m, rear_m) > settings_.max_floor_share) {
+      built[k].reset();  // a pattern on the floor (tiles the detector took for a bed)
+      ++stats_.on_floor;
+      continue;
+    }
     Claim(detection.box_px, observation, front_m - kSurfaceGapM, rear_m);
   }
   for (std::optional<ObjectVolume>& volume : built) {
-    if (!volume) {
-      ++stats_.without_points;
-      continue;
-    }
+    if (!volume) continue;
     volumes.push_back(std::move(*volume));
     ++stats_.volumes;
   }
 }
 
-bool VolumeBuilder::BoxDepths(const cv::Rect2f& box, const MapObservation& observation) {
+bool VolumeBuilder::InBox(const cv::Rect2f& box, const Eigen::Vector2d& px) const {
   const float mx = box.width * static_cast<float>(settings_.box_margin);
   const float my = box.height * static_cast<float>(settings_.box_margin);
+  return px.x() >= box.x + mx && px.x() <= box.x + box.width - mx && px.y() >= box.y + my &&
+         px.y() <= box.y + box.height - my;
+}
+
+bool VolumeBuilder::BoxDepths(const cv::Rect2f& box, const MapObservation& observation) {
   depths_.clear();
   for (size_t i = 0; i < observation.points.size(); ++i) {
-    const Eigen::Vector2d& px = observation.points[i].pixel;
-    if (claimed_[i] || cam_[i].z() <= 0 || px.x() < box.x + mx ||
-        px.x() > box.x + box.width - mx || px.y() < box.y + my ||
-        px.y() > box.y + box.height - my) {
-      continue;
-    }
-    depths_.push_back(cam_[i].z());
+    if (!claimed_[i] && cam_[i].z() > 0 && InBox(box, observation.points[i].pixel))
+      depths_.push_back(cam_[i].z());
   }
   return static_cast<int>(depths_.size()) >= settings_.min_points_in_box;
+}
+
+double VolumeBuilder::FloorShare(const cv::Rect2f& box, const MapObservation& observation,
+                                 double front_m, double rear_m) const {
+  int inside = 0, on_floor = 0;
+  for (size_t i = 0; i < observation.points.size(); ++i) {
+    if (claimed_[i] || cam_[i].z() < front_m || cam_[i].z() > rear_m ||
+        !InBox(box, observation.points[i].pixel)) {
+      continue;
+    }
+    ++inside;
+    on_floor += observation.points[i].position_world.z() < settings_.floor_clearance_m ? 1 : 0;
+  }
+  return inside > 0 ? static_cast<double>(on_floor) / inside : 0.0;
 }
 
 double VolumeBuilder::FrontDepth() {

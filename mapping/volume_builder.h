@@ -23,6 +23,7 @@ struct VolumeStats {
   int64_t detections = 0;
   int64_t volumes = 0;
   int64_t without_points = 0;  // too few map points in the box: no volume
+  int64_t on_floor = 0;        // most of the box's points on the floor (z = 0): no volume
 };
 
 class VolumeBuilder {
@@ -34,8 +35,12 @@ class VolumeBuilder {
   const VolumeStats& stats() const { return stats_; }
 
  private:
-  // The depths of the unclaimed points inside the box less its margins, into depths_: enough?
+  bool InBox(const cv::Rect2f& box, const Eigen::Vector2d& px) const;  // less its margins
+  // The depths of the unclaimed points inside the box, into depths_: enough?
   bool BoxDepths(const cv::Rect2f& box, const MapObservation& observation);
+  // The share of the unclaimed points inside the box between the depths that lie on the floor.
+  double FloorShare(const cv::Rect2f& box, const MapObservation& observation, double front_m,
+                    double rear_m) const;
   double FrontDepth();                                      // of depths_
   double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
   ObjectVolume Lift(const Detection& detection, const MapObservation& observation,
