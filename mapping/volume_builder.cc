@@ -59,35 +59,58 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
   cv::undistortPoints(corners_px, pinhole_px, camera_.K(), camera_.DistortionCoefficients(),
                       cv::noArray(), camera_.K());
 
+  // The points inside each box, and inside it less its margins.
+  const size_t n = observation.detections.size();
+  in_box_.resize(n);
+  in_margin_.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const cv::Rect2f& box = observation.detections[k].box_px;
+    const float mx = box.width * static_cast<float>(settings_.box_margin);
+    const float my = box.height * static_cast<float>(settings_.box_margin);
+    in_box_[k].clear();
+    in_margin_[k].clear();
+    for (uint32_t i = 0; i < observation.points.size(); ++i) {
+      const Eigen::Vector2d& px = observation.points[i].pixel;
+      if (cam_[i].z() <= 0 || px.x() < box.x || px.x() > box.x + box.width || px.y() < box.y ||
+          px.y() > box.y + box.height) {
+        continue;
+      }
+      in_box_[k].push_back(i);
+      if (px.x() >= box.x + mx && px.x() <= box.x + box.width - mx && px.y() >= box.y + my &&
+          px.y() <= box.y + box.height - my) {
+        in_margin_[k].push_back(i);
+      }
+    }
+  }
+
   // Nearest first (by the median depth in the box: a box a nearer object only cuts into is
   // mostly farther): an object in front of another claims its points inside the farther one's
   // box (a chair before a table), so that they do not pull the farther one's front forward.
   claimed_.assign(observation.points.size(), 0);
   std::vector<std::pair<double, size_t>> order;  // (median depth, detection)
-  for (size_t k = 0; k < observation.detections.size(); ++k) {
-    if (BoxDepths(observation.detections[k].box_px, observation))
+  for (size_t k = 0; k < n; ++k) {
+    if (BoxDepths(k))
       order.emplace_back(Percentile(depths_, 0.5), k);
     else
       ++stats_.without_points;
   }
   std::sort(order.begin(), order.end());
-  std::vector<std::optional<ObjectVolume>> built(observation.detections.size());
+  std::vector<std::optional<ObjectVolume>> built(n);
   for (const auto& [median_m, k] : order) {
-    const Detection& detection = observation.detections[k];
-    if (!BoxDepths(detection.box_px, observation)) {  // claimed by nearer objects
+    if (!BoxDepths(k)) {  // claimed by nearer objects
       ++stats_.without_points;
       continue;
     }
     const double front_m = FrontDepth();
     double rear_m = 0;
-    built[k] = Lift(detection, observation, pinhole_px[2 * k], pinhole_px[2 * k + 1], front_m,
-                    rear_m);
-    if (FloorShare(detection.box_px, observation, front_m, rear_m) > settings_.max_floor_share) {
+    built[k] = Lift(observation.detections[k], observation, pinhole_px[2 * k],
+                    pinhole_px[2 * k + 1], front_m, rear_m);
+    if (FloorShare(k, observation, front_m, rear_m) > settings_.max_floor_share) {
       built[k].reset();  // a pattern on the floor (tiles the detector took for a bed)
       ++stats_.on_floor;
       continue;
     }
-    Claim(detection.box_px, observation, front_m - kSurfaceGapM, rear_m);
+    Claim(k, front_m - kSurfaceGapM, rear_m);
   }
   for (std::optional<ObjectVolume>& volume : built) {
     if (!volume) continue;
@@ -96,30 +119,19 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
   }
 }
 
-bool VolumeBuilder::InBox(const cv::Rect2f& box, const Eigen::Vector2d& px) const {
-  const float mx = box.width * static_cast<float>(settings_.box_margin);
-  const float my = box.height * static_cast<float>(settings_.box_margin);
-  return px.x() >= box.x + mx && px.x() <= box.x + box.width - mx && px.y() >= box.y + my &&
-         px.y() <= box.y + box.height - my;
-}
-
-bool VolumeBuilder::BoxDepths(const cv::Rect2f& box, const MapObservation& observation) {
+bool VolumeBuilder::BoxDepths(size_t k) {
   depths_.clear();
-  for (size_t i = 0; i < observation.points.size(); ++i) {
-    if (!claimed_[i] && cam_[i].z() > 0 && InBox(box, observation.points[i].pixel))
-      depths_.push_back(cam_[i].z());
+  for (uint32_t i : in_margin_[k]) {
+    if (!claimed_[i]) depths_.push_back(cam_[i].z());
   }
   return static_cast<int>(depths_.size()) >= settings_.min_points_in_box;
 }
 
-double VolumeBuilder::FloorShare(const cv::Rect2f& box, const MapObservation& observation,
-                                 double front_m, double rear_m) const {
+double VolumeBuilder::FloorShare(size_t k, const MapObservation& observation, double front_m,
+                                 double rear_m) const {
   int inside = 0, on_floor = 0;
-  for (size_t i = 0; i < observation.points.size(); ++i) {
-    if (claimed_[i] || cam_[i].z() < front_m || cam_[i].z() > rear_m ||
-        !InBox(box, observation.points[i].pixel)) {
-      continue;
-    }
+  for (uint32_t i : in_margin_[k]) {
+    if (claimed_[i] || cam_[i].z() < front_m || cam_[i].z() > rear_m) continue;
     ++inside;
     on_floor += observation.points[i].position_world.z() < settings_.floor_clearance_m ? 1 : 0;
   }
@@ -131,14 +143,9 @@ double VolumeBuilder::FrontDepth() {
                                             : Percentile(depths_, settings_.front_depth_percentile);
 }
 
-void VolumeBuilder::Claim(const cv::Rect2f& box, const MapObservation& observation,
-                          double near_m, double far_m) {
-  for (size_t i = 0; i < observation.points.size(); ++i) {
-    const Eigen::Vector2d& px = observation.points[i].pixel;
-    if (cam_[i].z() >= near_m && cam_[i].z() <= far_m &&
-        box.contains(cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())))) {
-      claimed_[i] = 1;
-    }
+void VolumeBuilder::Claim(size_t k, double near_m, double far_m) {
+  for (uint32_t i : in_box_[k]) {
+    if (cam_[i].z() >= near_m && cam_[i].z() <= far_m) claimed_[i] = 1;
   }
 }
 

@@ -35,20 +35,17 @@ class VolumeBuilder {
   const VolumeStats& stats() const { return stats_; }
 
  private:
-  bool InBox(const cv::Rect2f& box, const Eigen::Vector2d& px) const;  // less its margins
-  // The depths of the unclaimed points inside the box, into depths_: enough?
-  bool BoxDepths(const cv::Rect2f& box, const MapObservation& observation);
-  // The share of the unclaimed points inside the box between the depths that lie on the floor.
-  double FloorShare(const cv::Rect2f& box, const MapObservation& observation, double front_m,
+  // The depths of box k's unclaimed points (less its margins), into depths_: enough?
+  bool BoxDepths(size_t k);
+  // The share of box k's unclaimed points (less its margins) between the depths on the floor.
+  double FloorShare(size_t k, const MapObservation& observation, double front_m,
                     double rear_m) const;
   double FrontDepth();                                      // of depths_
   double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
   ObjectVolume Lift(const Detection& detection, const MapObservation& observation,
                     const cv::Point2f& a_px, const cv::Point2f& b_px, double front_m,
                     double& rear_m);
-  // The points inside the whole box between the two depths belong to its object.
-  void Claim(const cv::Rect2f& box, const MapObservation& observation, double near_m,
-             double far_m);
+  void Claim(size_t k, double near_m, double far_m);  // box k's points between the depths
 
   CameraProfile camera_;
   MappingSettings settings_;
@@ -56,6 +53,7 @@ class VolumeBuilder {
   std::vector<double> depths_;        // scratch
   std::vector<Eigen::Vector3d> cam_;  // scratch: the frame's points in the camera frame
   std::vector<char> claimed_;         // scratch: points of an object nearer than the one lifted
+  std::vector<std::vector<uint32_t>> in_box_, in_margin_;  // scratch: each box's points
 };
 
 }  // namespace amaius
