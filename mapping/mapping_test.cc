@@ -55,6 +55,17 @@ ObjectVolume Volume(const std::string& name, const Eigen::Vector3d& centre,
   return v;
 }
 
+// The volumes a fresh builder makes of one frame, and its counts.
+std::vector<ObjectVolume> BuildVolumes(const MapObservation& observation,
+                                       const MappingSettings& settings,
+                                       VolumeStats* stats = nullptr) {
+  VolumeBuilder builder(kCamera, settings);
+  std::vector<ObjectVolume> volumes;
+  builder.Build(observation, volumes);
+  if (stats) *stats = builder.stats();
+  return volumes;
+}
+
 TEST(VolumeBuilder, LiftsTheBoxAtTheNearPointsDepthAndCountsBoxesWithoutPoints) {
   const Eigen::Isometry3d pose = LookingAlongX();
   MapObservation observation;
@@ -70,11 +81,10 @@ TEST(VolumeBuilder, LiftsTheBoxAtTheNearPointsDepthAndCountsBoxesWithoutPoints) 
   // The box of x in [-0.3, 0.3], z in [0.7, 1.3] at 3 m: pixels 480 -/+ 90, 360 -/+ 90.
   observation.detections = {Box("chair", {390, 270, 180, 180}), Box("chair", {10, 10, 50, 50})};
   MappingSettings settings;
-  VolumeBuilder builder(kCamera, settings);
-  std::vector<ObjectVolume> volumes;
-  builder.Build(observation, volumes);
+  VolumeStats stats;
+  std::vector<ObjectVolume> volumes = BuildVolumes(observation, settings, &stats);
   ASSERT_EQ(volumes.size(), 1u);
-  EXPECT_EQ(builder.stats().without_points, 1);
+  EXPECT_EQ(stats.without_points, 1);
   const OrientedBox& box = volumes[0].box;
   const double depth = (0.6 + 0.6) / 2;  // the paper's rule
   EXPECT_NEAR(box.centre_m.x(), 3.0 + depth / 2, 0.02);
@@ -85,9 +95,7 @@ TEST(VolumeBuilder, LiftsTheBoxAtTheNearPointsDepthAndCountsBoxesWithoutPoints) 
   EXPECT_FALSE(volumes[0].point_ids.empty());
   settings.front_depth = "closest";
   settings.rear_depth = "spread";
-  VolumeBuilder spread(kCamera, settings);
-  volumes.clear();
-  spread.Build(observation, volumes);
+  volumes = BuildVolumes(observation, settings);
   ASSERT_EQ(volumes.size(), 1u);
   EXPECT_NEAR(volumes[0].box.centre_m.x() - volumes[0].box.size_m.y() / 2, 3.0, 0.02);
 }
@@ -117,18 +125,14 @@ TEST(VolumeBuilder, ANearerObjectsPointsDoNotPullAFartherOnesFrontForward) {
     }
     return -1.0;
   };
-  MappingSettings settings;
-  VolumeBuilder builder(kCamera, settings);
-  std::vector<ObjectVolume> volumes;
-  builder.Build(observation, volumes);
+  std::vector<ObjectVolume> volumes = BuildVolumes(observation, {});
   ASSERT_EQ(volumes.size(), 2u);
   EXPECT_EQ(volumes[0].class_name, "dining table");  // in the detections' order
   EXPECT_NEAR(front_of(volumes, "chair"), 2.0, 0.02);
   EXPECT_NEAR(front_of(volumes, "dining table"), 3.5, 0.02);
   // Without the chair's detection, its points are the table's nearest.
   observation.detections.pop_back();
-  volumes.clear();
-  builder.Build(observation, volumes);
+  volumes = BuildVolumes(observation, {});
   ASSERT_EQ(volumes.size(), 1u);
   EXPECT_NEAR(front_of(volumes, "dining table"), 2.0, 0.05);
 }
@@ -151,18 +155,14 @@ TEST(VolumeBuilder, ABoxOfPointsOnTheFloorIsAPatternNotAnObstacle) {
   // [510, 750], v in [540, 630].
   observation.detections = {Box("bed", {240, 470, 200, 300}), Box("bed", {500, 470, 260, 200})};
   MappingSettings settings;
-  VolumeBuilder builder(kCamera, settings);
-  std::vector<ObjectVolume> volumes;
-  builder.Build(observation, volumes);
+  VolumeStats stats;
+  std::vector<ObjectVolume> volumes = BuildVolumes(observation, settings, &stats);
   ASSERT_EQ(volumes.size(), 1u);
   EXPECT_LT(volumes[0].box.centre_m.y(), 0);  // the real one
-  EXPECT_EQ(builder.stats().on_floor, 1);
-  EXPECT_EQ(builder.stats().without_points, 0);
+  EXPECT_EQ(stats.on_floor, 1);
+  EXPECT_EQ(stats.without_points, 0);
   settings.max_floor_share = 1.0;  // off
-  VolumeBuilder keeps_all(kCamera, settings);
-  volumes.clear();
-  keeps_all.Build(observation, volumes);
-  EXPECT_EQ(volumes.size(), 2u);
+  EXPECT_EQ(BuildVolumes(observation, settings).size(), 2u);
 }
 
 TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {
