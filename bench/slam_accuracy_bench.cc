@@ -6,6 +6,7 @@
 //   slam_accuracy_bench [scene ...]   (default: all built-in scenes; "none" skips them)
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -22,14 +23,18 @@ using bench::BenchDir;
 using bench::RenderOnce;
 namespace fs = std::filesystem;
 
-// When the drone first moves 5 cm or turns 3 degrees.
+// When the drone first moves 5 cm or turns its heading by 3 degrees (a hovering drone's roll
+// and pitch sway by more than that; they are not motion, and give the camera no baseline).
 double MotionStart(const Trajectory& truth) {
+  const auto heading_rad = [](const StampedPose& p) {
+    const Eigen::Vector3d axis = p.world_from_cam.linear().col(2);
+    return std::atan2(axis.y(), axis.x());
+  };
   for (const StampedPose& p : truth) {
     const double moved =
         (p.world_from_cam.translation() - truth.front().world_from_cam.translation()).norm();
-    const double turned = Eigen::AngleAxisd(p.world_from_cam.linear() *
-                                            truth.front().world_from_cam.linear().transpose())
-                              .angle();
+    const double turned = std::abs(std::remainder(heading_rad(p) - heading_rad(truth.front()),
+                                                  2 * M_PI));
     if (moved > 0.05 || turned > 3 * M_PI / 180) return p.t_s;
   }
   return truth.back().t_s;
