@@ -101,15 +101,15 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
       ++stats_.without_points;
       continue;
     }
+    const cv::Point2f& a_px = pinhole_px[2 * k];
+    const cv::Point2f& b_px = pinhole_px[2 * k + 1];
     const double front_m = FrontDepth();
-    double rear_m = 0;
-    built[k] = Lift(observation.detections[k], observation, pinhole_px[2 * k],
-                    pinhole_px[2 * k + 1], front_m, rear_m);
+    const double rear_m = RearDepth(a_px, b_px, front_m);
     if (FloorShare(k, observation, front_m, rear_m) > settings_.max_floor_share) {
-      built[k].reset();  // a pattern on the floor (tiles the detector took for a bed)
-      ++stats_.on_floor;
+      ++stats_.on_floor;  // a pattern on the floor (tiles the detector took for a bed)
       continue;
     }
+    built[k] = Lift(observation.detections[k], observation, a_px, b_px, front_m, rear_m);
     Claim(k, front_m - kSurfaceGapM, rear_m);
   }
   for (std::optional<ObjectVolume>& volume : built) {
@@ -149,22 +149,26 @@ void VolumeBuilder::Claim(size_t k, double near_m, double far_m) {
   }
 }
 
+Eigen::Vector3d VolumeBuilder::LiftPixel(const cv::Point2f& px, double z_m) const {
+  return {(px.x - camera_.cx) * z_m / camera_.fx, (px.y - camera_.cy) * z_m / camera_.fy, z_m};
+}
+
+double VolumeBuilder::RearDepth(const cv::Point2f& a_px, const cv::Point2f& b_px,
+                                double front_m) {
+  const Eigen::Vector3d size = (LiftPixel(b_px, front_m) - LiftPixel(a_px, front_m)).cwiseAbs();
+  const double paper_rear_m = front_m + (size.x() + size.y()) / 2;
+  if (settings_.rear_depth == "paper") return paper_rear_m;
+  if (settings_.rear_depth == "spread")
+    return std::max(front_m + kMinDepthM,
+                    Percentile(depths_, 1 - settings_.front_depth_percentile));
+  return BoundedRear(front_m, paper_rear_m);
+}
+
 ObjectVolume VolumeBuilder::Lift(const Detection& detection, const MapObservation& observation,
-                                 const cv::Point2f& a, const cv::Point2f& b, double front_m,
-                                 double& rear_m) {
-  const auto lift = [&](double u, double v, double z) {
-    return Eigen::Vector3d((u - camera_.cx) * z / camera_.fx, (v - camera_.cy) * z / camera_.fy,
-                           z);
-  };
-  const Eigen::Vector3d front_low = lift(a.x, a.y, front_m), front_high = lift(b.x, b.y, front_m);
-  const double width_m = std::abs(front_high.x() - front_low.x());
-  const double height_m = std::abs(front_high.y() - front_low.y());
-  const double paper_rear_m = front_m + (width_m + height_m) / 2;
-  const double spread_rear_m =
-      std::max(front_m + kMinDepthM, Percentile(depths_, 1 - settings_.front_depth_percentile));
-  rear_m = settings_.rear_depth == "paper"    ? paper_rear_m
-           : settings_.rear_depth == "spread" ? spread_rear_m
-                                              : BoundedRear(front_m, paper_rear_m);
+                                 const cv::Point2f& a_px, const cv::Point2f& b_px,
+                                 double front_m, double rear_m) const {
+  const Eigen::Vector3d front_low = LiftPixel(a_px, front_m);
+  const Eigen::Vector3d front_high = LiftPixel(b_px, front_m);
   // A right prism: the front face pushed back along the optical axis.
   std::array<Eigen::Vector3d, 8> corners_world;
   for (int c = 0; c < 8; ++c) {

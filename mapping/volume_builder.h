@@ -42,9 +42,12 @@ class VolumeBuilder {
                     double rear_m) const;
   double FrontDepth();                                      // of depths_
   double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
+  Eigen::Vector3d LiftPixel(const cv::Point2f& px, double z_m) const;  // pinhole pixel
+  // By rear_depth, from the box's corners (a top left, b bottom right) and depths_.
+  double RearDepth(const cv::Point2f& a_px, const cv::Point2f& b_px, double front_m);
   ObjectVolume Lift(const Detection& detection, const MapObservation& observation,
                     const cv::Point2f& a_px, const cv::Point2f& b_px, double front_m,
-                    double& rear_m);
+                    double rear_m) const;
   void Claim(size_t k, double near_m, double far_m);  // box k's points between the depths
 
   CameraProfile camera_;
