@@ -81,7 +81,10 @@ int Run(const CommandLine& cli) {
         log->info("initialised at frame {} (t {:.2f} s)", frame.index, result.t_s);
       if (result.relocalised) log->info("relocalised at frame {}", frame.index);
       if (result.new_map)
-        log->warn("lost too long: new map {} at frame {}", result.map_index, frame.index);
+        log->warn("{}: new map {} at frame {}",
+                  result.scale_contradicted ? "the telemetry contradicts the map's scale"
+                                            : "lost too long",
+                  result.map_index, frame.index);
       line.Update(++frames);
     };
     const SlamRun run =

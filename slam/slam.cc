@@ -203,6 +203,7 @@ TrackResult Slam::Track(const Frame& frame) {
     }
     StartNewMap();
     result.new_map = true;
+    result.scale_contradicted = true;
   }
   if (outcome.discard_map) {
     mapper_.WaitIdle();

@@ -33,6 +33,7 @@ struct TrackResult {
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   std::vector<VisiblePoint> points;  // the map points matched in this frame
   bool keyframe = false, relocalised = false, initialised = false, new_map = false;
+  bool scale_contradicted = false;  // the new map follows one whose path the telemetry refuted
   bool metric = false;  // the map has a metric, gravity-aligned frame
   int map_index = 0;
   double tracking_ms = 0;

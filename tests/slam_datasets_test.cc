@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
 #include "daemon/slam_runner.h"
 #include "sim/scene.h"
@@ -193,6 +194,41 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
       se3.ground_truth_from_estimate.rotation *
       (after_gap->world_from_cam.translation() - before.world_from_cam.translation());
   EXPECT_LT((moved_m - (true_centre(after_gap->t_s) - true_centre(before.t_s))).norm(), 0.10);
+  fs::remove_all(dir);
+}
+
+TEST(SlamOnSimulatedFlight, StartsANewMapWhereTheTelemetryContradictsItsScale) {
+  const fs::path dir = TempDir("contradiction");
+  RenderLabFlight(1, 16, dir);
+  // From 12 s on, the velocities reported are three times the drone's: the map's path, at the
+  // scale it has held since the start, covers a third of what the telemetry measures.
+  constexpr double kFromS = 12;
+  const TelemetryCsv telemetry = ReadTelemetryCsv(dir / "telemetry.csv");
+  ASSERT_FALSE(telemetry.samples.empty());
+  const double start_s = ToSeconds(telemetry.samples.front().t);
+  {
+    TelemetryCsvWriter writer(dir / "telemetry.csv");
+    for (TelemetrySample sample : telemetry.samples) {
+      if (ToSeconds(sample.t) - start_s >= kFromS) {
+        sample.velocity_forward_m_s *= 3;
+        sample.velocity_left_m_s *= 3;
+      }
+      writer.Write(sample);
+    }
+    writer.Close();
+  }
+  double contradicted_s = -1;
+  SlamRunOptions options;
+  options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
+    if (result.scale_contradicted && contradicted_s < 0)
+      contradicted_s = ToSeconds(frame.t) - start_s;
+  };
+  const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), options);
+  ASSERT_GE(contradicted_s, 0) << "the map's scale was never contradicted";
+  EXPECT_GT(contradicted_s, kFromS);
+  EXPECT_LT(contradicted_s, kFromS + 2.0);  // the watch's window is a second of frames
+  EXPECT_GE(run.summary.scale_contradictions, 1);
+  EXPECT_GE(run.summary.maps, 2);
   fs::remove_all(dir);
 }
 
