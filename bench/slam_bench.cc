@@ -1,7 +1,8 @@
-// SLAM figures: tracking time per frame at 960x720 with 1500 features (one core: OpenCV without
-// its own worker threads, and mapping waited for, so tracking has the core to itself), local mapping time per keyframe, and the
+// SLAM figures: tracking time per frame at 960x720 with 1500 features, in the lab and over the
+// first 20 s of the other scenes (one core: OpenCV without its own worker threads, and mapping
+// waited for, so tracking has the core to itself), local mapping time per keyframe, and the
 // keyframe queue over a flight fed at its real pace (mapping alongside, as live).
-// Renders a simulator flight first (cached under $TMPDIR/amaius-bench).
+// Renders the simulator flights first (cached under $TMPDIR/amaius-bench).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -52,6 +53,24 @@ int main() {
       "slam_local_mapping keyframes=%zu per_keyframe_median_ms=%.1f p95_ms=%.1f max_ms=%.1f\n",
       mapping.keyframe_ms.size(), Percentile(mapping.keyframe_ms, 0.5),
       Percentile(mapping.keyframe_ms, 0.95), Percentile(mapping.keyframe_ms, 1.0));
+
+  // The same on the other scenes' first 20 s: their walls have denser texture, with more
+  // corners to search.
+  for (const char* scene : {"office_corridor", "narrow_passage"}) {
+    const auto scene_dir = RenderOnce(scene, 1, 60);
+    std::vector<double> scene_ms;
+    SlamRunOptions first_seconds = offline;
+    first_seconds.max_frames = 600;
+    first_seconds.on_frame = [&](const Frame&, const slam::TrackResult& result, const slam::Slam&) {
+      if (result.state != slam::TrackingState::kNotInitialised)
+        scene_ms.push_back(result.tracking_ms);
+    };
+    RunSlamOnRecording(scene_dir, settings, RecordingCamera(scene_dir, settings, DefaultConfigDir()),
+                       first_seconds);
+    std::printf("slam_tracking_960x720_%dfeatures scene=%s frames=%zu median_ms=%.2f p95_ms=%.2f\n",
+                settings.slam.features, scene, scene_ms.size(), Percentile(scene_ms, 0.5),
+                Percentile(scene_ms, 0.95));
+  }
 
   // 2. Live pace: frames at 30 fps, the mapper on its thread; the queue must stay short.
   std::vector<double> queue;

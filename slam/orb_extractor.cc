@@ -9,6 +9,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "slam/cell_corners.h"
+
 namespace amaius::slam {
 namespace {
 
@@ -174,51 +176,42 @@ OrbExtractor::OrbExtractor(const OrbSettings& settings, const CameraProfile& cam
 }
 
 Features OrbExtractor::Extract(const cv::Mat& gray) const {
-  Features features;
-  std::vector<cv::KeyPoint> keypoints;
-  cv::Mat level_image = gray;
-  for (int level = 0; level < settings_.levels; ++level) {
-    if (level > 0) {
-      const double s = scales_[static_cast<size_t>(level)];
+  // From the coarsest level down: where most cells of a level had strong corners, the next
+  // finer one (much the same view) searches at the lower threshold only where it needs to.
+  constexpr double kWeakCellsOnlyBelowShare = 0.5;
+  const CellCornerSettings cells{settings_.cell_px, settings_.fast_threshold,
+                                 settings_.fast_min_threshold};
+  std::vector<std::vector<cv::KeyPoint>> level_keypoints(static_cast<size_t>(settings_.levels));
+  double coarser_weak_share = 1;
+  for (int level = settings_.levels - 1; level >= 0; --level) {
+    const double s = scales_[static_cast<size_t>(level)];
+    cv::Mat level_image = gray;
+    if (level > 0)
       cv::resize(gray, level_image,
                  cv::Size(static_cast<int>(std::lround(gray.cols / s)),
                           static_cast<int>(std::lround(gray.rows / s))),
                  0, 0, cv::INTER_LINEAR);
-    }
-    if (level_image.cols <= 2 * kBorderPx + 1 || level_image.rows <= 2 * kBorderPx + 1) break;
+    if (level_image.cols <= 2 * kBorderPx + 1 || level_image.rows <= 2 * kBorderPx + 1) continue;
     const cv::Rect inner(kBorderPx, kBorderPx, level_image.cols - 2 * kBorderPx,
                          level_image.rows - 2 * kBorderPx);
-    std::vector<cv::KeyPoint> corners;
-    cv::FAST(level_image(inner), corners, settings_.fast_min_threshold, true);
-    // In each cell keep the corners at the first threshold; a cell without any keeps the
-    // weaker ones, so low-contrast regions still get features.
-    const int cell = settings_.cell_px;
-    const int columns = (inner.width + cell - 1) / cell, rows = (inner.height + cell - 1) / cell;
-    std::vector<char> strong(static_cast<size_t>(columns * rows), 0);
-    auto cell_of = [&](const cv::KeyPoint& kp) {
-      return static_cast<size_t>(static_cast<int>(kp.pt.y) / cell * columns +
-                                 static_cast<int>(kp.pt.x) / cell);
-    };
-    for (const cv::KeyPoint& kp : corners)
-      if (kp.response >= settings_.fast_threshold) strong[cell_of(kp)] = 1;
-    std::vector<cv::KeyPoint> candidates;
-    candidates.reserve(corners.size());
-    for (cv::KeyPoint kp : corners) {
-      if (strong[cell_of(kp)] && kp.response < settings_.fast_threshold) continue;
-      kp.pt += cv::Point2f(kBorderPx, kBorderPx);
-      candidates.push_back(kp);
-    }
-    std::vector<cv::KeyPoint> kept = Distribute(std::move(candidates), level_image.size(),
+    CellCorners found = FindCellCorners(level_image(inner), cells,
+                                        coarser_weak_share < kWeakCellsOnlyBelowShare);
+    coarser_weak_share = found.weak_share;
+    for (cv::KeyPoint& kp : found.corners) kp.pt += cv::Point2f(kBorderPx, kBorderPx);
+    std::vector<cv::KeyPoint> kept = Distribute(std::move(found.corners), level_image.size(),
                                                 features_per_level_[static_cast<size_t>(level)]);
-    const auto s = static_cast<float>(scales_[static_cast<size_t>(level)]);
     for (cv::KeyPoint& kp : kept) {
       kp.angle = CentroidAngleDeg(level_image, kp.pt, circle_half_width_);
       kp.octave = level;
-      kp.size = 31.0f * s;
-      kp.pt *= s;
-      keypoints.push_back(kp);
+      kp.size = 31.0f * static_cast<float>(s);
+      kp.pt *= static_cast<float>(s);
     }
+    level_keypoints[static_cast<size_t>(level)] = std::move(kept);
   }
+  Features features;
+  std::vector<cv::KeyPoint> keypoints;
+  for (const std::vector<cv::KeyPoint>& level : level_keypoints)
+    keypoints.insert(keypoints.end(), level.begin(), level.end());
   // rBRIEF descriptors from OpenCV on its own blurred pyramid; the keypoints come sorted by
   // level with the orientation set, so it keeps them all in order.
   static thread_local cv::Ptr<cv::ORB> orb;

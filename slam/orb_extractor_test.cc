@@ -5,8 +5,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "slam/test_images.h"
+
 namespace amaius::slam {
 namespace {
+
+using test_images::Graffiti;
 
 CameraProfile PlainCamera(int width, int height) {
   CameraProfile camera;
@@ -16,13 +20,6 @@ CameraProfile PlainCamera(int width, int height) {
   camera.cx = width / 2.0;
   camera.cy = height / 2.0;
   return camera;
-}
-
-cv::Mat Graffiti() {
-  cv::Mat image = cv::imread(std::string(AMAIUS_DATA_DIR) + "/geometry/homography/graf1.png",
-                             cv::IMREAD_GRAYSCALE);
-  EXPECT_FALSE(image.empty());
-  return image;
 }
 
 TEST(OrbExtractor, ExtractsAboutTheRequestedNumberOnEveryLevel) {
