@@ -12,6 +12,7 @@ struct CellCornerSettings {
   int cell_px = 30;
   int threshold = 20;     // first choice in each cell
   int min_threshold = 7;  // taken where a cell has nothing at threshold
+  bool operator==(const CellCornerSettings&) const = default;
 };
 
 struct CellCorners {

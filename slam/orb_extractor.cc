@@ -9,8 +9,6 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "slam/cell_corners.h"
-
 namespace amaius::slam {
 namespace {
 
@@ -179,8 +177,6 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
   // From the coarsest level down: where most cells of a level had strong corners, the next
   // finer one (much the same view) searches at the lower threshold only where it needs to.
   constexpr double kWeakCellsOnlyBelowShare = 0.5;
-  const CellCornerSettings cells{settings_.cell_px, settings_.fast_threshold,
-                                 settings_.fast_min_threshold};
   std::vector<std::vector<cv::KeyPoint>> level_keypoints(static_cast<size_t>(settings_.levels));
   double coarser_weak_share = 1;
   for (int level = settings_.levels - 1; level >= 0; --level) {
@@ -194,7 +190,7 @@ Features OrbExtractor::Extract(const cv::Mat& gray) const {
     if (level_image.cols <= 2 * kBorderPx + 1 || level_image.rows <= 2 * kBorderPx + 1) continue;
     const cv::Rect inner(kBorderPx, kBorderPx, level_image.cols - 2 * kBorderPx,
                          level_image.rows - 2 * kBorderPx);
-    CellCorners found = FindCellCorners(level_image(inner), cells,
+    CellCorners found = FindCellCorners(level_image(inner), settings_.corners,
                                         coarser_weak_share < kWeakCellsOnlyBelowShare);
     coarser_weak_share = found.weak_share;
     for (cv::KeyPoint& kp : found.corners) kp.pt += cv::Point2f(kBorderPx, kBorderPx);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/camera_profile.h"
+#include "slam/cell_corners.h"
 
 namespace amaius::slam {
 
@@ -15,9 +16,7 @@ struct OrbSettings {
   int features = 1500;
   int levels = 8;
   double scale_factor = 1.2;
-  int fast_threshold = 20;     // first choice in each cell
-  int fast_min_threshold = 7;  // taken where a cell has nothing at fast_threshold
-  int cell_px = 30;            // FAST cells
+  CellCornerSettings corners;  // FAST per cell
   bool operator==(const OrbSettings&) const = default;
 };
 

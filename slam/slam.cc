@@ -10,8 +10,11 @@ namespace amaius::slam {
 namespace {
 
 OrbSettings ToOrb(const SlamSettings& s) {
-  return {s.features,       s.pyramid_levels,     s.pyramid_scale,
-          s.fast_threshold, s.fast_min_threshold, 30};
+  constexpr int kCellPx = 30;
+  return {s.features,
+          s.pyramid_levels,
+          s.pyramid_scale,
+          {kCellPx, s.fast_threshold, s.fast_min_threshold}};
 }
 
 // Corrections smaller than these are not worth moving the map for.
