@@ -115,6 +115,7 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   scale_min_path_m: 0.3       # travel by telemetry before the first scale estimate
   telemetry_prior_sigma_m: 0.005 # once metric, each frame's centre is held to last frame's + the telemetry's displacement, at this sigma + 5 cm/s x the frame gap (0: off)
   telemetry_height_sigma_m: 0.02 # and its z, and the keyframes' in local BA, to the measured height at this sigma (0: off)
+  telemetry_heading_sigma_deg: 0 # keyframes in local and final BA turned as the attitude turned, at this sigma (0: off; experimental, 0.5 tried)
   telemetry_bias_sigma_m_s: 0.01 # the velocity sensor's bias (it turns with the drone), estimated with this prior (0: none)
   loop_closure: true          # once the flight is mapped: loops closed (pose graph, fusion, global BA with the telemetry)
   final_adjustment_iterations: 20 # and a metric map with no loop adjusted whole with the telemetry's displacements and heights (0: off)

@@ -151,6 +151,7 @@ struct SlamSettings {
   bool telemetry_in_bundle_adjustment = false;  // metric maps: displacements from telemetry in local BA (experimental)
   double telemetry_prior_sigma_m = 0.005;  // metric maps: the frame's centre held to the telemetry's dead reckoning (0: off)
   double telemetry_height_sigma_m = 0.02;  // metric maps: frame and keyframe centres held to the measured height (0: off)
+  double telemetry_heading_sigma_deg = 0;  // metric maps: keyframes held to the attitude's headings, up to an offset, in BA (0: off; experimental)
   double telemetry_bias_sigma_m_s = 0.01;  // prior on the velocity sensor's bias in the heading frame (0: none)
   bool loop_closure = true;        // at the end, keyframes that see again what older ones saw are tied to them
   int final_adjustment_iterations = 20;  // at the end, metric maps adjusted whole with the telemetry (0: off)

@@ -124,9 +124,16 @@ struct Height {
   MeasuredHeight measured;
 };
 
+struct Heading {
+  size_t pose;
+  MeasuredHeading measured;
+};
+
 struct Problem {
   std::vector<Displacement> displacements;
   std::vector<Height> heights;
+  std::vector<Heading> headings;
+  double heading_offset_rad = 0;  // the map's heading less the attitude's
   std::vector<PoseBlock> poses;
   std::vector<char> pose_fixed;
   std::vector<KeyFrame*> keyframes;
@@ -165,7 +172,8 @@ Problem Collect(const std::vector<KeyFrame*>& free_keyframes,
 }
 
 // Ties consecutive keyframes in time (at least one of each pair free) to the telemetry's
-// displacement between them and, with `heights`, each free keyframe to its measured height.
+// displacement between them, with `heights` each free keyframe to its measured height, and
+// every keyframe to its measured heading, up to one offset.
 void AddTelemetryTerms(const TelemetryTerms& telemetry, bool heights, Problem& problem,
                        BaReport& report) {
   if (telemetry.displacements) {
@@ -189,6 +197,14 @@ void AddTelemetryTerms(const TelemetryTerms& telemetry, bool heights, Problem& p
         if (const auto measured = telemetry.heights(problem.keyframes[i]->t_s))
           problem.heights.push_back({i, *measured});
     report.heights = static_cast<int>(problem.heights.size());
+  }
+  if (telemetry.headings) {
+    // Fixed keyframes too: with the offset free, they set it, and the free ones turn as the
+    // attitude turned since.
+    for (size_t i = 0; i < problem.poses.size(); ++i)
+      if (const auto measured = telemetry.headings(problem.keyframes[i]->t_s))
+        problem.headings.push_back({i, *measured});
+    report.headings = static_cast<int>(problem.headings.size());
   }
 }
 
@@ -214,6 +230,9 @@ void Solve(Problem& problem, const Pinhole& camera, int iterations, const std::a
   for (const Height& h : problem.heights)
     ceres_problem.AddResidualBlock(HeightError::Create(h.measured), new ceres::HuberLoss(3.0),
                                    problem.poses[h.pose].q.data(), problem.poses[h.pose].t.data());
+  for (const Heading& h : problem.headings)
+    ceres_problem.AddResidualBlock(HeadingError::Create(h.measured), new ceres::HuberLoss(3.0),
+                                   problem.poses[h.pose].q.data(), &problem.heading_offset_rad);
   for (size_t i = 0; i < problem.poses.size(); ++i) {
     double* q = problem.poses[i].q.data();
     double* t = problem.poses[i].t.data();

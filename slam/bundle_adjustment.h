@@ -51,16 +51,26 @@ struct MeasuredHeight {
 };
 using HeightSource = std::function<std::optional<MeasuredHeight>(double t_s)>;
 
-// What the telemetry adds to local BA on a metric map (either may be empty).
+// The camera's heading (its optical axis's bearing in the world's xy plane, radians from x
+// towards y) from the drone's attitude at a time, and its sigma.
+struct MeasuredHeading {
+  double heading_rad = 0;
+  double sigma_rad = 1;
+};
+using HeadingSource = std::function<std::optional<MeasuredHeading>(double t_s)>;
+
+// What the telemetry adds to local BA on a metric map (any may be empty).
 struct TelemetryTerms {
   DisplacementSource displacements;
   HeightSource heights;
+  HeadingSource headings;
 };
 
 struct BaReport {
   int keyframes = 0, fixed_keyframes = 0, points = 0, observations = 0, outliers_removed = 0;
   int displacements = 0;  // telemetry terms between consecutive keyframes
   int heights = 0;        // measured heights of free keyframes
+  int headings = 0;       // measured headings of keyframes
   bool applied = false;   // false when the map moved underneath (a scale correction)
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "slam/test_camera.h"
@@ -207,6 +208,46 @@ TEST(LocalBundleAdjustment, MeasuredHeightsPullTheWindowTheImagesLeaveLoose) {
   const double rise_m = RiseTowardsHeights3cmUp(true);
   EXPECT_GT(rise_m, 0.015);
   EXPECT_LT(rise_m, 0.03);
+}
+
+double HeadingRad(const KeyFrame& kf) {
+  const Eigen::Vector3d axis_world = kf.cam_from_world.linear().row(2).transpose();
+  return std::atan2(axis_world.y(), axis_world.x());
+}
+
+// The same window, and headings measured 1 degree left of where the images turn the window
+// (and the two older keyframes too, or not): how far local BA turns it (mean, radians).
+double TurnTowardsHeadings1DegreeLeft(bool with_headings, bool older_too) {
+  const OrbExtractor orb(OrbSettings{}, Profile());
+  LineOfKeyFrames line(10);
+  std::vector<double> heading_rad;
+  for (KeyFrame* kf : line.keyframes) heading_rad.push_back(HeadingRad(*kf));
+  const double one_degree_rad = M_PI / 180;
+  TelemetryTerms telemetry;
+  if (with_headings)
+    telemetry.headings = [&](double t_s) -> std::optional<MeasuredHeading> {
+      const auto i = static_cast<size_t>(t_s);
+      return MeasuredHeading{heading_rad[i] + (i >= 2 || older_too ? one_degree_rad : 0),
+                             0.2 * one_degree_rad};
+    };
+  const BaReport report = LocalBundleAdjustment(line.map, line.keyframes.back(), kCamera, orb,
+                                                LocalBaSettings{20, 10.0}, nullptr, telemetry);
+  EXPECT_TRUE(report.applied);
+  EXPECT_EQ(report.headings, with_headings ? 8 : 0);  // one per keyframe
+  double turn_rad = 0;
+  for (size_t i = 2; i < line.keyframes.size(); ++i)
+    turn_rad += (HeadingRad(*line.keyframes[i]) - heading_rad[i]) / 6;
+  return turn_rad;
+}
+
+TEST(LocalBundleAdjustment, MeasuredHeadingsTurnTheWindowTheImagesLeaveLoose) {
+  const double one_degree_rad = M_PI / 180;
+  EXPECT_LT(std::abs(TurnTowardsHeadings1DegreeLeft(false, false)), 0.01 * one_degree_rad);
+  const double turn_rad = TurnTowardsHeadings1DegreeLeft(true, false);
+  EXPECT_GT(turn_rad, 0.3 * one_degree_rad);
+  EXPECT_LT(turn_rad, 1.0 * one_degree_rad);
+  // The same offset everywhere is the map's heading in the attitude's frame, not a turn.
+  EXPECT_LT(std::abs(TurnTowardsHeadings1DegreeLeft(true, true)), 0.01 * one_degree_rad);
 }
 
 TEST(LocalBundleAdjustment, MeasuredHeightsDoNotRescaleAYoungMap) {

@@ -35,4 +35,32 @@ struct HeightError {
   double measured, inverse_sigma;
 };
 
+// The bearing of a pose's optical axis (R^T z, the third row of R) in the world's xy plane.
+template <typename T>
+T HeadingOf(const T* q_xyzw) {
+  const Eigen::Quaternion<T> q(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+  const Eigen::Matrix<T, 3, 1> axis_world = q.conjugate() * Eigen::Matrix<T, 3, 1>::UnitZ();
+  return atan2(axis_world.y(), axis_world.x());
+}
+
+// A camera's heading against a measured one turned by an offset (the map's heading in the
+// attitude's frame, unknown to the measurement), over its sigma.
+struct HeadingError {
+  explicit HeadingError(const MeasuredHeading& m)
+      : measured(m.heading_rad), inverse_sigma(1 / m.sigma_rad) {}
+
+  template <typename T>
+  bool operator()(const T* q_xyzw, const T* offset_rad, T* residual) const {
+    const T difference = HeadingOf(q_xyzw) - T(measured) - offset_rad[0];
+    residual[0] = atan2(sin(difference), cos(difference)) * T(inverse_sigma);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasuredHeading& m) {
+    return new ceres::AutoDiffCostFunction<HeadingError, 1, 4, 1>(new HeadingError(m));
+  }
+
+  double measured, inverse_sigma;
+};
+
 }  // namespace amaius::slam

@@ -36,7 +36,7 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
           settings, camera_, orb_, [this](Map& map, KeyFrame*) { AlignWithTelemetry(map); },
           TelemetryTerms{settings.telemetry_in_bundle_adjustment ? Telemetry().displacements
                                                                  : DisplacementSource{},
-                         Telemetry().heights}),
+                         Telemetry().heights, Telemetry().headings}),
       tracker_(settings, camera_, orb_, mapper_),
       telemetry_(camera.body_from_cam.translation()) {
   maps_.push_back(std::make_unique<Map>());
@@ -277,7 +277,8 @@ TelemetryTerms Slam::Telemetry() const {
   return {[this](double from_t_s, double to_t_s) {
             return MeasuredDisplacementBetween(from_t_s, to_t_s);
           },
-          [this](double t_s) { return MeasuredHeightAt(t_s); }};
+          [this](double t_s) { return MeasuredHeightAt(t_s); },
+          [this](double t_s) { return MeasuredHeadingAt(t_s); }};
 }
 
 std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s,
@@ -305,6 +306,20 @@ std::optional<MeasuredHeight> Slam::MeasuredHeightAt(double t_s) const {
   const auto position = telemetry_.PositionAt(t_s);
   if (!position) return std::nullopt;
   return MeasuredHeight{position->z(), settings_.telemetry_height_sigma_m};
+}
+
+std::optional<MeasuredHeading> Slam::MeasuredHeadingAt(double t_s) const {
+  // A camera looking within 30 degrees of straight up or down has no heading to speak of.
+  constexpr double kMinHorizontalAxis = 0.5;
+  if (settings_.telemetry_heading_sigma_deg <= 0) return std::nullopt;
+  std::lock_guard lock(telemetry_mutex_);
+  const auto world_from_body = telemetry_.RotationAt(t_s);
+  if (!world_from_body) return std::nullopt;
+  const Eigen::Vector3d axis_world =
+      *world_from_body * camera_profile_.body_from_cam.linear() * Eigen::Vector3d::UnitZ();
+  if (axis_world.head<2>().norm() < kMinHorizontalAxis) return std::nullopt;
+  return MeasuredHeading{std::atan2(axis_world.y(), axis_world.x()),
+                         settings_.telemetry_heading_sigma_deg * M_PI / 180};
 }
 
 void Slam::AlignWithTelemetry(Map& map) {

@@ -113,6 +113,7 @@ class Slam {
   std::optional<MeasuredDisplacement> MeasuredDisplacementBetween(double from_t_s,
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
+  std::optional<MeasuredHeading> MeasuredHeadingAt(double t_s) const;
   void StartNewMap();
   void JoinMapsAcrossShortLosses();  // at Finish, with the mapper idle
   uint64_t NextPointId() const;  // the first id of the next map's points
