@@ -278,7 +278,9 @@ TelemetryTerms Slam::Telemetry() const {
             return MeasuredDisplacementBetween(from_t_s, to_t_s);
           },
           [this](double t_s) { return MeasuredHeightAt(t_s); },
-          [this](double t_s) { return MeasuredHeadingAt(t_s); }};
+          settings_.telemetry_heading_sigma_deg > 0
+              ? HeadingSource([this](double t_s) { return MeasuredHeadingAt(t_s); })
+              : HeadingSource{}};
 }
 
 std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double from_t_s,
@@ -311,7 +313,6 @@ std::optional<MeasuredHeight> Slam::MeasuredHeightAt(double t_s) const {
 std::optional<MeasuredHeading> Slam::MeasuredHeadingAt(double t_s) const {
   // A camera looking within 30 degrees of straight up or down has no heading to speak of.
   constexpr double kMinHorizontalAxis = 0.5;
-  if (settings_.telemetry_heading_sigma_deg <= 0) return std::nullopt;
   std::lock_guard lock(telemetry_mutex_);
   const auto world_from_body = telemetry_.RotationAt(t_s);
   if (!world_from_body) return std::nullopt;
