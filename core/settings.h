@@ -163,6 +163,11 @@ struct ObjectSizeLimit {
   std::string class_name;
   double min_volume_m3 = 0;
   double max_volume_m3 = 0;
+  // Its footprint's longest side at most, its shortest at least (0: any): an object outside them
+  // is not of the class, whatever the detector's votes (a bench seen in parts, each taken for a
+  // chair; a couch taken for a bed).
+  double max_length_m = 0;
+  double min_width_m = 0;
   bool operator==(const ObjectSizeLimit&) const = default;
 };
 
@@ -189,8 +194,9 @@ struct MappingSettings {
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
   double max_volume_m3 = 8.0;
   std::vector<ObjectSizeLimit> size_limits = {
-      {"chair", 0.02, 1.5}, {"couch", 0.2, 6.0}, {"bench", 0.05, 4.0}, {"dining table", 0.1, 5.0},
-      {"bed", 0.5, 8.0},    {"potted plant", 0.005, 2.0}, {"tv", 0.005, 1.0}, {"refrigerator", 0.2, 4.0}};
+      {"chair", 0.02, 1.5, 1.0},  {"couch", 0.2, 6.0},        {"bench", 0.05, 4.0},
+      {"dining table", 0.1, 5.0}, {"bed", 0.5, 8.0, 0, 0.85}, {"potted plant", 0.005, 2.0},
+      {"tv", 0.005, 1.0},         {"refrigerator", 0.2, 4.0}};
   double paper_contain_margin_m = 0.15;  // VolumeContains tolerance
   double paper_max_volume_ratio = 8.0;   // of the bigger to the smaller volume
   int paper_min_appearances = 5;         // app_min

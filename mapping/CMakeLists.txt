@@ -1,5 +1,5 @@
 amaius_library(amaius_mapping
-  SOURCES accessibility.cc floor_plane.cc object_map.cc occupancy_grid.cc oriented_box.cc refinement.cc
+  SOURCES accessibility.cc floor_plane.cc footprint_votes.cc object_map.cc occupancy_grid.cc oriented_box.cc refinement.cc
           floorplan.cc map_exports.cc survey_mapper.cc volume_builder.cc
   DEPS amaius_core opencv_imgproc opencv_imgcodecs opencv_calib3d)
 

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "mapping/accessibility.h"
+#include "mapping/footprint_votes.h"
 #include "mapping/map_exports.h"
 #include "mapping/object_map.h"
 #include "mapping/occupancy_grid.h"
@@ -206,6 +207,62 @@ TEST(ObjectMap, MergesRepeatedViewsKeepsNeighboursApartAndVotesTheClass) {
   EXPECT_NEAR(std::abs(r.objects[0].box.centre_m.x() - r.objects[1].box.centre_m.x()), 1.0, 0.03);
 }
 
+// The angle between two yaws of a box, which looks the same turned by 90 deg.
+double YawGap(double a_rad, double b_rad) {
+  return std::abs(std::remainder(a_rad - b_rad, M_PI / 2));
+}
+
+// Views of a table turned 0.3 rad: boxes with a few centimetres of jitter, and a few lifted to
+// the wrong depth, a metre off along their line of sight.
+std::vector<OrientedBox> TableViews() {
+  const OrientedBox table{{2, 1, 0.375}, {1.6, 0.8, 0.75}, 0.3};
+  std::vector<OrientedBox> views;
+  for (int k = 0; k < 20; ++k) {
+    OrientedBox view = table;
+    view.centre_m.x() += 0.03 * std::sin(k);
+    view.centre_m.y() += 0.03 * std::cos(3 * k);
+    view.size_m.x() += 0.04 * std::sin(5 * k);
+    views.push_back(view);
+  }
+  for (int k = 0; k < 4; ++k) {
+    OrientedBox wrong = table;
+    wrong.centre_m.head<2>() += Eigen::Vector2d(-std::sin(0.3), std::cos(0.3));
+    views.push_back(wrong);
+  }
+  return views;
+}
+
+TEST(FootprintVotes, TheFootprintMostViewsAgreeOnWithItsOwnTurn) {
+  FootprintVotes votes({2.3, 0.8}, 2.0, 0.05);
+  EXPECT_FALSE(votes.Estimate(0.5));
+  for (const OrientedBox& view : TableViews()) votes.Add(view);
+  const auto footprint = votes.Estimate(0.5);
+  ASSERT_TRUE(footprint);
+  EXPECT_LT((footprint->centre_m - Eigen::Vector2d(2, 1)).norm(), 0.04);
+  EXPECT_LT(YawGap(footprint->yaw_rad, 0.3), 3 * M_PI / 180);
+  EXPECT_NEAR(footprint->size_m.maxCoeff(), 1.6, 0.08);
+  EXPECT_NEAR(footprint->size_m.minCoeff(), 0.8, 0.08);
+  // Asked for what every view covers: nothing, so the cells the most views cover.
+  EXPECT_NEAR(votes.Estimate(1.0)->size_m.maxCoeff(), 1.6, 0.15);
+}
+
+TEST(ObjectMap, AnObjectKeepsTheFootprintMostViewsAgreeOn) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (const OrientedBox& view : TableViews()) {
+    ObjectVolume volume = Volume("dining table", view.centre_m, view.size_m);
+    volume.box.yaw_rad = view.yaw_rad;
+    map.Add(volume);
+  }
+  const Refinement r = map.Objects({});
+  ASSERT_EQ(r.objects.size(), 1u);
+  const OrientedBox& box = r.objects[0].box;
+  EXPECT_LT((box.centre_m - Eigen::Vector3d(2, 1, 0.375)).norm(), 0.04);
+  EXPECT_LT(YawGap(box.yaw_rad, 0.3), 3 * M_PI / 180);
+  EXPECT_NEAR(box.size_m.head<2>().maxCoeff(), 1.6, 0.08);
+  EXPECT_NEAR(box.size_m.z(), 0.75, 0.01);
+}
+
 TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
@@ -217,6 +274,22 @@ TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
   EXPECT_EQ(r.objects[0].class_name, "dining table");
   EXPECT_EQ(r.objects[0].appearances, 36);
   EXPECT_EQ(r.stages.merged, 2);
+}
+
+TEST(ObjectMap, AnObjectTooLongForTheMostVotedClassTakesTheNextOne) {
+  MappingSettings settings;
+  const auto voted = [&](const Eigen::Vector3d& size) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i)
+      map.Add(Volume(i % 3 == 2 ? "bench" : "chair", {2, 1, size.z() / 2}, size));
+    const Refinement r = map.Objects({});
+    return r.objects.size() == 1 ? r.objects[0].class_name : "";
+  };
+  // Seen in parts, a bench's views are more often taken for chairs; 1.4 m long, it is no chair.
+  EXPECT_EQ(voted({1.4, 0.45, 0.5}), "bench");
+  EXPECT_EQ(voted({0.5, 0.5, 0.9}), "chair");
+  settings.size_limits = {};  // no length limits: the votes alone
+  EXPECT_EQ(voted({1.4, 0.45, 0.5}), "chair");
 }
 
 TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {

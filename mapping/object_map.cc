@@ -18,7 +18,9 @@ constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
 constexpr size_t kOutvoted = 5;         // observations of an object that absorbs another class's
-constexpr double kCarveQuantile = 0.5;  // of the far sides; 1 - it of the near sides
+constexpr double kCarveQuantile = 0.5;
+constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
+constexpr double kFootprintCellM = 0.05;
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -29,10 +31,9 @@ double Quantile(std::vector<double>& values, double q) {
 double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
 
 // The angle of b relative to a, folded into [-45, 45) deg: boxes look the same turned by 90 deg.
-double FoldedYaw(double a_rad, double b_rad, bool& swapped) {
+double FoldedYaw(double a_rad, double b_rad) {
   double d = std::remainder(b_rad - a_rad, M_PI);  // [-90, 90]
-  swapped = std::abs(d) > M_PI / 4;
-  if (swapped) d -= std::copysign(M_PI / 2, d);
+  if (std::abs(d) > M_PI / 4) d -= std::copysign(M_PI / 2, d);
   return d;
 }
 
@@ -64,6 +65,9 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
 }
 
 }  // namespace
+
+ObjectMap::Tracked::Tracked(const Eigen::Vector2d& first_centre_m)
+    : footprint(first_centre_m, kFootprintReachM, kFootprintCellM) {}
 
 ObjectMap::ObjectMap(const CameraProfile& camera, const MappingSettings& settings)
     : camera_(camera), settings_(settings), grid_(kGridCellM) {}
@@ -98,7 +102,7 @@ void ObjectMap::Add(const ObjectVolume& volume) {
     }
   }
   if (best < 0) {
-    Tracked object;
+    Tracked object(volume.box.centre_m.head<2>());
     object.estimate = volume;
     object.estimate.id = static_cast<int>(objects_.size());
     objects_.push_back(std::move(object));
@@ -113,6 +117,8 @@ void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
   object.confidence_sum += volume.confidence;
   object.observations.push_back(volume.box);
   object.cut_sides.push_back(volume.cut_sides);
+  if (!(volume.cut_sides & (ObjectVolume::kLeft | ObjectVolume::kRight)))
+    object.footprint.Add(volume.box);
   for (uint64_t id : volume.point_ids) ++object.point_counts[id];
   object.last_frame = volume.frame_index;
   object.estimate.appearances = static_cast<int>(object.observations.size());
@@ -125,61 +131,64 @@ void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
 void ObjectMap::Recompute(Tracked& object) const {
   object.stale = 0;
   const auto& boxes = object.observations;
-  const double reference_yaw = boxes.front().yaw_rad;
-  std::vector<double> x, y, z, yaw;
-  for (const OrientedBox& box : boxes) {
-    bool swapped = false;
-    yaw.push_back(FoldedYaw(reference_yaw, box.yaw_rad, swapped));
-    x.push_back(box.centre_m.x());
-    y.push_back(box.centre_m.y());
-    z.push_back(box.centre_m.z());
-  }
   OrientedBox& estimate = object.estimate.box;
-  estimate.yaw_rad = std::remainder(reference_yaw + Median(yaw), M_PI);
-  estimate.centre_m = {Median(x), Median(y), Median(z)};
-  // The object lies inside every view's prism: carve the extent per axis, robustly (most
-  // views' near sides below it, most far sides above it), in the object's own frame.
-  std::array<std::vector<double>, 3> low, high;
+  // The footprint from the views that saw the object's left and right ends; without any, the
+  // views' median centre and heading, and the size kept.
+  if (const auto footprint = object.footprint.Estimate(kCarveQuantile)) {
+    estimate.centre_m.head<2>() = footprint->centre_m;
+    estimate.size_m.head<2>() = footprint->size_m;
+    estimate.yaw_rad = footprint->yaw_rad;
+  } else {
+    const double reference_yaw = boxes.front().yaw_rad;
+    std::vector<double> x, y, yaw;
+    for (const OrientedBox& box : boxes) {
+      yaw.push_back(FoldedYaw(reference_yaw, box.yaw_rad));
+      x.push_back(box.centre_m.x());
+      y.push_back(box.centre_m.y());
+    }
+    estimate.centre_m.head<2>() = Eigen::Vector2d(Median(x), Median(y));
+    estimate.yaw_rad = std::remainder(reference_yaw + Median(yaw), M_PI);
+  }
+  // Heights: most views' undersides below it, most tops above it. An underside most views do
+  // not see (cut by the image's bottom edge) is the floor.
+  std::vector<double> bottoms, tops;
   for (size_t i = 0; i < boxes.size(); ++i) {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (const Eigen::Vector3d& corner : boxes[i].Corners()) {
-      const Eigen::Vector3d local = estimate.ToLocal(corner);
-      lo = lo.cwiseMin(local);
-      hi = hi.cwiseMax(local);
-    }
-    const uint8_t cut = object.cut_sides[i];
-    if (!(cut & (ObjectVolume::kLeft | ObjectVolume::kRight))) {
-      for (size_t axis = 0; axis < 2; ++axis) {
-        low[axis].push_back(lo[static_cast<int>(axis)]);
-        high[axis].push_back(hi[static_cast<int>(axis)]);
-      }
-    }
-    if (!(cut & ObjectVolume::kBottom)) low[2].push_back(lo.z());
-    if (!(cut & ObjectVolume::kTop)) high[2].push_back(hi.z());
+    if (!(object.cut_sides[i] & ObjectVolume::kBottom)) bottoms.push_back(boxes[i].Bottom());
+    if (!(object.cut_sides[i] & ObjectVolume::kTop)) tops.push_back(boxes[i].Top());
   }
-  Eigen::Vector3d lo, hi;
-  for (int axis = 0; axis < 3; ++axis) {
-    const auto a = static_cast<size_t>(axis);
-    const Eigen::Vector3d floor_local = estimate.ToLocal(Eigen::Vector3d::Zero());
-    // An underside most views do not see (cut by the image's bottom edge) is the floor.
-    const bool underside_unseen = axis == 2 && 2 * low[a].size() < boxes.size();
-    lo[axis] = underside_unseen  ? floor_local.z()
-               : !low[a].empty() ? Quantile(low[a], 1 - kCarveQuantile)
-                                 : -estimate.size_m[axis] / 2;
-    hi[axis] = !high[a].empty() ? Quantile(high[a], kCarveQuantile) : estimate.size_m[axis] / 2;
-    if (lo[axis] >= hi[axis]) {  // views that disagree: keep the previous extent
-      lo[axis] = -estimate.size_m[axis] / 2;
-      hi[axis] = estimate.size_m[axis] / 2;
-    }
+  double bottom = 2 * bottoms.size() < boxes.size() ? 0.0 : Quantile(bottoms, 1 - kCarveQuantile);
+  double top = !tops.empty() ? Quantile(tops, kCarveQuantile) : estimate.Top();
+  if (bottom >= top) {  // views that disagree: keep the previous heights
+    bottom = estimate.Bottom();
+    top = estimate.Top();
   }
-  const Eigen::Vector3d middle = (lo + hi) / 2;
-  const Eigen::Vector2d shift = Eigen::Rotation2Dd(estimate.yaw_rad) * middle.head<2>();
-  estimate.centre_m += Eigen::Vector3d(shift.x(), shift.y(), middle.z());
-  estimate.size_m = hi - lo;
-  object.estimate.class_name =
-      std::max_element(object.class_votes.begin(), object.class_votes.end(),
-                       [](const auto& a, const auto& b) { return a.second < b.second; })
-          ->first;
+  estimate.centre_m.z() = (bottom + top) / 2;
+  estimate.size_m.z() = top - bottom;
+  object.estimate.class_name = VotedClass(object.class_votes, estimate);
+}
+
+std::string ObjectMap::VotedClass(const std::map<std::string, double>& votes,
+                                  const OrientedBox& box) const {
+  const double length_m = box.size_m.head<2>().maxCoeff(),
+               width_m = box.size_m.head<2>().minCoeff();
+  const auto fits = [&](const std::string& class_name) {
+    return std::none_of(settings_.size_limits.begin(), settings_.size_limits.end(),
+                        [&](const ObjectSizeLimit& limit) {
+                          return limit.class_name == class_name &&
+                                 ((limit.max_length_m > 0 && length_m > limit.max_length_m) ||
+                                  width_m < limit.min_width_m);
+                        });
+  };
+  // The most voted class the object's size allows; the most voted when none does.
+  const std::pair<const std::string, double>* best = nullptr;
+  for (const auto& vote : votes) {
+    if (fits(vote.first) && (!best || vote.second > best->second)) best = &vote;
+  }
+  if (!best) {
+    best = &*std::max_element(votes.begin(), votes.end(),
+                              [](const auto& a, const auto& b) { return a.second < b.second; });
+  }
+  return best->first;
 }
 
 void ObjectMap::Observe(const MapObservation& observation) {

@@ -1,14 +1,14 @@
 // amaius's refinement: objects built incrementally as volumes arrive. A spatial grid finds the
 // objects near a new volume; it merges into the best one when their boxes overlap (3D IoU) or
 // share map points, and the classes agree or the overlap is strong. An object keeps class
-// votes (detector confidence summed per class), its observations, and a box from their
-// medians (centre per axis, size per axis after turning each observation to the object's
-// yaw), not the biggest; a side of a view cut by the image border does not bound it (an underside
-// no view bounds is taken to be the floor, z = 0). Frames in which an object should be visible and
-// is not detected are checked against the map points: points seen clearly behind where the object
-// would be (through it) contradict it; contradicted objects are dropped, and so are objects of
-// a floor-standing class (a chair, a toilet) whose underside floats above the floor. An object
-// an earlier map reported stays reported down to a lower confidence (hysteresis).
+// votes (detector confidence summed per class), its observations, and a box that most of them
+// agree on, not the biggest: the footprint from the floor cells most views cover, the heights
+// from the views' median underside and top. A side of a view cut by the image border does not
+// bound it (an underside no view bounds is taken to be the floor, z = 0). Frames in which an object
+// should be visible and is not detected are checked against the map points: points seen clearly
+// behind where the object would be (through it) contradict it; contradicted objects are dropped,
+// and so are objects of a floor-standing class (a chair, a toilet) whose underside floats above the
+// floor. An object an earlier map reported stays reported down to a lower confidence (hysteresis).
 #pragma once
 
 #include <map>
@@ -17,6 +17,7 @@
 
 #include "core/camera_profile.h"
 #include "core/settings.h"
+#include "mapping/footprint_votes.h"
 #include "mapping/object_volume.h"
 #include "mapping/observation.h"
 #include "mapping/refinement.h"
@@ -47,7 +48,9 @@ class ObjectMap {
 
  private:
   struct Tracked {
+    explicit Tracked(const Eigen::Vector2d& first_centre_m);
     ObjectVolume estimate;
+    FootprintVotes footprint;  // of the views not cut at the left or right
     std::map<std::string, double> class_votes;
     std::vector<OrientedBox> observations;
     std::vector<uint8_t> cut_sides;  // of each observation
@@ -60,6 +63,8 @@ class ObjectMap {
   };
   void Absorb(Tracked& object, const ObjectVolume& volume);
   void Recompute(Tracked& object) const;
+  // The most voted class whose size limits the box keeps to (the most voted if none).
+  std::string VotedClass(const std::map<std::string, double>& votes, const OrientedBox& box) const;
   void File(int index);
   double Confidence(const Tracked& object) const;
   bool FloatsAboveTheFloor(const ObjectVolume& object) const;  // of a floor-standing class

@@ -85,7 +85,8 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
 
   // Nearest first (by the median depth in the box: a box a nearer object only cuts into is
   // mostly farther): an object in front of another claims its points inside the farther one's
-  // box (a chair before a table), so that they do not pull the farther one's front forward.
+  // box, up to a surface gap past its rear (a chair before a table), so that they do not pull
+  // the farther one's front forward.
   claimed_.assign(observation.points.size(), 0);
   std::vector<std::pair<double, size_t>> order;  // (median depth, detection)
   for (size_t k = 0; k < n; ++k) {
@@ -110,7 +111,7 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
       continue;
     }
     built[k] = Lift(observation.detections[k], observation, a_px, b_px, front_m, rear_m);
-    Claim(k, front_m - kSurfaceGapM, rear_m);
+    Claim(k, front_m - kSurfaceGapM, rear_m + kSurfaceGapM);
   }
   for (std::optional<ObjectVolume>& volume : built) {
     if (!volume) continue;

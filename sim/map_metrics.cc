@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -16,6 +17,15 @@ constexpr double kThresholdsM[] = {0.25, 0.5, 1.0};
 constexpr double kMatchM = 1.0;
 
 double Distance(const MapObject& a, const MapObject& b) { return (a.centre_m - b.centre_m).norm(); }
+
+// Mean absolute error over the three dimensions, the estimate's sides taken along the truth's:
+// a box turned by 90 deg with its sides swapped is the same box.
+double SizeError(const MapObject& truth, const MapObject& estimate) {
+  Eigen::Vector3d size = estimate.size_m;
+  if (std::abs(std::remainder(estimate.yaw_rad - truth.yaw_rad, M_PI)) > M_PI / 4)
+    std::swap(size.x(), size.y());
+  return (truth.size_m - size).cwiseAbs().mean();
+}
 
 // Matches estimates to truths of one class; pairs farther than limit_m do not match.
 std::vector<std::pair<size_t, size_t>> Match(const std::vector<const MapObject*>& truth,
@@ -89,7 +99,7 @@ ObjectMetrics EvaluateObjects(const MapFile& truth, const MapFile& estimate,
       iou_3d += BoxIoU3d(*t[i], *e[j]);
       iou_footprint += FootprintIoU(*t[i], *e[j]);
       centroid += Distance(*t[i], *e[j]);
-      size += (t[i]->size_m - e[j]->size_m).cwiseAbs().mean();
+      size += SizeError(*t[i], *e[j]);
     }
     m.matched = static_cast<int>(pairs.size());
     if (m.matched > 0) {

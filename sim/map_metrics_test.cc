@@ -40,6 +40,15 @@ TEST(MapMetrics, CountsOffsetsDuplicatesAndPhantoms) {
   EXPECT_DOUBLE_EQ(metrics.duplicate_rate, 0.25);
 }
 
+TEST(MapMetrics, ABoxTurnedAQuarterWithItsSidesSwappedHasNoSizeError) {
+  MapFile truth, estimate;
+  truth.objects = {{"bench", {0, 0, 0.25}, {1.4, 0.45, 0.5}, M_PI / 2}};
+  estimate.objects = {{"bench", {0, 0, 0.25}, {0.45, 1.4, 0.5}, 0}};
+  EXPECT_NEAR(EvaluateObjects(truth, estimate).all.mean_size_error_m, 0, 1e-12);
+  estimate.objects[0].size_m = {1.4, 0.45, 0.5};  // the same yaw as the estimate's: crosswise
+  EXPECT_NEAR(EvaluateObjects(truth, estimate).all.mean_size_error_m, 0.95 * 2 / 3, 1e-12);
+}
+
 TEST(MapMetrics, ClassesNeverMatchEachOther) {
   MapFile truth, estimate;
   truth.objects = {Chair(0, 0)};

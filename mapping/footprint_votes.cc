@@ -1,0 +1,83 @@
+#include "mapping/footprint_votes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace amaius {
+namespace {
+
+void Vote(uint16_t& votes) {
+  votes = static_cast<uint16_t>(std::min<int>(votes + 1, std::numeric_limits<uint16_t>::max()));
+}
+
+}  // namespace
+
+FootprintVotes::FootprintVotes(const Eigen::Vector2d& centre_m, double reach_m, double cell_m)
+    : origin_m_(centre_m.array() - reach_m),
+      cell_m_(cell_m),
+      side_(static_cast<int>(std::ceil(2 * reach_m / cell_m))),
+      votes_(static_cast<size_t>(side_ * side_), 0),
+      low_x_(side_),
+      low_y_(side_) {}
+
+void FootprintVotes::Add(const OrientedBox& view) {
+  ++views_;
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max()), high = -low;
+  for (const Eigen::Vector2d& c : view.FootprintCorners()) {
+    low = low.cwiseMin(c);
+    high = high.cwiseMax(c);
+  }
+  const auto cell = [&](double m, double origin) {
+    return std::clamp(static_cast<int>(std::floor((m - origin) / cell_m_)), 0, side_ - 1);
+  };
+  const int x0 = cell(low.x(), origin_m_.x()), x1 = cell(high.x(), origin_m_.x());
+  const int y0 = cell(low.y(), origin_m_.y()), y1 = cell(high.y(), origin_m_.y());
+  const Eigen::Vector2d half = view.size_m.head<2>() / 2;
+  const double c = std::cos(view.yaw_rad), s = std::sin(view.yaw_rad);
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const Eigen::Vector2d d =
+          origin_m_ + cell_m_ * Eigen::Vector2d(x + 0.5, y + 0.5) - view.centre_m.head<2>();
+      if (std::abs(c * d.x() + s * d.y()) > half.x() || std::abs(c * d.y() - s * d.x()) > half.y())
+        continue;
+      Vote(votes_[static_cast<size_t>(y * side_ + x)]);
+      low_x_ = std::min(low_x_, x);
+      high_x_ = std::max(high_x_, x);
+      low_y_ = std::min(low_y_, y);
+      high_y_ = std::max(high_y_, y);
+    }
+  }
+}
+
+std::optional<Footprint> FootprintVotes::Estimate(double share) const {
+  if (high_x_ < low_x_) return std::nullopt;
+  uint16_t most = 0;
+  for (int y = low_y_; y <= high_y_; ++y)
+    for (int x = low_x_; x <= high_x_; ++x)
+      most = std::max(most, votes_[static_cast<size_t>(y * side_ + x)]);
+  const int needed = std::min<int>(most, std::max(1, static_cast<int>(std::ceil(share * views_))));
+  std::vector<cv::Point2f> corners;  // of the agreed cells, so that one cell has an area
+  for (int y = low_y_; y <= high_y_; ++y) {
+    for (int x = low_x_; x <= high_x_; ++x) {
+      if (votes_[static_cast<size_t>(y * side_ + x)] < needed) continue;
+      for (int corner = 0; corner < 4; ++corner) {
+        corners.emplace_back(static_cast<float>(x + (corner & 1)),
+                             static_cast<float>(y + (corner >> 1)));
+      }
+    }
+  }
+  cv::Point2f rect[4];
+  cv::minAreaRect(corners).points(rect);
+  const Eigen::Vector2d p0(rect[0].x, rect[0].y), p1(rect[1].x, rect[1].y),
+      p2(rect[2].x, rect[2].y);
+  const Eigen::Vector2d along = p1 - p0;
+  Footprint footprint;
+  footprint.centre_m = origin_m_ + cell_m_ * (p0 + p2) / 2;
+  footprint.size_m = cell_m_ * Eigen::Vector2d(along.norm(), (p2 - p1).norm());
+  footprint.yaw_rad = std::atan2(along.y(), along.x());
+  return footprint;
+}
+
+}  // namespace amaius
