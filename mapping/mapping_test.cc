@@ -276,20 +276,24 @@ TEST(ObjectMap, AFewConfusedDetectionsJoinTheWellSeenObjectTheyAreIn) {
   EXPECT_EQ(r.stages.merged, 2);
 }
 
-TEST(ObjectMap, AnObjectTooLongForTheMostVotedClassTakesTheNextOne) {
+TEST(ObjectMap, AnObjectOutsideTheMostVotedClassesSizeTakesTheNextOne) {
   MappingSettings settings;
-  const auto voted = [&](const Eigen::Vector3d& size) {
+  const auto voted = [&](const std::string& most, const std::string& next,
+                         const Eigen::Vector3d& size) {
     ObjectMap map(kCamera, settings);
-    for (int i = 0; i < 30; ++i)
-      map.Add(Volume(i % 3 == 2 ? "bench" : "chair", {2, 1, size.z() / 2}, size));
+    for (int i = 0; i < 30; ++i) map.Add(Volume(i % 3 == 2 ? next : most, {2, 1, size.z() / 2}, size));
     const Refinement r = map.Objects({});
     return r.objects.size() == 1 ? r.objects[0].class_name : "";
   };
   // Seen in parts, a bench's views are more often taken for chairs; 1.4 m long, it is no chair.
-  EXPECT_EQ(voted({1.4, 0.45, 0.5}), "bench");
-  EXPECT_EQ(voted({0.5, 0.5, 0.9}), "chair");
-  settings.size_limits = {};  // no length limits: the votes alone
-  EXPECT_EQ(voted({1.4, 0.45, 0.5}), "chair");
+  EXPECT_EQ(voted("chair", "bench", {1.4, 0.45, 0.5}), "bench");
+  EXPECT_EQ(voted("chair", "bench", {0.5, 0.5, 0.9}), "chair");
+  // A couch taken for a bed: 0.7 m across, it is no bed.
+  EXPECT_EQ(voted("bed", "couch", {2.0, 0.7, 0.85}), "couch");
+  EXPECT_EQ(voted("bed", "couch", {2.0, 1.4, 0.6}), "bed");
+  settings.size_limits = {};  // no size limits: the votes alone
+  EXPECT_EQ(voted("chair", "bench", {1.4, 0.45, 0.5}), "chair");
+  EXPECT_EQ(voted("bed", "couch", {2.0, 0.7, 0.85}), "bed");
 }
 
 TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {
