@@ -58,14 +58,17 @@ std::optional<Footprint> FootprintVotes::Estimate(double share) const {
     for (int x = low_x_; x <= high_x_; ++x)
       most = std::max(most, votes_[static_cast<size_t>(y * side_ + x)]);
   const int needed = std::min<int>(most, std::max(1, static_cast<int>(std::ceil(share * views_))));
-  std::vector<cv::Point2f> corners;  // of the agreed cells, so that one cell has an area
+  // The outer corners of each row's first and last agreed cell: all the hull needs.
+  std::vector<cv::Point2f> corners;
   for (int y = low_y_; y <= high_y_; ++y) {
-    for (int x = low_x_; x <= high_x_; ++x) {
-      if (votes_[static_cast<size_t>(y * side_ + x)] < needed) continue;
-      for (int corner = 0; corner < 4; ++corner) {
-        corners.emplace_back(static_cast<float>(x + (corner & 1)),
-                             static_cast<float>(y + (corner >> 1)));
-      }
+    const uint16_t* row = &votes_[static_cast<size_t>(y * side_)];
+    int first = low_x_, last = high_x_;
+    while (first <= high_x_ && row[first] < needed) ++first;
+    if (first > high_x_) continue;
+    while (row[last] < needed) --last;
+    for (int dy = 0; dy < 2; ++dy) {
+      corners.emplace_back(static_cast<float>(first), static_cast<float>(y + dy));
+      corners.emplace_back(static_cast<float>(last + 1), static_cast<float>(y + dy));
     }
   }
   cv::Point2f rect[4];

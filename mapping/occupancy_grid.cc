@@ -130,6 +130,8 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
     for (uint64_t id : o.point_ids) owner.emplace(id, o.id);
   }
   grid.point_objects.assign(input.points_world.size(), -1);
+  std::vector<BoxMembership> near_object;
+  for (const ObjectVolume& o : grid.objects) near_object.emplace_back(o.box, kBelongsMarginM);
   for (size_t i = 0; i < input.points_world.size(); ++i) {
     const Eigen::Vector3d& p = input.points_world[i];
     int& object = grid.point_objects[i];
@@ -137,8 +139,8 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
       if (const auto found = owner.find(input.point_ids[i]); found != owner.end())
         object = found->second;
     }
-    for (const ObjectVolume& o : grid.objects) {
-      if (object < 0 && o.box.Contains(p, kBelongsMarginM)) object = o.id;
+    for (size_t k = 0; k < grid.objects.size() && object < 0; ++k) {
+      if (near_object[k](p)) object = grid.objects[k].id;
     }
     const double above_floor = p.z() - input.floor.HeightAt(p.head<2>());
     if (above_floor < settings.floor_clearance_m || above_floor > settings.headroom_m) continue;

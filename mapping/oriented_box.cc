@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <vector>
@@ -14,8 +15,19 @@ Eigen::Vector3d OrientedBox::ToLocal(const Eigen::Vector3d& world_m) const {
 }
 
 bool OrientedBox::Contains(const Eigen::Vector3d& world_m, double margin_m) const {
-  const Eigen::Vector3d local = ToLocal(world_m).cwiseAbs();
-  return (local.array() <= (size_m / 2).array() + margin_m).all();
+  return BoxMembership(*this, margin_m)(world_m);
+}
+
+BoxMembership::BoxMembership(const OrientedBox& box, double margin_m)
+    : centre_m_(box.centre_m),
+      half_m_(box.size_m.array() / 2 + margin_m),
+      cos_(std::cos(box.yaw_rad)),
+      sin_(std::sin(box.yaw_rad)) {}
+
+bool BoxMembership::operator()(const Eigen::Vector3d& world_m) const {
+  const Eigen::Vector3d d = world_m - centre_m_;
+  return std::abs(d.z()) <= half_m_.z() && std::abs(cos_ * d.x() + sin_ * d.y()) <= half_m_.x() &&
+         std::abs(cos_ * d.y() - sin_ * d.x()) <= half_m_.y();
 }
 
 bool OrientedBox::Contains(const OrientedBox& inner, double margin_m) const {

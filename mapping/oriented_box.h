@@ -29,6 +29,17 @@ struct OrientedBox {
   std::array<Eigen::Vector3d, 8> Corners() const;
 };
 
+// Whether points lie within margin_m of a box, its turn computed once: for testing many points.
+class BoxMembership {
+ public:
+  explicit BoxMembership(const OrientedBox& box, double margin_m = 0);
+  bool operator()(const Eigen::Vector3d& world_m) const;
+
+ private:
+  Eigen::Vector3d centre_m_, half_m_;
+  double cos_, sin_;
+};
+
 double FootprintIntersection(const OrientedBox& a, const OrientedBox& b);  // m^2
 double FootprintIoU(const OrientedBox& a, const OrientedBox& b);
 double BoxIoU3d(const OrientedBox& a, const OrientedBox& b);

@@ -197,8 +197,9 @@ ObjectVolume VolumeBuilder::Lift(const Detection& detection, const MapObservatio
       (box.y <= by ? ObjectVolume::kTop : 0) |
       (box.y + box.height >= static_cast<float>(camera_.height_px) - by ? ObjectVolume::kBottom
                                                                         : 0));
+  const BoxMembership inside(volume.box);
   for (const ObservedPoint& p : observation.points) {
-    if (volume.box.Contains(p.position_world)) volume.point_ids.push_back(p.id);
+    if (inside(p.position_world)) volume.point_ids.push_back(p.id);
   }
   std::sort(volume.point_ids.begin(), volume.point_ids.end());
   return volume;
