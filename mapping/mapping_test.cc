@@ -296,6 +296,19 @@ TEST(ObjectMap, AnObjectOutsideTheMostVotedClassesSizeTakesTheNextOne) {
   EXPECT_EQ(voted("bed", "couch", {2.0, 0.7, 0.85}), "bed");
 }
 
+TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
+  MappingSettings settings;
+  const auto reported = [&](int stray_views) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) map.Add(Volume("chair", {2, 1, 0.45}, {0.5, 0.5, 0.9}));
+    // Beside it, not touching it, 0.4 m from its centre.
+    for (int i = 0; i < stray_views; ++i) map.Add(Volume("chair", {2.4, 1, 0.45}, {0.2, 0.2, 0.9}));
+    return map.Objects({}).objects.size();
+  };
+  EXPECT_EQ(reported(6), 1u);
+  EXPECT_EQ(reported(30), 2u);  // as well seen: another chair
+}
+
 TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);

@@ -276,10 +276,15 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
       if (absorbed[j]) continue;
       const OrientedBox& a = kept[i].estimate.box;
       const OrientedBox& b = kept[j].estimate.box;
-      if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m)) continue;
-      // Another class only when it is a few confused detections of a well-seen object.
+      // Another class only when it is a few confused detections of a well-seen object; of the
+      // same class, a few stray views near it (the match distance) are of it too.
       const bool outvoted = kept[i].observations.size() >= kOutvoted * kept[j].observations.size();
-      if (kept[j].estimate.class_name != kept[i].estimate.class_name && !outvoted) continue;
+      const bool same_class = kept[j].estimate.class_name == kept[i].estimate.class_name;
+      const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
+      if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
+          !(same_class && outvoted && near))
+        continue;
+      if (!same_class && !outvoted) continue;
       absorbed[j] = 1;
       kept[i].estimate.appearances += kept[j].estimate.appearances;
       kept[i].estimate.first_seen_s =
