@@ -18,7 +18,7 @@ constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
 constexpr size_t kOutvoted = 5;         // observations of an object that absorbs another class's
-constexpr double kCarveQuantile = 0.5;
+constexpr double kCarveQuantile = 0.5;     // share of the views that agree on an extent
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
 
