@@ -197,6 +197,13 @@ struct MappingSettings {
       {"chair", 0.02, 1.5, 1.0},  {"couch", 0.2, 6.0},        {"bench", 0.05, 4.0},
       {"dining table", 0.1, 5.0}, {"bed", 0.5, 8.0, 0, 0.85}, {"potted plant", 0.005, 2.0},
       {"tv", 0.005, 1.0},         {"refrigerator", 0.2, 4.0}};
+  // The limits listed for the class, or none.
+  const ObjectSizeLimit* SizeLimitOf(const std::string& class_name) const {
+    for (const ObjectSizeLimit& limit : size_limits) {
+      if (limit.class_name == class_name) return &limit;
+    }
+    return nullptr;
+  }
   double paper_contain_margin_m = 0.15;  // VolumeContains tolerance
   double paper_max_volume_ratio = 8.0;   // of the bigger to the smaller volume
   int paper_min_appearances = 5;         // app_min

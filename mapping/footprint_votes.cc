@@ -34,14 +34,11 @@ void FootprintVotes::Add(const OrientedBox& view) {
   };
   const int x0 = cell(low.x(), origin_m_.x()), x1 = cell(high.x(), origin_m_.x());
   const int y0 = cell(low.y(), origin_m_.y()), y1 = cell(high.y(), origin_m_.y());
-  const Eigen::Vector2d half = view.size_m.head<2>() / 2;
-  const double c = std::cos(view.yaw_rad), s = std::sin(view.yaw_rad);
+  const BoxMembership inside(view);
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
-      const Eigen::Vector2d d =
-          origin_m_ + cell_m_ * Eigen::Vector2d(x + 0.5, y + 0.5) - view.centre_m.head<2>();
-      if (std::abs(c * d.x() + s * d.y()) > half.x() || std::abs(c * d.y() - s * d.x()) > half.y())
-        continue;
+      const Eigen::Vector2d cell_centre_m = origin_m_ + cell_m_ * Eigen::Vector2d(x + 0.5, y + 0.5);
+      if (!inside({cell_centre_m.x(), cell_centre_m.y(), view.centre_m.z()})) continue;
       Vote(votes_[static_cast<size_t>(y * side_ + x)]);
       low_x_ = std::min(low_x_, x);
       high_x_ = std::max(high_x_, x);

@@ -172,12 +172,9 @@ std::string ObjectMap::VotedClass(const std::map<std::string, double>& votes,
   const double length_m = box.size_m.head<2>().maxCoeff(),
                width_m = box.size_m.head<2>().minCoeff();
   const auto fits = [&](const std::string& class_name) {
-    return std::none_of(settings_.size_limits.begin(), settings_.size_limits.end(),
-                        [&](const ObjectSizeLimit& limit) {
-                          return limit.class_name == class_name &&
-                                 ((limit.max_length_m > 0 && length_m > limit.max_length_m) ||
-                                  width_m < limit.min_width_m);
-                        });
+    const ObjectSizeLimit* limit = settings_.SizeLimitOf(class_name);
+    return !limit || ((limit->max_length_m <= 0 || length_m <= limit->max_length_m) &&
+                      width_m >= limit->min_width_m);
   };
   // The most voted class the object's size allows; the most voted when none does.
   const std::pair<const std::string, double>* best = nullptr;

@@ -45,13 +45,9 @@ ObjectVolume MergeVolumes(const ObjectVolume& a, const ObjectVolume& b) {
 }  // namespace
 
 bool ValidObject(const ObjectVolume& volume, const MappingSettings& settings) {
-  double low = settings.min_volume_m3, high = settings.max_volume_m3;
-  for (const ObjectSizeLimit& limit : settings.size_limits) {
-    if (limit.class_name == volume.class_name) {
-      low = limit.min_volume_m3;
-      high = limit.max_volume_m3;
-    }
-  }
+  const ObjectSizeLimit* limit = settings.SizeLimitOf(volume.class_name);
+  const double low = limit ? limit->min_volume_m3 : settings.min_volume_m3;
+  const double high = limit ? limit->max_volume_m3 : settings.max_volume_m3;
   const double v = volume.box.Volume();
   return v >= low && v <= high;
 }
