@@ -140,6 +140,10 @@ mapping:
     - {class: potted plant, min_volume_m3: 0.005, max_volume_m3: 2.0}
     - {class: tv, min_volume_m3: 0.005, max_volume_m3: 1.0}
     - {class: refrigerator, min_volume_m3: 0.2, max_volume_m3: 4.0}
+    - {class: vase, min_volume_m3: 0.001, max_volume_m3: 0.3, max_length_m: 0.6}
+    - {class: umbrella, min_volume_m3: 0.005, max_volume_m3: 1.5, max_length_m: 1.3}
+    - {class: backpack, min_volume_m3: 0.005, max_volume_m3: 0.3, max_length_m: 0.8}
+    - {class: suitcase, min_volume_m3: 0.01, max_volume_m3: 0.5, max_length_m: 1.0}
   paper_contain_margin_m: 0.15  # paper mode: VolumeContains tolerance
   paper_max_volume_ratio: 8.0   # paper mode: bigger over smaller volume that may still merge
   paper_min_appearances: 5      # paper mode: app_min

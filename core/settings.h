@@ -193,10 +193,18 @@ struct MappingSettings {
   double max_floor_share = 0.5;
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
   double max_volume_m3 = 8.0;
-  std::vector<ObjectSizeLimit> size_limits = {
-      {"chair", 0.02, 1.5, 1.0},  {"couch", 0.2, 6.0},        {"bench", 0.05, 4.0},
-      {"dining table", 0.1, 5.0}, {"bed", 0.5, 8.0, 0, 0.85}, {"potted plant", 0.005, 2.0},
-      {"tv", 0.005, 1.0},         {"refrigerator", 0.2, 4.0}};
+  std::vector<ObjectSizeLimit> size_limits = {{"chair", 0.02, 1.5, 1.0},
+                                              {"couch", 0.2, 6.0},
+                                              {"bench", 0.05, 4.0},
+                                              {"dining table", 0.1, 5.0},
+                                              {"bed", 0.5, 8.0, 0, 0.85},
+                                              {"potted plant", 0.005, 2.0},
+                                              {"tv", 0.005, 1.0},
+                                              {"refrigerator", 0.2, 4.0},
+                                              {"vase", 0.001, 0.3, 0.6},
+                                              {"umbrella", 0.005, 1.5, 1.3},
+                                              {"backpack", 0.005, 0.3, 0.8},
+                                              {"suitcase", 0.01, 0.5, 1.0}};
   // The limits listed for the class, or none.
   const ObjectSizeLimit* SizeLimitOf(const std::string& class_name) const {
     for (const ObjectSizeLimit& limit : size_limits) {

@@ -309,6 +309,47 @@ TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
   EXPECT_EQ(reported(30), 2u);  // as well seen: another chair
 }
 
+TEST(ObjectMap, AChairAtATableStaysAChairThoughTheTableOnceWasTakenForOne) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  const std::vector<uint64_t> end_points = {1, 2, 3, 4};  // the table's east end, by the chair
+  map.Add(Volume("dining table", {2, 1, 0.375}, {1.6, 0.8, 0.75}, end_points));
+  map.Add(Volume("chair", {2, 1, 0.375}, {1.6, 0.8, 0.75}, end_points));  // the table, misnamed
+  for (int i = 0; i < 20; ++i)
+    map.Add(Volume("dining table", {2, 1, 0.375}, {1.6, 0.8, 0.75}, end_points));
+  // The chair's boxes take in the table's end: they share its points, not its volume.
+  for (int i = 0; i < 10; ++i)
+    map.Add(Volume("chair", {2.95, 1, 0.45}, {0.5, 0.5, 0.9}, end_points));
+  const Refinement r = map.Objects({});
+  ASSERT_EQ(r.objects.size(), 2u);
+  EXPECT_EQ(r.objects[0].class_name, "dining table");
+  EXPECT_EQ(r.objects[1].class_name, "chair");
+  EXPECT_EQ(r.objects[1].appearances, 10);
+}
+
+TEST(ObjectMap, ABoxMostlyInsideAnotherIsOneObjectWhateverTheClasses) {
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  // A plant seen as a thin slab from one side, and as a bench, a little bigger, from another.
+  for (int i = 0; i < 11; ++i) map.Add(Volume("potted plant", {8.56, 0.92, 0.5}, {0.1, 0.4, 1.0}));
+  for (int i = 0; i < 10; ++i) map.Add(Volume("bench", {8.73, 0.89, 0.55}, {0.4, 0.55, 1.1}));
+  const Refinement r = map.Objects({});
+  EXPECT_EQ(r.stages.merged, 2);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].appearances, 21);
+}
+
+TEST(ObjectMap, AnObjectOutsideItsClassesSizeIsNotReported) {
+  MappingSettings settings;
+  const auto reported = [&](const Eigen::Vector3d& size) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 10; ++i) map.Add(Volume("vase", {0.05, 1.2, 1.4}, size));
+    return map.Objects({}).objects.size();
+  };
+  EXPECT_EQ(reported({0.1, 1.5, 1.27}), 0u);  // a picture on the wall taken for a vase
+  EXPECT_EQ(reported({0.3, 0.3, 0.5}), 1u);
+}
+
 TEST(ObjectMap, AChairFloatingAboveTheFloorIsNotReportedATelevisionMayHang) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);

@@ -13,10 +13,12 @@ namespace {
 constexpr double kGridCellM = 0.5;
 constexpr double kSearchMarginM = 0.3;
 constexpr double kStrongIoU = 0.5;      // merges across classes
+constexpr double kClassShareMin = 0.25;  // of an object's votes, for its class to be one of its own
 constexpr double kDepthMarginM = 0.25;  // a point this far behind the far side is seen through
 constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
+constexpr double kInsideShare = 0.5;    // of the smaller box, for two boxes to be one object
 constexpr size_t kOutvoted = 5;         // observations of an object that absorbs another class's
 constexpr double kCarveQuantile = 0.5;     // share of the views that agree on an extent
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
@@ -29,6 +31,13 @@ double Quantile(std::vector<double>& values, double q) {
 }
 
 double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
+
+double VoteShare(const std::map<std::string, double>& votes, const std::string& class_name) {
+  double total = 0;
+  for (const auto& vote : votes) total += vote.second;
+  const auto found = votes.find(class_name);
+  return found == votes.end() || total <= 0 ? 0.0 : found->second / total;
+}
 
 // The angle of b relative to a, folded into [-45, 45) deg: boxes look the same turned by 90 deg.
 double FoldedYaw(double a_rad, double b_rad) {
@@ -92,7 +101,7 @@ void ObjectMap::Add(const ObjectVolume& volume) {
     const Tracked& object = objects_[static_cast<size_t>(index)];
     const double iou = BoxIoU3d(object.estimate.box, volume.box);
     const double shared = SharedPoints(volume, object.point_counts);
-    const bool same_class = object.class_votes.count(volume.class_name) > 0;
+    const bool same_class = VoteShare(object.class_votes, volume.class_name) >= kClassShareMin;
     if (!same_class && iou < kStrongIoU) continue;
     if (iou < settings_.merge_min_iou && shared < settings_.merge_min_shared_points) continue;
     const double score = iou + shared;
@@ -169,17 +178,11 @@ void ObjectMap::Recompute(Tracked& object) const {
 
 std::string ObjectMap::VotedClass(const std::map<std::string, double>& votes,
                                   const OrientedBox& box) const {
-  const double length_m = box.size_m.head<2>().maxCoeff(),
-               width_m = box.size_m.head<2>().minCoeff();
-  const auto fits = [&](const std::string& class_name) {
-    const ObjectSizeLimit* limit = settings_.SizeLimitOf(class_name);
-    return !limit || ((limit->max_length_m <= 0 || length_m <= limit->max_length_m) &&
-                      width_m >= limit->min_width_m);
-  };
   // The most voted class the object's size allows; the most voted when none does.
   const std::pair<const std::string, double>* best = nullptr;
   for (const auto& vote : votes) {
-    if (fits(vote.first) && (!best || vote.second > best->second)) best = &vote;
+    if (FitsClassFootprint(box, vote.first, settings_) && (!best || vote.second > best->second))
+      best = &vote;
   }
   if (!best) {
     best = &*std::max_element(votes.begin(), votes.end(),
@@ -260,6 +263,10 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
         WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
     if (copy.estimate.confidence < min_confidence) continue;
     if (FloatsAboveTheFloor(copy.estimate)) continue;
+    // Not of its class's size (a wall's picture taken for a vase): not an object of the map.
+    if (!ValidObject(copy.estimate, settings_) ||
+        !FitsClassFootprint(copy.estimate.box, copy.estimate.class_name, settings_))
+      continue;
     kept.push_back(std::move(copy));
   }
   // Duplicates that grew apart and together again: the better-seen one absorbs the other.
@@ -278,10 +285,14 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
       const bool outvoted = kept[i].observations.size() >= kOutvoted * kept[j].observations.size();
       const bool same_class = kept[j].estimate.class_name == kept[i].estimate.class_name;
       const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
-      if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
-          !(same_class && outvoted && near))
-        continue;
-      if (!same_class && !outvoted) continue;
+      // Whatever the classes, a box mostly inside another is the same thing seen twice.
+      const bool inside = BoxIntersection(a, b) >= kInsideShare * std::min(a.Volume(), b.Volume());
+      if (!inside) {
+        if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
+            !(same_class && outvoted && near))
+          continue;
+        if (!same_class && !outvoted) continue;
+      }
       absorbed[j] = 1;
       kept[i].estimate.appearances += kept[j].estimate.appearances;
       kept[i].estimate.first_seen_s =

@@ -1,6 +1,7 @@
 // amaius's refinement: objects built incrementally as volumes arrive. A spatial grid finds the
 // objects near a new volume; it merges into the best one when their boxes overlap (3D IoU) or
-// share map points, and the classes agree or the overlap is strong. An object keeps class
+// share map points, and the volume's class holds a quarter of the object's votes or the overlap
+// is strong (a chair beside a table once taken for a chair stays a chair). An object keeps class
 // votes (detector confidence summed per class), its observations, and a box that most of them
 // agree on, not the biggest: the footprint from the floor cells most views cover, the heights
 // from the views' median underside and top. A side of a view cut by the image border does not
@@ -8,7 +9,9 @@
 // should be visible and is not detected are checked against the map points: points seen clearly
 // behind where the object would be (through it) contradict it; contradicted objects are dropped,
 // and so are objects of a floor-standing class (a chair, a toilet) whose underside floats above the
-// floor. An object an earlier map reported stays reported down to a lower confidence (hysteresis).
+// floor, and objects outside their class's size limits. At the end a box mostly inside another
+// is of it, whatever the classes. An object an earlier map reported stays reported down to a
+// lower confidence (hysteresis).
 #pragma once
 
 #include <map>

@@ -106,11 +106,15 @@ double FootprintIoU(const OrientedBox& a, const OrientedBox& b) {
   return together > 0 ? overlap / together : 0;
 }
 
-double BoxIoU3d(const OrientedBox& a, const OrientedBox& b) {
+double BoxIntersection(const OrientedBox& a, const OrientedBox& b) {
   const double z_overlap =
       std::max(0.0, std::min(a.Top(), b.Top()) - std::max(a.Bottom(), b.Bottom()));
-  if (z_overlap <= 0) return 0;
-  const double overlap = FootprintIntersection(a, b) * z_overlap;
+  return z_overlap > 0 ? FootprintIntersection(a, b) * z_overlap : 0.0;
+}
+
+double BoxIoU3d(const OrientedBox& a, const OrientedBox& b) {
+  const double overlap = BoxIntersection(a, b);
+  if (overlap <= 0) return 0;
   const double together = a.Volume() + b.Volume() - overlap;
   return together > 0 ? overlap / together : 0;
 }

@@ -42,6 +42,7 @@ class BoxMembership {
 
 double FootprintIntersection(const OrientedBox& a, const OrientedBox& b);  // m^2
 double FootprintIoU(const OrientedBox& a, const OrientedBox& b);
+double BoxIntersection(const OrientedBox& a, const OrientedBox& b);  // m^3
 double BoxIoU3d(const OrientedBox& a, const OrientedBox& b);
 
 // The smallest box of the given yaw holding all points.

@@ -52,6 +52,16 @@ bool ValidObject(const ObjectVolume& volume, const MappingSettings& settings) {
   return v >= low && v <= high;
 }
 
+bool FitsClassFootprint(const OrientedBox& box, const std::string& class_name,
+                        const MappingSettings& settings) {
+  const ObjectSizeLimit* limit = settings.SizeLimitOf(class_name);
+  if (!limit) return true;
+  const double length_m = box.size_m.head<2>().maxCoeff(),
+               width_m = box.size_m.head<2>().minCoeff();
+  return (limit->max_length_m <= 0 || length_m <= limit->max_length_m) &&
+         width_m >= limit->min_width_m;
+}
+
 Refinement RefinePaper(const std::vector<ObjectVolume>& volumes, const MappingSettings& settings) {
   Refinement result;
   result.stages.raw = static_cast<int64_t>(volumes.size());

@@ -80,3 +80,9 @@ amaius_test(survey_faults_test
   PROCESSORS 2)
 target_compile_definitions(survey_faults_test PRIVATE AMAIUS_BINARY="$<TARGET_FILE:amaius>")
 add_dependencies(survey_faults_test amaius)
+
+# Needs the models (scripts/fetch-models) and the labelled photos in shared data.
+amaius_test(scene_photos_test
+  SOURCES scene_photos_test.cc
+  DEPS amaius_sim amaius_detect opencv_imgcodecs
+  LABELS model)

@@ -1,0 +1,62 @@
+// The built-in scenes dress their furniture in photos the detector can name: each object's
+// photo (a labelled crop of its class), stretched over its front face as the renderer does and
+// seen alone, face on, against the scene's wall, is detected as its class.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "detect/yolo_detector.h"
+#include "sim/object_photos.h"
+#include "sim/scene.h"
+
+namespace amaius {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFaceHeightPx = 300;  // about a chair's front at 1.5 m in the Tello's 960 x 720
+
+// The image of the object's front face alone on the wall, and where the face lies in it.
+cv::Mat FaceOnTheWall(const Scene& scene, const cv::Mat& photo, const Eigen::Vector3d& size_m,
+                      cv::Rect& face_px) {
+  cv::Mat wall = cv::imread(ResolveSceneImage(scene, scene.walls.front().look.texture).string());
+  cv::Mat image;
+  cv::resize(wall, image, cv::Size(960, 720));
+  const double aspect = size_m.x() / size_m.z();
+  const int height = std::min(kFaceHeightPx, static_cast<int>(800 / aspect));
+  face_px = cv::Rect(0, 0, static_cast<int>(height * aspect), height);
+  face_px.x = (image.cols - face_px.width) / 2;
+  face_px.y = (image.rows - face_px.height) / 2;
+  cv::resize(photo, image(face_px), face_px.size());
+  return image;
+}
+
+TEST(SceneFurniture, TheDetectorNamesEachObjectsPhotoSeenAloneFaceOn) {
+  const ObjectPhotos photos(DataDir() / "detection");
+  const YoloOptions options;  // the default settings, every class
+  YoloDetector detector(FindModel("yolo-fastest-1.1-xl", ""), options);
+  int checked = 0;
+  for (const char* name : {"lab_room", "office_corridor", "narrow_passage"}) {
+    const Scene scene =
+        LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (std::string(name) + ".yaml"));
+    for (const SceneObject& object : scene.objects) {
+      // No fridge among the labelled crops is named on its own; the lab's is, in its renders.
+      if (object.photo_of.empty() || object.class_name == "refrigerator") continue;
+      cv::Rect face_px;
+      const cv::Mat image = FaceOnTheWall(scene, photos.CropOf(object.class_name, object.photo_of),
+                                          object.size_m, face_px);
+      bool named = false;
+      for (const Detection& d : detector.Detect(image)) {
+        const cv::Point2f centre(d.box_px.x + d.box_px.width / 2, d.box_px.y + d.box_px.height / 2);
+        named = named || (d.class_name == object.class_name && face_px.contains(centre));
+      }
+      EXPECT_TRUE(named) << name << ": the " << object.class_name << " in " << object.photo_of;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 10);
+}
+
+}  // namespace
+}  // namespace amaius
