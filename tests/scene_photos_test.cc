@@ -17,15 +17,17 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kFaceHeightPx = 300;  // about a chair's front at 1.5 m in the Tello's 960 x 720
+constexpr int kFaceMaxWidthPx = 800;  // a long face (a table's) narrower, to fit the image
 
 // The image of the object's front face alone on the wall, and where the face lies in it.
 cv::Mat FaceOnTheWall(const Scene& scene, const cv::Mat& photo, const Eigen::Vector3d& size_m,
                       cv::Rect& face_px) {
-  cv::Mat wall = cv::imread(ResolveSceneImage(scene, scene.walls.front().look.texture).string());
+  const cv::Mat wall =
+      cv::imread(ResolveSceneImage(scene, scene.walls.front().look.texture).string());
   cv::Mat image;
   cv::resize(wall, image, cv::Size(960, 720));
   const double aspect = size_m.x() / size_m.z();
-  const int height = std::min(kFaceHeightPx, static_cast<int>(800 / aspect));
+  const int height = std::min(kFaceHeightPx, static_cast<int>(kFaceMaxWidthPx / aspect));
   face_px = cv::Rect(0, 0, static_cast<int>(height * aspect), height);
   face_px.x = (image.cols - face_px.width) / 2;
   face_px.y = (image.rows - face_px.height) / 2;
