@@ -105,11 +105,13 @@ struct RelativePoseError {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Isometry3d& j_from_i) {
-    constexpr double kRotationSigmaRad = 0.01, kTranslationSigmaM = 0.01;
+  static ceres::CostFunction* Create(const Eigen::Isometry3d& j_from_i,
+                                     double translation_sigma_m = kTranslationSigmaM) {
     return new ceres::AutoDiffCostFunction<RelativePoseError, 6, 4, 3, 4, 3>(
-        new RelativePoseError(j_from_i, kRotationSigmaRad, kTranslationSigmaM));
+        new RelativePoseError(j_from_i, kRotationSigmaRad, translation_sigma_m));
   }
+
+  static constexpr double kRotationSigmaRad = 0.01, kTranslationSigmaM = 0.01;
 
   Eigen::Quaterniond q_measured;
   Eigen::Vector3d t_measured;
@@ -123,10 +125,12 @@ struct PoseParameters {
 
 // Spreads the loops' corrections over the keyframes: relative poses between consecutive and
 // strongly covisible keyframes as they are, the loops' as measured, the heights (if any) as
-// measured. Returns the new cam_from_world per keyframe.
+// measured. Consecutive keyframes that share no points are two maps joined across a loss:
+// their relative pose is the dead reckoning's, held as loosely as it is known, so that a loop
+// corrects the join rather than bends the maps. Returns the new cam_from_world per keyframe.
 std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
     const std::vector<KeyFrame*>& keyframes, KeyFrame* origin, const std::vector<Loop>& loops,
-    const HeightSource& heights) {
+    const TelemetryTerms& telemetry) {
   std::unordered_map<KeyFrame*, PoseParameters> parameters;
   for (KeyFrame* kf : keyframes)
     parameters[kf] = {Eigen::Quaterniond(kf->cam_from_world.linear()).normalized(),
@@ -135,27 +139,36 @@ std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
   ceres::EigenQuaternionManifold quaternion_manifold;
-  auto add_edge = [&](KeyFrame* i, KeyFrame* j, const Eigen::Isometry3d& j_from_i) {
+  auto add_edge = [&](KeyFrame* i, KeyFrame* j, const Eigen::Isometry3d& j_from_i,
+                      double translation_sigma_m = RelativePoseError::kTranslationSigmaM) {
     PoseParameters &pi = parameters[i], &pj = parameters[j];
-    problem.AddResidualBlock(RelativePoseError::Create(j_from_i), nullptr, pi.q.coeffs().data(),
-                             pi.t.data(), pj.q.coeffs().data(), pj.t.data());
+    problem.AddResidualBlock(RelativePoseError::Create(j_from_i, translation_sigma_m), nullptr,
+                             pi.q.coeffs().data(), pi.t.data(), pj.q.coeffs().data(), pj.t.data());
+  };
+  auto consecutive_sigma_m = [&](const KeyFrame& earlier, const KeyFrame& later) {
+    if (later.covisibility.count(const_cast<KeyFrame*>(&earlier)) || !telemetry.displacements)
+      return RelativePoseError::kTranslationSigmaM;
+    const auto measured = telemetry.displacements(earlier.t_s, later.t_s);
+    return measured ? std::max(RelativePoseError::kTranslationSigmaM, measured->sigma_m.maxCoeff())
+                    : RelativePoseError::kTranslationSigmaM;
   };
   constexpr int kStrongCovisibility = 100;
   for (size_t k = 0; k < keyframes.size(); ++k) {
     KeyFrame* kf = keyframes[k];
     if (k > 0)
       add_edge(keyframes[k - 1], kf,
-               kf->cam_from_world * keyframes[k - 1]->cam_from_world.inverse());
+               kf->cam_from_world * keyframes[k - 1]->cam_from_world.inverse(),
+               consecutive_sigma_m(*keyframes[k - 1], *kf));
     for (auto& [other, weight] : kf->covisibility)
       if (other->id < kf->id && weight >= kStrongCovisibility && !other->bad &&
           (k == 0 || other != keyframes[k - 1]))
         add_edge(other, kf, kf->cam_from_world * other->cam_from_world.inverse());
   }
   for (const Loop& loop : loops) add_edge(loop.old, loop.current, loop.current_from_old);
-  if (heights) {
+  if (telemetry.heights) {
     for (KeyFrame* kf : keyframes) {
       if (kf == origin) continue;
-      const auto measured = heights(kf->t_s);
+      const auto measured = telemetry.heights(kf->t_s);
       if (!measured) continue;
       PoseParameters& p = parameters[kf];
       // Huber at 3 sigma, as in local BA.
@@ -204,8 +217,7 @@ LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor
   report.loops = static_cast<int>(loops.size());
   if (loops.empty()) return report;
 
-  const auto corrected =
-      OptimisePoseGraph(keyframes, map.keyframe_origin(), loops, telemetry.heights);
+  const auto corrected = OptimisePoseGraph(keyframes, map.keyframe_origin(), loops, telemetry);
   // Each point moves with the keyframe that made it (or its first one left).
   for (MapPoint* point : map.Points()) {
     KeyFrame* reference = point->reference;

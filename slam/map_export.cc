@@ -59,6 +59,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
   out += fmt::format("relocalisations: {}\n", s.relocalisations);
   out += fmt::format("relocalisations_refused: {}\n", s.relocalisations_refused);
   out += fmt::format("scale_contradictions: {}\n", s.scale_contradictions);
+  out += fmt::format("young_maps_discarded: {}\n", s.young_maps_discarded);
   out += fmt::format("maps_joined: {}\n", s.maps_joined);
   out += fmt::format("loops_closed: {}\n", s.loops_closed);
   out += fmt::format("loop_points_fused: {}\n", s.loop_points_fused);

@@ -23,6 +23,10 @@ constexpr double kMinRotationChangeDeg = 0.1;
 constexpr double kMaxRelativeScaleSigma = 0.05;
 constexpr double kMaxScaleJump = 0.1;
 constexpr double kMaxRotationJumpDeg = 5;
+// A map not yet metric whose path fits the telemetry's this loosely, over this many keyframes,
+// is misshapen (a healthy young map's estimate is within 12 %, on the bench's flights).
+constexpr double kMisshapenRelativeScaleSigma = 0.2;
+constexpr int kMisshapenMinKeyframes = 4;
 
 }  // namespace
 
@@ -149,6 +153,23 @@ void Slam::JoinMapsAcrossShortLosses() {
   mapper_.SetMap(maps_.back().get());
 }
 
+void Slam::DiscardCurrentMap() {
+  mapper_.WaitIdle();
+  const size_t index = maps_.size() - 1;
+  const size_t frames =
+      std::erase_if(frames_, [&](const FrameRecord& r) { return r.map == index; });
+  ModuleLogger("slam")->warn(
+      "map {} discarded: its path does not fit the telemetry's ({} frames, {} keyframes)", index,
+      frames, maps_.back()->Counters().keyframes);
+  maps_.back() = std::make_unique<Map>(NextPointId());
+  mapper_.SetMap(maps_.back().get());
+  tracker_.Reset();
+  scale_total_ = 1;
+  current_map_misshapen_ = false;  // the flag was the discarded map's
+  std::lock_guard lock(summary_mutex_);
+  ++summary_.young_maps_discarded;
+}
+
 void Slam::StartNewMap() {
   mapper_.WaitIdle();
   maps_.push_back(std::make_unique<Map>(NextPointId()));
@@ -190,6 +211,10 @@ TrackResult Slam::Track(const Frame& frame) {
                tracker_.unmapped_for_s() >= kUnmappedForS)) {
     StartNewMap();
     result.new_map = true;
+  }
+  if (current_map_misshapen_) {
+    DiscardCurrentMap();
+    result.map_discarded = true;
   }
   const TrackingState before = tracker_.state();
   const TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
@@ -369,6 +394,13 @@ void Slam::AlignWithTelemetry(Map& map) {
   const bool plausible = !metric || (std::abs(s.scale - 1) <= kMaxScaleJump &&
                                      rotation_change_deg <= kMaxRotationJumpDeg);
   const bool apply = confident && worth_it && plausible;
+  // A young map the telemetry's path fits this badly was built from a bad start (a
+  // low-parallax initialisation while the drone turns puts its first points at wrong depths,
+  // and the camera then seems to move a fraction of what it does): better begun again than
+  // kept as a distorted corner of the map.
+  if (!metric && estimate->keyframes >= kMisshapenMinKeyframes &&
+      relative_sigma > kMisshapenRelativeScaleSigma)
+    current_map_misshapen_ = true;
   if (apply) {
     std::lock_guard lock(map.mutex);
     map.Transform(s);

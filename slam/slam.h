@@ -34,6 +34,7 @@ struct TrackResult {
   std::vector<VisiblePoint> points;  // the map points matched in this frame
   bool keyframe = false, relocalised = false, initialised = false, new_map = false;
   bool scale_contradicted = false;  // the new map follows one whose path the telemetry refuted
+  bool map_discarded = false;       // the young map before was misshapen: tracking begins again
   bool metric = false;  // the map has a metric, gravity-aligned frame
   int map_index = 0;
   double tracking_ms = 0;
@@ -66,6 +67,7 @@ struct SlamSummary {
   int relocalisations_refused = 0;    // fits that disagreed with the attitude
   int scale_corrections_refused = 0;  // window estimates too far from the metric map
   int scale_contradictions = 0;       // maps left because the telemetry contradicted their scale
+  int young_maps_discarded = 0;  // maps not yet metric whose path the telemetry's could not fit
   int maps_joined = 0;  // maps joined to the one before across a short loss (at Finish)
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
@@ -115,6 +117,7 @@ class Slam {
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   std::optional<MeasuredHeading> MeasuredHeadingAt(double t_s) const;
   void StartNewMap();
+  void DiscardCurrentMap();  // its frames and keyframes, and tracking starts over in its place
   void JoinMapsAcrossShortLosses();  // at Finish, with the mapper idle
   uint64_t NextPointId() const;  // the first id of the next map's points
 
@@ -129,6 +132,8 @@ class Slam {
 
   mutable std::mutex telemetry_mutex_;
   TelemetryTrack telemetry_;
+  // Set by the mapping thread: the current map is misshapen, to be discarded by the next Track.
+  std::atomic<bool> current_map_misshapen_{false};
   // The alignment's latest estimate of the velocity bias, in the heading frame.
   Eigen::Vector2d velocity_bias_m_s_ = Eigen::Vector2d::Zero();
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 
 #include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
@@ -161,11 +162,12 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
   RenderLabFlight(1, 25, dir / "flight");
   // 6 s without video early in the first lap, while the drone turns 90 degrees to face what it
   // has not filmed: tracking starts a new map, which the telemetry's dead reckoning across the
-  // gap joins to the first once the flight is mapped.
+  // gap joins to the first once the flight is mapped. Begun while the drone turns, the new map
+  // may be misshapen and begun again, 2 s later.
   constexpr double kFromS = 8, kToS = 14;
   WriteWithVideoBlackout(dir / "flight", dir / "blackout", kFromS, kToS);
   Settings settings = Defaults();
-  settings.slam.join_maps_within_s = 10;  // the default joins across 2 s, less than this gap
+  settings.slam.join_maps_within_s = 12;  // the default joins across 2 s, less than this gap
   const SlamRun run = RunSlamOnRecording(dir / "blackout", settings, TelloCamera(), {});
   EXPECT_EQ(run.summary.maps, 2);
   EXPECT_EQ(run.summary.maps_joined, 1);
@@ -177,7 +179,7 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
   ASSERT_GT(run.frames.end() - after_gap, 90) << "the later map's frames were lost in the join";
   ASSERT_NE(after_gap, run.frames.begin());
   // Both sides of the gap in one frame: the camera's move across it is the true one, as well
-  // as the dead reckoning knows it over the 9 s from the first map's last keyframe to the
+  // as the dead reckoning knows it over the 9-11 s from the first map's last keyframe to the
   // second's first.
   const Trajectory truth = ReadTumTrajectory(dir / "flight/groundtruth.txt");
   const auto true_centre = [&](double t_s) {
@@ -197,26 +199,33 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
   fs::remove_all(dir);
 }
 
+// Rewrites the recording's telemetry, each sample by edit(seconds since the first, sample);
+// returns the first sample's time.
+double RewriteTelemetry(const fs::path& dir,
+                        const std::function<void(double, TelemetrySample&)>& edit) {
+  const TelemetryCsv telemetry = ReadTelemetryCsv(dir / "telemetry.csv");
+  if (telemetry.samples.empty()) throw std::runtime_error("no telemetry in " + dir.string());
+  const double start_s = ToSeconds(telemetry.samples.front().t);
+  TelemetryCsvWriter writer(dir / "telemetry.csv");
+  for (TelemetrySample sample : telemetry.samples) {
+    edit(ToSeconds(sample.t) - start_s, sample);
+    writer.Write(sample);
+  }
+  writer.Close();
+  return start_s;
+}
+
 TEST(SlamOnSimulatedFlight, StartsANewMapWhereTheTelemetryContradictsItsScale) {
   const fs::path dir = TempDir("contradiction");
   RenderLabFlight(1, 16, dir);
   // From 12 s on, the velocities reported are three times the drone's: the map's path, at the
   // scale it has held since the start, covers a third of what the telemetry measures.
   constexpr double kFromS = 12;
-  const TelemetryCsv telemetry = ReadTelemetryCsv(dir / "telemetry.csv");
-  ASSERT_FALSE(telemetry.samples.empty());
-  const double start_s = ToSeconds(telemetry.samples.front().t);
-  {
-    TelemetryCsvWriter writer(dir / "telemetry.csv");
-    for (TelemetrySample sample : telemetry.samples) {
-      if (ToSeconds(sample.t) - start_s >= kFromS) {
-        sample.velocity_forward_m_s *= 3;
-        sample.velocity_left_m_s *= 3;
-      }
-      writer.Write(sample);
-    }
-    writer.Close();
-  }
+  const double start_s = RewriteTelemetry(dir, [](double t_s, TelemetrySample& sample) {
+    if (t_s < kFromS) return;
+    sample.velocity_forward_m_s *= 3;
+    sample.velocity_left_m_s *= 3;
+  });
   double contradicted_s = -1;
   SlamRunOptions options;
   options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
@@ -229,6 +238,36 @@ TEST(SlamOnSimulatedFlight, StartsANewMapWhereTheTelemetryContradictsItsScale) {
   EXPECT_LT(contradicted_s, kFromS + 2.0);  // the watch's window is a second of frames
   EXPECT_GE(run.summary.scale_contradictions, 1);
   EXPECT_GE(run.summary.maps, 2);
+  fs::remove_all(dir);
+}
+
+TEST(SlamOnSimulatedFlight, BeginsAgainAYoungMapWhosePathTheTelemetryCannotFit) {
+  const fs::path dir = TempDir("misshapen");
+  RenderLabFlight(1, 10, dir);
+  const SlamRun honest = RunSlamOnRecording(dir, Defaults(), TelloCamera(), {});
+  EXPECT_EQ(honest.summary.young_maps_discarded, 0);
+  EXPECT_TRUE(honest.snapshot.metric);
+  // The velocities reported are the drone's turned 60 degrees in the horizontal: no scale fits
+  // the map's path to the telemetry's.
+  RewriteTelemetry(dir, [](double, TelemetrySample& sample) {
+    const Eigen::Vector2d v =
+        Eigen::Rotation2Dd(M_PI / 3) *
+        Eigen::Vector2d(sample.velocity_forward_m_s, sample.velocity_left_m_s);
+    sample.velocity_forward_m_s = v.x();
+    sample.velocity_left_m_s = v.y();
+  });
+  double first_discarded_s = -1;
+  SlamRunOptions options;
+  options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
+    if (result.map_discarded && first_discarded_s < 0) first_discarded_s = ToSeconds(frame.t);
+  };
+  const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), options);
+  ASSERT_GE(first_discarded_s, 0) << "no young map was discarded";
+  EXPECT_GE(run.summary.young_maps_discarded, 1);
+  // The discarded map's frames are not in the trajectory.
+  if (!run.frames.empty()) {
+    EXPECT_GE(run.frames.front().t_s, first_discarded_s);
+  }
   fs::remove_all(dir);
 }
 
