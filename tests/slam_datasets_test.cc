@@ -178,9 +178,10 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
                                       [&](const StampedPose& p) { return p.t_s >= kToS; });
   ASSERT_GT(run.frames.end() - after_gap, 90) << "the later map's frames were lost in the join";
   ASSERT_NE(after_gap, run.frames.begin());
-  // Both sides of the gap in one frame: the camera's move across it is the true one, as well
-  // as the dead reckoning knows it over the 9-11 s from the first map's last keyframe to the
-  // second's first.
+  // Both sides of the gap in one frame: the camera's move across it is the true one. The dead
+  // reckoning alone knows it to about a centimetre a second over the 9-11 s from the first
+  // map's last keyframe to the second's first; the later map's loops onto the earlier one's
+  // places correct the join (held loosely, as the dead reckoning's), not bend the maps.
   const Trajectory truth = ReadTumTrajectory(dir / "flight/groundtruth.txt");
   const auto true_centre = [&](double t_s) {
     return std::min_element(truth.begin(), truth.end(),
@@ -190,12 +191,13 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
         ->world_from_cam.translation();
   };
   const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
-  EXPECT_LT(se3.ate_m.rmse, 0.05);
+  EXPECT_GE(run.summary.loops_closed, 1);
+  EXPECT_LT(se3.ate_m.rmse, 0.03);
   const StampedPose& before = *(after_gap - 1);
   const Eigen::Vector3d moved_m =
       se3.ground_truth_from_estimate.rotation *
       (after_gap->world_from_cam.translation() - before.world_from_cam.translation());
-  EXPECT_LT((moved_m - (true_centre(after_gap->t_s) - true_centre(before.t_s))).norm(), 0.10);
+  EXPECT_LT((moved_m - (true_centre(after_gap->t_s) - true_centre(before.t_s))).norm(), 0.06);
   fs::remove_all(dir);
 }
 

@@ -1,4 +1,6 @@
-# A 7 m by 5 m lab (cork-board walls) with clutter: a bench, chairs, a couch, a fridge, a sink, a bag, a plant, a TV.
+# A 7 m by 5 m lab (cork-board walls) with clutter: a bench, chairs, a table, a couch, a fridge, plants, a TV.
+# Each object's photo is a labelled crop of its class that the detector names when the crop is
+# seen alone, face on (the chairs are alike); the fridge's is named only in its kitchen.
 name: lab_room
 floor_m: [[0, 0], [7, 0], [7, 5], [0, 5]]
 floor: {texture: gimp_patterns/stone33.png, tile_m: 1.2}
@@ -14,14 +16,14 @@ posters:
   - {image: wallpaper_photos/BytheWater.jpg, from_m: [2.5, 4.99], to_m: [0.5, 4.99], bottom_m: 1.2, height_m: 1.2}
   - {image: wallpaper_photos/FallenLeaf.jpg, from_m: [0.01, 3.8], to_m: [0.01, 1.2], bottom_m: 1.2, height_m: 1.3}
 objects:
-  - {class: dining table, position_m: [2.0, 0.6], size_m: [1.6, 0.8, 0.75], photo_of: 2007_000121.jpg}
-  - {class: chair, position_m: [1.6, 1.4], yaw_deg: 10, size_m: [0.5, 0.5, 0.9], photo_of: 2007_000333.jpg}
-  - {class: chair, position_m: [2.5, 1.45], yaw_deg: -15, size_m: [0.5, 0.5, 0.9], photo_of: 2007_001340.jpg}
+  - {class: dining table, position_m: [2.0, 0.6], size_m: [1.6, 0.8, 0.75], photo_of: 2007_001397.jpg}
+  - {class: chair, position_m: [0.9, 0.65], yaw_deg: 10, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
+  - {class: chair, position_m: [3.1, 0.65], yaw_deg: -15, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
   - {class: refrigerator, position_m: [6.55, 4.5], size_m: [0.7, 0.7, 1.8], photo_of: 000000574769.jpg}
-  - {class: couch, position_m: [3.5, 4.45], size_m: [2.0, 0.9, 0.85], photo_of: 2007_000713.jpg}
-  - {class: backpack, position_m: [5.2, 0.3], size_m: [0.35, 0.25, 0.5]}
-  - {class: sink, position_m: [6.0, 0.3], size_m: [0.6, 0.5, 0.9], photo_of: 2007_000241.jpg}
-  - {class: potted plant, position_m: [0.35, 4.6], size_m: [0.5, 0.5, 1.2], photo_of: 000000574769.jpg}
+  - {class: couch, position_m: [3.5, 4.45], size_m: [2.0, 0.9, 0.85], photo_of: 2007_000363.jpg}
+  - {class: potted plant, position_m: [5.2, 0.3], size_m: [0.4, 0.4, 1.0], photo_of: 2007_000068.jpg}
+  - {class: chair, position_m: [6.0, 0.35], yaw_deg: 5, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
+  - {class: potted plant, position_m: [0.35, 4.6], size_m: [0.5, 0.5, 1.2], photo_of: 2007_000187.jpg}
   - {class: tv, position_m: [6.85, 0.9], yaw_deg: 90, bottom_m: 1.0, size_m: [1.0, 0.1, 0.6], photo_of: 2007_000187.jpg}
   - {class: bench, position_m: [0.35, 2.5], yaw_deg: 90, size_m: [1.4, 0.45, 0.5]}
 passages:
