@@ -145,10 +145,10 @@ std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
     problem.AddResidualBlock(RelativePoseError::Create(j_from_i, translation_sigma_m), nullptr,
                              pi.q.coeffs().data(), pi.t.data(), pj.q.coeffs().data(), pj.t.data());
   };
-  auto consecutive_sigma_m = [&](const KeyFrame& earlier, const KeyFrame& later) {
-    if (later.covisibility.count(const_cast<KeyFrame*>(&earlier)) || !telemetry.displacements)
+  auto consecutive_sigma_m = [&](KeyFrame* earlier, const KeyFrame& later) {
+    if (later.covisibility.count(earlier) || !telemetry.displacements)
       return RelativePoseError::kTranslationSigmaM;
-    const auto measured = telemetry.displacements(earlier.t_s, later.t_s);
+    const auto measured = telemetry.displacements(earlier->t_s, later.t_s);
     return measured ? std::max(RelativePoseError::kTranslationSigmaM, measured->sigma_m.maxCoeff())
                     : RelativePoseError::kTranslationSigmaM;
   };
@@ -158,7 +158,7 @@ std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
     if (k > 0)
       add_edge(keyframes[k - 1], kf,
                kf->cam_from_world * keyframes[k - 1]->cam_from_world.inverse(),
-               consecutive_sigma_m(*keyframes[k - 1], *kf));
+               consecutive_sigma_m(keyframes[k - 1], *kf));
     for (auto& [other, weight] : kf->covisibility)
       if (other->id < kf->id && weight >= kStrongCovisibility && !other->bad &&
           (k == 0 || other != keyframes[k - 1]))

@@ -153,6 +153,11 @@ void Slam::JoinMapsAcrossShortLosses() {
   mapper_.SetMap(maps_.back().get());
 }
 
+void Slam::EmptyCurrentMap() {
+  maps_.back() = std::make_unique<Map>(NextPointId());
+  mapper_.SetMap(maps_.back().get());
+}
+
 void Slam::DiscardCurrentMap() {
   mapper_.WaitIdle();
   const size_t index = maps_.size() - 1;
@@ -161,8 +166,7 @@ void Slam::DiscardCurrentMap() {
   ModuleLogger("slam")->warn(
       "map {} discarded: its path does not fit the telemetry's ({} frames, {} keyframes)", index,
       frames, maps_.back()->Counters().keyframes);
-  maps_.back() = std::make_unique<Map>(NextPointId());
-  mapper_.SetMap(maps_.back().get());
+  EmptyCurrentMap();
   tracker_.Reset();
   scale_total_ = 1;
   current_map_misshapen_ = false;  // the flag was the discarded map's
@@ -194,6 +198,10 @@ TrackResult Slam::Track(const Frame& frame) {
   tracking.index = frame.index;
   tracking.t_s = result.t_s;
   tracking.features = orb_.Extract(frame.gray);
+  if (current_map_misshapen_) {
+    DiscardCurrentMap();
+    result.map_discarded = true;
+  }
 
   // A new map when relocalisation keeps failing, or soon where the telemetry says the camera
   // keeps looking at what the map has never seen (a few frames, so that one blurred frame
@@ -211,10 +219,6 @@ TrackResult Slam::Track(const Frame& frame) {
                tracker_.unmapped_for_s() >= kUnmappedForS)) {
     StartNewMap();
     result.new_map = true;
-  }
-  if (current_map_misshapen_) {
-    DiscardCurrentMap();
-    result.map_discarded = true;
   }
   const TrackingState before = tracker_.state();
   const TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
@@ -235,8 +239,7 @@ TrackResult Slam::Track(const Frame& frame) {
   }
   if (outcome.discard_map) {
     mapper_.WaitIdle();
-    maps_.back() = std::make_unique<Map>(NextPointId());
-    mapper_.SetMap(maps_.back().get());
+    EmptyCurrentMap();
   }
   // Tracking time ends here: waiting for the mapper (offline mode) is not tracking.
   result.tracking_ms =

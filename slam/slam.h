@@ -117,6 +117,7 @@ class Slam {
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   std::optional<MeasuredHeading> MeasuredHeadingAt(double t_s) const;
   void StartNewMap();
+  void EmptyCurrentMap();    // a fresh map in its place (the mapper idle)
   void DiscardCurrentMap();  // its frames and keyframes, and tracking starts over in its place
   void JoinMapsAcrossShortLosses();  // at Finish, with the mapper idle
   uint64_t NextPointId() const;  // the first id of the next map's points
