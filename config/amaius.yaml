@@ -127,7 +127,7 @@ mapping:
   front_depth_percentile: 0.1
   rear_depth: bounded         # paper (front + mean of metric width and height), spread (the points' depths), or bounded (paper, cut at the points seen behind)
   box_margin: 0.1             # share of a box ignored at each edge when picking its map points
-  min_points_in_box: 3        # fewer points: no volume (counted)
+  min_points_in_box: 3        # fewer map points on the object (off the floor, within its depth): no volume (counted)
   max_floor_share: 0.5        # nor when more of them lie on the floor (a pattern on it; counted; 1: off)
   min_volume_m3: 0.005        # plausible volume for classes not in size_limits (the paper's ValidObject)
   max_volume_m3: 8.0

@@ -162,8 +162,35 @@ TEST(VolumeBuilder, ABoxOfPointsOnTheFloorIsAPatternNotAnObstacle) {
   EXPECT_LT(volumes[0].box.centre_m.y(), 0);  // the real one
   EXPECT_EQ(stats.on_floor, 1);
   EXPECT_EQ(stats.without_points, 0);
-  settings.max_floor_share = 1.0;  // off
-  EXPECT_EQ(BuildVolumes(observation, settings).size(), 2u);
+  settings.max_floor_share = 1.0;  // off: the pattern has no points above the floor either
+  EXPECT_EQ(BuildVolumes(observation, settings, &stats).size(), 1u);
+  EXPECT_EQ(stats.without_points, 1);
+}
+
+TEST(VolumeBuilder, ABoxHoldingTooFewPointsOfAnObjectIsNoVolume) {
+  const Eigen::Isometry3d pose = LookingAlongX();  // at 1 m above the floor (z = 0)
+  // A box the detector misplaced beside an object: two of its points at 2 m, and through the
+  // box the floor beyond, past the rear the box's size allows (u in [380, 620], v in [500, 680]).
+  MapObservation observation;
+  observation.world_from_cam = pose;
+  uint64_t id = 0;
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(3.6, 0, 0), Eigen::Vector3d(3.8, 0.1, 0),
+                                   Eigen::Vector3d(4.0, -0.1, 0), Eigen::Vector3d(3.7, 0.05, 0)})
+    observation.points.push_back(Seen(id++, p, pose));
+  observation.points.push_back(Seen(id++, {2.0, 0.0, 0.5}, pose));
+  observation.points.push_back(Seen(id++, {2.0, 0.1, 0.6}, pose));
+  observation.detections = {Box("chair", {380, 500, 240, 180})};
+  MappingSettings settings;
+  ASSERT_EQ(settings.min_points_in_box, 3);
+  VolumeStats stats;
+  EXPECT_TRUE(BuildVolumes(observation, settings, &stats).empty());
+  EXPECT_EQ(stats.without_points, 1);
+  EXPECT_EQ(stats.on_floor, 0);
+  observation.points.push_back(Seen(id++, {2.0, -0.1, 0.55}, pose));  // a third
+  const std::vector<ObjectVolume> volumes = BuildVolumes(observation, settings);
+  ASSERT_EQ(volumes.size(), 1u);
+  EXPECT_GT(volumes[0].box.centre_m.x(), 2.0);  // from the object's front, not the floor's
+  EXPECT_LT(volumes[0].box.centre_m.x(), 2.5);
 }
 
 TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {

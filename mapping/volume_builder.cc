@@ -106,8 +106,15 @@ void VolumeBuilder::Build(const MapObservation& observation, std::vector<ObjectV
     const cv::Point2f& b_px = pinhole_px[2 * k + 1];
     const double front_m = FrontDepth();
     const double rear_m = RearDepth(a_px, b_px, front_m);
-    if (FloorShare(k, observation, front_m, rear_m) > settings_.max_floor_share) {
+    const PointsBetween between = CountBetween(k, observation, front_m, rear_m);
+    if (between.on_floor > settings_.max_floor_share * (between.on_floor + between.above_floor)) {
       ++stats_.on_floor;  // a pattern on the floor (tiles the detector took for a bed)
+      continue;
+    }
+    // A box the detector misplaced beside an object holds the floor and what lies beyond it,
+    // and at most a point or two of the object.
+    if (between.above_floor < settings_.min_points_in_box) {
+      ++stats_.without_points;
       continue;
     }
     built[k] = Lift(observation.detections[k], observation, a_px, b_px, front_m, rear_m);
@@ -128,15 +135,18 @@ bool VolumeBuilder::BoxDepths(size_t k) {
   return static_cast<int>(depths_.size()) >= settings_.min_points_in_box;
 }
 
-double VolumeBuilder::FloorShare(size_t k, const MapObservation& observation, double front_m,
-                                 double rear_m) const {
-  int inside = 0, on_floor = 0;
+VolumeBuilder::PointsBetween VolumeBuilder::CountBetween(size_t k,
+                                                         const MapObservation& observation,
+                                                         double front_m, double rear_m) const {
+  PointsBetween between;
   for (uint32_t i : in_margin_[k]) {
     if (claimed_[i] || cam_[i].z() < front_m || cam_[i].z() > rear_m) continue;
-    ++inside;
-    on_floor += observation.points[i].position_world.z() < settings_.floor_clearance_m ? 1 : 0;
+    if (observation.points[i].position_world.z() < settings_.floor_clearance_m)
+      ++between.on_floor;
+    else
+      ++between.above_floor;
   }
-  return inside > 0 ? static_cast<double>(on_floor) / inside : 0.0;
+  return between;
 }
 
 double VolumeBuilder::FrontDepth() {

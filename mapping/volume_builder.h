@@ -22,7 +22,7 @@ namespace amaius {
 struct VolumeStats {
   int64_t detections = 0;
   int64_t volumes = 0;
-  int64_t without_points = 0;  // too few map points in the box: no volume
+  int64_t without_points = 0;  // too few map points on the object in the box: no volume
   int64_t on_floor = 0;        // most of the box's points on the floor (z = 0): no volume
 };
 
@@ -37,9 +37,12 @@ class VolumeBuilder {
  private:
   // The depths of box k's unclaimed points (less its margins), into depths_: enough?
   bool BoxDepths(size_t k);
-  // The share of box k's unclaimed points (less its margins) between the depths on the floor.
-  double FloorShare(size_t k, const MapObservation& observation, double front_m,
-                    double rear_m) const;
+  struct PointsBetween {
+    int above_floor = 0, on_floor = 0;
+  };
+  // Box k's unclaimed points (less its margins) between the depths.
+  PointsBetween CountBetween(size_t k, const MapObservation& observation, double front_m,
+                             double rear_m) const;
   double FrontDepth();                                      // of depths_
   double BoundedRear(double front_m, double paper_rear_m);  // sorts depths_
   Eigen::Vector3d LiftPixel(const cv::Point2f& px, double z_m) const;  // pinhole pixel

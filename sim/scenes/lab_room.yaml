@@ -16,7 +16,7 @@ posters:
   - {image: wallpaper_photos/BytheWater.jpg, from_m: [2.5, 4.99], to_m: [0.5, 4.99], bottom_m: 1.2, height_m: 1.2}
   - {image: wallpaper_photos/FallenLeaf.jpg, from_m: [0.01, 3.8], to_m: [0.01, 1.2], bottom_m: 1.2, height_m: 1.3}
 objects:
-  - {class: dining table, position_m: [2.0, 0.6], size_m: [1.6, 0.8, 0.75], photo_of: 2007_001397.jpg}
+  - {class: dining table, position_m: [2.0, 0.6], size_m: [1.6, 0.8, 0.75], photo_of: 2007_000121.jpg}
   - {class: chair, position_m: [0.9, 0.65], yaw_deg: 10, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
   - {class: chair, position_m: [3.1, 0.65], yaw_deg: -15, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
   - {class: refrigerator, position_m: [6.55, 4.5], size_m: [0.7, 0.7, 1.8], photo_of: 000000574769.jpg}

@@ -20,7 +20,7 @@ posters:
 objects:
   - {class: chair, position_m: [3.0, 0.35], yaw_deg: 0, size_m: [0.5, 0.5, 0.9], photo_of: 000000374628.jpg}
   - {class: chair, position_m: [3.7, 0.35], yaw_deg: 5, size_m: [0.5, 0.5, 0.9], photo_of: 2007_000250.jpg}
-  - {class: dining table, position_m: [6.0, 1.8], yaw_deg: 0, size_m: [1.2, 0.7, 0.75], photo_of: 2007_001397.jpg}
+  - {class: dining table, position_m: [6.0, 1.8], yaw_deg: 0, size_m: [1.2, 0.7, 0.75], photo_of: 2007_001288.jpg}
   - {class: waste bin, position_m: [8.5, 0.25], size_m: [0.35, 0.35, 0.6], photo: gimp_patterns/leather.png}
   - {class: potted plant, position_m: [10.3, 1.85], size_m: [0.5, 0.5, 1.1], photo_of: 2007_000187.jpg}
 passages:
