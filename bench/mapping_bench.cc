@@ -69,19 +69,28 @@ void VolumeBuildingSpeed(const MappingSettings& settings) {
   const CameraProfile camera{
       "tello", 960, 720, 920, 920, 480, 360, {-0.01, 0.02, 0, 0, 0}, Eigen::Isometry3d::Identity()};
   std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(0, 960), v(0, 720), depth(1, 6);
+  std::uniform_real_distribution<double> u(0, 960), v(0, 720), depth(1, 5), share(0, 1);
   MapObservation observation;
-  for (uint64_t i = 0; i < 2000; ++i) {
-    const double z = depth(rng), px = u(rng), py = v(rng);
-    observation.points.push_back({i, {(px - 480) * z / 920, (py - 360) * z / 920, z}, {px, py}});
-  }
+  std::vector<double> object_depth_m;
   for (int i = 0; i < 20; ++i) {
     Detection d;
     d.class_name = "chair";
     d.confidence = 0.7f;
-    d.box_px =
-        cv::Rect2f(static_cast<float>(u(rng) * 0.8), static_cast<float>(v(rng) * 0.8), 120, 160);
+    d.box_px = cv::Rect2f(static_cast<float>(i % 5 * 192 + 36),
+                          static_cast<float>(i / 5 * 180 + 10), 120, 160);  // a 5 by 4 grid
     observation.detections.push_back(d);
+    object_depth_m.push_back(depth(rng));
+  }
+  // 60 points on each object (its front 0.3 m deep), the rest on a wall behind them.
+  for (uint64_t i = 0; i < 2000; ++i) {
+    double z = 6 + share(rng), px = u(rng), py = v(rng);
+    if (i < 1200) {
+      const cv::Rect2f& box = observation.detections[i % 20].box_px;
+      px = box.x + share(rng) * box.width;
+      py = box.y + share(rng) * box.height;
+      z = object_depth_m[i % 20] + 0.3 * share(rng);
+    }
+    observation.points.push_back({i, {(px - 480) * z / 920, (py - 360) * z / 920, z}, {px, py}});
   }
   VolumeBuilder builder(camera, settings);
   std::vector<double> seconds;
