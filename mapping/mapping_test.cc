@@ -366,6 +366,33 @@ TEST(ObjectMap, ABoxMostlyInsideAnotherIsOneObjectWhateverTheClasses) {
   EXPECT_EQ(r.objects[0].appearances, 21);
 }
 
+TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
+  // A 1.2 m table along x at (6, 1.8): flying out, the views see its west end as a thin box,
+  // flying back its east end. Two chairs 0.2 m apart together are longer than a chair may be.
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 10; ++i) {
+    const double j = 0.01 * (i % 3 - 1);
+    map.Add(Volume("dining table", {5.5 + j, 1.8, 0.375}, {0.2, 0.7, 0.75}));
+    map.Add(Volume("dining table", {6.5 + j, 1.8, 0.375}, {0.2, 0.7, 0.75}));
+    map.Add(Volume("chair", {3.0 + j, 0.35, 0.45}, {0.5, 0.5, 0.9}));
+    map.Add(Volume("chair", {3.7 + j, 0.35, 0.45}, {0.5, 0.5, 0.9}));
+  }
+  const Refinement r = map.Objects({});
+  ASSERT_EQ(r.objects.size(), 3u);
+  int chairs = 0;
+  for (const ObjectVolume& o : r.objects) {
+    if (o.class_name == "chair") {
+      ++chairs;
+      continue;
+    }
+    ASSERT_EQ(o.class_name, "dining table");
+    EXPECT_NEAR(o.box.centre_m.x(), 6.0, 0.05);
+    EXPECT_NEAR(o.box.size_m.head<2>().maxCoeff(), 1.2, 0.05);
+  }
+  EXPECT_EQ(chairs, 2);
+}
+
 TEST(ObjectMap, AnObjectOutsideItsClassesSizeIsNotReported) {
   MappingSettings settings;
   const auto reported = [&](const Eigen::Vector3d& size) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 namespace amaius {
 namespace {
@@ -23,6 +24,7 @@ constexpr size_t kOutvoted = 5;         // observations of an object that absorb
 constexpr double kCarveQuantile = 0.5;     // share of the views that agree on an extent
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
+constexpr double kFacesGapM = 1.0;  // between two boxes that may be one object's ends
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -71,6 +73,39 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
     return r.class_name == object.class_name &&
            (r.centre_m - object.box.centre_m).norm() < kSameObjectM;
   });
+}
+
+// Two boxes as the two ends of one object: the box around both, turned as the first, when they
+// lie within kFacesGapM of each other and each spans at most half of it along its length.
+std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b) {
+  const Eigen::Vector2d axis_x(std::cos(a.yaw_rad), std::sin(a.yaw_rad));
+  const Eigen::Vector2d axis_y(-axis_x.y(), axis_x.x());
+  std::array<Eigen::Vector2d, 2> low, high;  // of a and b, along a's axes
+  for (int k = 0; k < 2; ++k) {
+    low[k] = Eigen::Vector2d::Constant(1e300);
+    high[k] = Eigen::Vector2d::Constant(-1e300);
+    for (const Eigen::Vector2d& corner : (k == 0 ? a : b).FootprintCorners()) {
+      const Eigen::Vector2d local(corner.dot(axis_x), corner.dot(axis_y));
+      low[k] = low[k].cwiseMin(local);
+      high[k] = high[k].cwiseMax(local);
+    }
+  }
+  const Eigen::Vector2d both_low = low[0].cwiseMin(low[1]), both_high = high[0].cwiseMax(high[1]);
+  const Eigen::Vector2d size = both_high - both_low;
+  const Eigen::Vector2d gap = size - (high[0] - low[0]) - (high[1] - low[1]);
+  const int along = size.x() >= size.y() ? 0 : 1;
+  if (gap.maxCoeff() > kFacesGapM || high[0](along) - low[0](along) > size(along) / 2 ||
+      high[1](along) - low[1](along) > size(along) / 2)
+    return std::nullopt;
+  OrientedBox box;
+  box.yaw_rad = a.yaw_rad;
+  const Eigen::Vector2d centre = (both_low + both_high) / 2;
+  box.centre_m.head<2>() = centre.x() * axis_x + centre.y() * axis_y;
+  box.size_m.head<2>() = size;
+  const double bottom = std::min(a.Bottom(), b.Bottom()), top = std::max(a.Top(), b.Top());
+  box.centre_m.z() = (bottom + top) / 2;
+  box.size_m.z() = top - bottom;
+  return box;
 }
 
 }  // namespace
@@ -287,7 +322,14 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
       const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
       // Whatever the classes, a box mostly inside another is the same thing seen twice.
       const bool inside = BoxIntersection(a, b) >= kInsideShare * std::min(a.Volume(), b.Volume());
-      if (!inside) {
+      // Of a class with a length limit, two boxes that are the two ends of one object keeping to
+      // it are that object, each end seen from its own side (a table's, each a thin box).
+      const ObjectSizeLimit* limit = settings_.SizeLimitOf(kept[i].estimate.class_name);
+      const std::optional<OrientedBox> ends =
+          same_class && limit && limit->max_length_m > 0 ? EndsOfOne(a, b) : std::nullopt;
+      if (ends && FitsClassFootprint(*ends, kept[i].estimate.class_name, settings_)) {
+        kept[i].estimate.box = *ends;
+      } else if (!inside) {
         if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
             !(same_class && outvoted && near))
           continue;

@@ -10,8 +10,9 @@
 // behind where the object would be (through it) contradict it; contradicted objects are dropped,
 // and so are objects of a floor-standing class (a chair, a toilet) whose underside floats above the
 // floor, and objects outside their class's size limits. At the end a box mostly inside another
-// is of it, whatever the classes. An object an earlier map reported stays reported down to a
-// lower confidence (hysteresis).
+// is of it, whatever the classes, and two boxes of a class with a length limit that together
+// keep to it are one (a table's two ends, each seen from its own side as a thin box). An object
+// an earlier map reported stays reported down to a lower confidence (hysteresis).
 #pragma once
 
 #include <map>
