@@ -24,7 +24,7 @@ constexpr size_t kOutvoted = 5;         // observations of an object that absorb
 constexpr double kCarveQuantile = 0.5;     // share of the views that agree on an extent
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
-constexpr double kFacesGapM = 1.0;  // between two boxes that may be one object's ends
+constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -76,7 +76,7 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
 }
 
 // Two boxes as the two ends of one object: the box around both, turned as the first, when they
-// lie within kFacesGapM of each other and each spans at most half of it along its length.
+// lie within kEndsGapM of each other and each spans at most half of it along its length.
 std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b) {
   const Eigen::Vector2d axis_x(std::cos(a.yaw_rad), std::sin(a.yaw_rad));
   const Eigen::Vector2d axis_y(-axis_x.y(), axis_x.x());
@@ -94,7 +94,7 @@ std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b)
   const Eigen::Vector2d size = both_high - both_low;
   const Eigen::Vector2d gap = size - (high[0] - low[0]) - (high[1] - low[1]);
   const int along = size.x() >= size.y() ? 0 : 1;
-  if (gap.maxCoeff() > kFacesGapM || high[0](along) - low[0](along) > size(along) / 2 ||
+  if (gap.maxCoeff() > kEndsGapM || high[0](along) - low[0](along) > size(along) / 2 ||
       high[1](along) - low[1](along) > size(along) / 2)
     return std::nullopt;
   OrientedBox box;
