@@ -78,34 +78,19 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
 // Two boxes as the two ends of one object: the box around both, turned as the first, when they
 // lie within kEndsGapM of each other and each spans at most half of it along its length.
 std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b) {
-  const Eigen::Vector2d axis_x(std::cos(a.yaw_rad), std::sin(a.yaw_rad));
-  const Eigen::Vector2d axis_y(-axis_x.y(), axis_x.x());
-  std::array<Eigen::Vector2d, 2> low, high;  // of a and b, along a's axes
-  for (int k = 0; k < 2; ++k) {
-    low[k] = Eigen::Vector2d::Constant(1e300);
-    high[k] = Eigen::Vector2d::Constant(-1e300);
-    for (const Eigen::Vector2d& corner : (k == 0 ? a : b).FootprintCorners()) {
-      const Eigen::Vector2d local(corner.dot(axis_x), corner.dot(axis_y));
-      low[k] = low[k].cwiseMin(local);
-      high[k] = high[k].cwiseMax(local);
-    }
-  }
-  const Eigen::Vector2d both_low = low[0].cwiseMin(low[1]), both_high = high[0].cwiseMax(high[1]);
-  const Eigen::Vector2d size = both_high - both_low;
-  const Eigen::Vector2d gap = size - (high[0] - low[0]) - (high[1] - low[1]);
-  const int along = size.x() >= size.y() ? 0 : 1;
-  if (gap.maxCoeff() > kEndsGapM || high[0](along) - low[0](along) > size(along) / 2 ||
-      high[1](along) - low[1](along) > size(along) / 2)
+  std::array<Eigen::Vector3d, 16> corners;
+  const auto a_corners = a.Corners(), b_corners = b.Corners();
+  std::copy(a_corners.begin(), a_corners.end(), corners.begin());
+  std::copy(b_corners.begin(), b_corners.end(), corners.begin() + 8);
+  const OrientedBox both = BoundingBox(corners.data(), corners.size(), a.yaw_rad);
+  const Eigen::Vector3d b_size_m =
+      BoundingBox(b_corners.data(), b_corners.size(), a.yaw_rad).size_m;
+  const Eigen::Vector2d gap_m = both.size_m.head<2>() - a.size_m.head<2>() - b_size_m.head<2>();
+  const int along = both.size_m.x() >= both.size_m.y() ? 0 : 1;
+  if (gap_m.maxCoeff() > kEndsGapM || a.size_m(along) > both.size_m(along) / 2 ||
+      b_size_m(along) > both.size_m(along) / 2)
     return std::nullopt;
-  OrientedBox box;
-  box.yaw_rad = a.yaw_rad;
-  const Eigen::Vector2d centre = (both_low + both_high) / 2;
-  box.centre_m.head<2>() = centre.x() * axis_x + centre.y() * axis_y;
-  box.size_m.head<2>() = size;
-  const double bottom = std::min(a.Bottom(), b.Bottom()), top = std::max(a.Top(), b.Top());
-  box.centre_m.z() = (bottom + top) / 2;
-  box.size_m.z() = top - bottom;
-  return box;
+  return both;
 }
 
 }  // namespace
