@@ -1,5 +1,7 @@
 #include "mapping/survey_mapper.h"
 
+#include "mapping/wall_pieces.h"
+
 namespace amaius {
 namespace {
 
@@ -48,6 +50,8 @@ SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
   map.volumes = builder_.stats();
   map.paper = RefinePaper(raw_, settings_);
   map.amaius = object_map_.Objects(reported);
+  RemoveWallPieces(map.amaius.objects, points_world, point_ids);
+  map.amaius.stages.reported = static_cast<int64_t>(map.amaius.objects.size());
   map.paper_chosen = settings_.refine == "paper";
   map.points_world = points_world;
 

@@ -1,0 +1,21 @@
+// Detections of a wall: a picture on it, or a patch of it seen at a grazing angle, taken for an
+// object. Such an object's points lie on one vertical plane that the map carries on past both
+// of its ends at its heights; a real object's face ends with it (or meets a neighbour's at one
+// end), and a thing standing out from the wall has depth.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "mapping/refinement.h"
+
+namespace amaius {
+
+// Removes the objects that are pieces of a wall from `objects`, by the map's points and their
+// ids (the objects' point_ids are of these); returns how many it removed.
+int64_t RemoveWallPieces(std::vector<ObjectVolume>& objects,
+                         const std::vector<Eigen::Vector3d>& points_world,
+                         const std::vector<uint64_t>& point_ids);
+
+}  // namespace amaius
