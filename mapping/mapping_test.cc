@@ -393,6 +393,38 @@ TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   EXPECT_EQ(chairs, 2);
 }
 
+TEST(ObjectMap, ABenchsEndTakenForAChairIsTheBenchAChairByATableIsNot) {
+  // A 1.5 m bench along a wall, its tops at 0.8 m: its west end seen end-on was named a chair, a
+  // stretch of its middle a bench, 0.6 m apart. A chair (top 0.9 m) 0.25 m from the end of a
+  // table seen only there (top 0.75 m); a few views naming a chair and its neighbour's gap a
+  // table, their tops level, beside a well-seen chair.
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 10; ++i) {
+    const double j = 0.01 * (i % 3 - 1);
+    map.Add(Volume("chair", {3.85 + j, 0.3, 0.4}, {0.2, 0.55, 0.8}));
+    map.Add(Volume("bench", {4.75 + j, 0.25, 0.4}, {0.5, 0.6, 0.8}));
+    map.Add(Volume("chair", {8.7 + j, 3, 0.45}, {0.45, 0.5, 0.9}));
+    map.Add(Volume("dining table", {9.4 + j, 3, 0.375}, {0.45, 0.8, 0.75}));
+    for (int k = 0; k < 8; ++k) map.Add(Volume("chair", {3 + j, 6, 0.45}, {0.45, 0.5, 0.9}));
+    if (i < 4) {
+      for (int k = 0; k < 3; ++k)
+        map.Add(Volume("dining table", {3.7 + j, 6, 0.45}, {0.45, 0.5, 0.9}));
+    }
+  }
+  const Refinement r = map.Objects({});
+  std::map<std::string, int> classes;
+  for (const ObjectVolume& o : r.objects) {
+    ++classes[o.class_name];
+    if (o.class_name != "bench") continue;
+    EXPECT_NEAR(o.box.centre_m.x(), 4.375, 0.05);
+    EXPECT_NEAR(o.box.size_m.head<2>().maxCoeff(), 1.25, 0.05);
+  }
+  EXPECT_EQ(classes["bench"], 1);
+  EXPECT_EQ(classes["chair"], 2);
+  EXPECT_EQ(classes["dining table"], 2);
+}
+
 TEST(ObjectMap, AnObjectOutsideItsClassesSizeIsNotReported) {
   MappingSettings settings;
   const auto reported = [&](const Eigen::Vector3d& size) {

@@ -25,6 +25,7 @@ constexpr double kCarveQuantile = 0.5;     // share of the views that agree on a
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
+constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one object's parts
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -252,6 +253,23 @@ void ObjectMap::Observe(const MapObservation& observation) {
   }
 }
 
+std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
+                                                 const ObjectVolume& b) const {
+  if (a.class_name == b.class_name || std::abs(a.box.Top() - b.box.Top()) > kSameTopM)
+    return std::nullopt;
+  const std::optional<OrientedBox> both = EndsOfOne(a.box, b.box);
+  if (!both) return std::nullopt;
+  const bool fits_a = FitsClassFootprint(*both, a.class_name, settings_);
+  const bool fits_b = FitsClassFootprint(*both, b.class_name, settings_);
+  if (fits_a == fits_b) return std::nullopt;
+  const ObjectVolume& whole = fits_a ? a : b;
+  const ObjectVolume& end = fits_a ? b : a;
+  // Not in the class of a few confused views beside a well-seen object.
+  if (static_cast<size_t>(end.appearances) >= kOutvoted * static_cast<size_t>(whole.appearances))
+    return std::nullopt;
+  return whole.class_name;
+}
+
 double ObjectMap::Confidence(const Tracked& object) const {
   const double n = static_cast<double>(object.observations.size());
   const double detector = object.confidence_sum / n;
@@ -312,8 +330,12 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
       const ObjectSizeLimit* limit = settings_.SizeLimitOf(kept[i].estimate.class_name);
       const std::optional<OrientedBox> ends =
           same_class && limit && limit->max_length_m > 0 ? EndsOfOne(a, b) : std::nullopt;
+      const std::optional<std::string> parts_class = PartsClass(kept[i].estimate, kept[j].estimate);
       if (ends && FitsClassFootprint(*ends, kept[i].estimate.class_name, settings_)) {
         kept[i].estimate.box = *ends;
+      } else if (parts_class) {
+        kept[i].estimate.box = *EndsOfOne(a, b);
+        kept[i].estimate.class_name = *parts_class;
       } else if (!inside) {
         if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
             !(same_class && outvoted && near))

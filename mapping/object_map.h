@@ -16,6 +16,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -71,6 +72,10 @@ class ObjectMap {
   std::string VotedClass(const std::map<std::string, double>& votes, const OrientedBox& box) const;
   void File(int index);
   double Confidence(const Tracked& object) const;
+  // Two boxes of other classes in line, their tops level, that together are an object of one of
+  // the classes and too long for the other: that class, whose object's end the other is (a
+  // bench's end seen end-on and taken for a chair).
+  std::optional<std::string> PartsClass(const ObjectVolume& a, const ObjectVolume& b) const;
   bool FloatsAboveTheFloor(const ObjectVolume& object) const;  // of a floor-standing class
 
   CameraProfile camera_;
