@@ -336,6 +336,22 @@ TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
   EXPECT_EQ(reported(30), 2u);  // as well seen: another chair
 }
 
+TEST(ObjectMap, TwoBoxesOfAClassThatOverlapAreOneObjectThoughEachIsWellSeen) {
+  // A plant whose views fall into two clusters, 0.25 m apart and overlapping; as far apart but
+  // with room between them, two plants.
+  MappingSettings settings;
+  const auto reported = [&](double size_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) {
+      map.Add(Volume("potted plant", {5.05, 0.3, 0.5}, {size_m, size_m, 1.0}));
+      map.Add(Volume("potted plant", {5.1, 0.55, 0.5}, {size_m, size_m, 1.0}));
+    }
+    return map.Objects({}).objects.size();
+  };
+  EXPECT_EQ(reported(0.3), 1u);
+  EXPECT_EQ(reported(0.15), 2u);
+}
+
 TEST(ObjectMap, AChairAtATableStaysAChairThoughTheTableOnceWasTakenForOne) {
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
