@@ -8,6 +8,10 @@
 namespace amaius {
 namespace {
 
+// Square to the room's walls unless that rectangle is more than this times the least one (a
+// square footprint turned by more than 15 deg).
+constexpr double kSquareAreaMax = 1.5;
+
 void Vote(uint16_t& votes) {
   votes = static_cast<uint16_t>(std::min<int>(votes + 1, std::numeric_limits<uint16_t>::max()));
 }
@@ -48,7 +52,8 @@ void FootprintVotes::Add(const OrientedBox& view) {
   }
 }
 
-std::optional<Footprint> FootprintVotes::Estimate(double share) const {
+std::optional<Footprint> FootprintVotes::Estimate(double share,
+                                                  std::optional<double> room_yaw_rad) const {
   if (high_x_ < low_x_) return std::nullopt;
   uint16_t most = 0;
   for (int y = low_y_; y <= high_y_; ++y)
@@ -68,8 +73,29 @@ std::optional<Footprint> FootprintVotes::Estimate(double share) const {
       corners.emplace_back(static_cast<float>(last + 1), static_cast<float>(y + dy));
     }
   }
+  const cv::RotatedRect least = cv::minAreaRect(corners);
+  if (room_yaw_rad) {
+    const double c = std::cos(*room_yaw_rad), s = std::sin(*room_yaw_rad);
+    Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max()),
+                    high = -low;
+    for (const cv::Point2f& p : corners) {
+      const Eigen::Vector2d turned(c * p.x + s * p.y, -s * p.x + c * p.y);
+      low = low.cwiseMin(turned);
+      high = high.cwiseMax(turned);
+    }
+    const Eigen::Vector2d size = high - low;
+    if (size.prod() <= kSquareAreaMax * least.size.area()) {
+      const Eigen::Vector2d mid = (low + high) / 2;
+      Footprint footprint;
+      footprint.centre_m = origin_m_ + cell_m_ * Eigen::Vector2d(c * mid.x() - s * mid.y(),
+                                                                 s * mid.x() + c * mid.y());
+      footprint.size_m = cell_m_ * size;
+      footprint.yaw_rad = *room_yaw_rad;
+      return footprint;
+    }
+  }
   cv::Point2f rect[4];
-  cv::minAreaRect(corners).points(rect);
+  least.points(rect);
   const Eigen::Vector2d p0(rect[0].x, rect[0].y), p1(rect[1].x, rect[1].y),
       p2(rect[2].x, rect[2].y);
   const Eigen::Vector2d along = p1 - p0;

@@ -28,8 +28,11 @@ class FootprintVotes {
   void Add(const OrientedBox& view);
   int views() const { return views_; }
   // Around the cells covered by at least `share` of the views (or by the most views, when no
-  // cell has that many); none before the first view.
-  std::optional<Footprint> Estimate(double share) const;
+  // cell has that many); none before the first view. Given the room's walls' turn, square to
+  // them unless that rectangle is much larger than the least one (furniture keeps to the walls;
+  // what is turned stays turned).
+  std::optional<Footprint> Estimate(double share,
+                                    std::optional<double> room_yaw_rad = std::nullopt) const;
 
  private:
   Eigen::Vector2d origin_m_;  // of cell (0, 0)'s corner

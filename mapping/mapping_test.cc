@@ -271,6 +271,13 @@ TEST(FootprintVotes, TheFootprintMostViewsAgreeOnWithItsOwnTurn) {
   EXPECT_NEAR(footprint->size_m.minCoeff(), 0.8, 0.08);
   // Asked for what every view covers: nothing, so the cells the most views cover.
   EXPECT_NEAR(votes.Estimate(1.0)->size_m.maxCoeff(), 1.6, 0.15);
+  // Given the walls' turn: 23 deg from them the table stays turned; 3 deg, it is squared to them.
+  EXPECT_LT(YawGap(votes.Estimate(0.5, -0.1)->yaw_rad, 0.3), 3 * M_PI / 180);
+  const auto squared = votes.Estimate(0.5, 0.25);
+  EXPECT_DOUBLE_EQ(squared->yaw_rad, 0.25);
+  EXPECT_LT((squared->centre_m - Eigen::Vector2d(2, 1)).norm(), 0.05);
+  EXPECT_NEAR(squared->size_m.maxCoeff(), 1.64, 0.08);
+  EXPECT_NEAR(squared->size_m.minCoeff(), 0.88, 0.08);
 }
 
 TEST(ObjectMap, AnObjectKeepsTheFootprintMostViewsAgreeOn) {
@@ -439,6 +446,40 @@ TEST(ObjectMap, ABenchsEndTakenForAChairIsTheBenchAChairByATableIsNot) {
   EXPECT_EQ(classes["bench"], 1);
   EXPECT_EQ(classes["chair"], 2);
   EXPECT_EQ(classes["dining table"], 2);
+}
+
+TEST(ObjectMap, ABoxEndsAtTheFacesItsPointsShowTheCameras) {
+  // A table at y 0.2 to 1.0 against a wall, seen from the room to its north: the views' boxes
+  // reach 0.25 m past its north face (where two views at an angle meet); its points are on
+  // that face and its top. Its south side, which no view saw, keeps the views' extent.
+  MappingSettings settings;
+  std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+  std::vector<uint64_t> ids;
+  for (double x = 1.25; x < 2.8; x += 0.1) {
+    for (double z = 0.1; z < 0.75; z += 0.1) {
+      positions[ids.size()] = Eigen::Vector3d(x, 1.0, z);
+      ids.push_back(ids.size());
+    }
+    positions[ids.size()] = Eigen::Vector3d(x, 0.8, 0.75);
+    ids.push_back(ids.size());
+  }
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 20; ++i) {
+    ObjectVolume view = Volume("dining table", {2, 0.65, 0.375}, {1.6, 1.2, 0.75}, ids);
+    view.box.yaw_rad = M_PI + (i % 2 ? 1 : -1) * 0.5;  // cameras to the north-east and north-west
+    view.box.size_m.x() = 1.6 * std::cos(0.5) + 1.2 * std::sin(0.5);
+    map.Add(view);
+  }
+  const Refinement seen = map.Objects({}, {nullptr, 0.0});
+  const Refinement fitted = map.Objects({}, {&positions, 0.0});
+  ASSERT_EQ(seen.objects.size(), 1u);
+  ASSERT_EQ(fitted.objects.size(), 1u);
+  const OrientedBox& before = seen.objects[0].box;
+  const OrientedBox& after = fitted.objects[0].box;
+  EXPECT_GT(before.centre_m.y() + before.size_m.y() / 2, 1.15);
+  EXPECT_NEAR(after.centre_m.y() + after.size_m.y() / 2, 1.03, 0.02);
+  EXPECT_NEAR(after.centre_m.y() - after.size_m.y() / 2,
+              before.centre_m.y() - before.size_m.y() / 2, 1e-9);
 }
 
 TEST(ObjectMap, AnObjectOutsideItsClassesSizeIsNotReported) {

@@ -26,6 +26,12 @@ constexpr double kFootprintReachM = 2.0;  // from an object's first view: room f
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
 constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one object's parts
+// An object's side faces the cameras when this share of its views came from in front of it; its
+// face is then at this quantile of its points along its normal, plus the margin.
+constexpr double kFacingShare = 0.2;
+constexpr double kFaceQuantile = 0.95, kFaceMarginM = 0.03;
+constexpr size_t kMinFacePoints = 10;
+constexpr double kMinDepthM = 0.1;
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -158,13 +164,13 @@ void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
     Recompute(object);
 }
 
-void ObjectMap::Recompute(Tracked& object) const {
+void ObjectMap::Recompute(Tracked& object, std::optional<double> room_yaw_rad) const {
   object.stale = 0;
   const auto& boxes = object.observations;
   OrientedBox& estimate = object.estimate.box;
   // The footprint from the views that saw the object's left and right ends; without any, the
   // views' median centre and heading, and the size kept.
-  if (const auto footprint = object.footprint.Estimate(kCarveQuantile)) {
+  if (const auto footprint = object.footprint.Estimate(kCarveQuantile, room_yaw_rad)) {
     estimate.centre_m.head<2>() = footprint->centre_m;
     estimate.size_m.head<2>() = footprint->size_m;
     estimate.yaw_rad = footprint->yaw_rad;
@@ -270,6 +276,46 @@ std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
   return whole.class_name;
 }
 
+void ObjectMap::TrimToFaces(Tracked& object,
+                            const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const {
+  OrientedBox& box = object.estimate.box;
+  const Eigen::Vector2d centre = box.centre_m.head<2>();
+  const std::array<Eigen::Vector2d, 2> axes = {
+      Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)),
+      Eigen::Vector2d(-std::sin(box.yaw_rad), std::cos(box.yaw_rad))};
+  // Its points off the floor (strays aside), along each of the box's axes.
+  std::array<std::vector<double>, 2> along;
+  const int min_count = std::max(2, static_cast<int>(object.observations.size()) / 20);
+  for (const auto& [id, count] : object.point_counts) {
+    const auto p = positions.find(id);
+    if (count < min_count || p == positions.end() || p->second.z() < settings_.floor_clearance_m)
+      continue;
+    for (size_t k = 0; k < 2; ++k) along[k].push_back((p->second.head<2>() - centre).dot(axes[k]));
+  }
+  if (along[0].size() < kMinFacePoints) return;
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+  for (size_t k = 0; k < 2; ++k) {
+    // The views from beyond each side (a raw volume's yaw is its camera's heading less 90 deg).
+    int beyond_low = 0, beyond_high = 0;
+    for (const OrientedBox& view : object.observations) {
+      const double toward =
+          Eigen::Vector2d(std::sin(view.yaw_rad), -std::cos(view.yaw_rad)).dot(axes[k]);
+      beyond_high += toward > 0 ? 1 : 0;
+      beyond_low += toward < 0 ? 1 : 0;
+    }
+    const double needed = kFacingShare * static_cast<double>(object.observations.size());
+    double low = -box.size_m(static_cast<int>(k)) / 2, high = -low;
+    if (beyond_high >= needed)
+      high = std::min(high, Quantile(along[k], kFaceQuantile) + kFaceMarginM);
+    if (beyond_low >= needed)
+      low = std::max(low, Quantile(along[k], 1 - kFaceQuantile) - kFaceMarginM);
+    if (high - low < kMinDepthM) continue;
+    box.size_m(static_cast<int>(k)) = high - low;
+    shift += axes[k] * (low + high) / 2;
+  }
+  box.centre_m.head<2>() += shift;
+}
+
 double ObjectMap::Confidence(const Tracked& object) const {
   const double n = static_cast<double>(object.observations.size());
   const double detector = object.confidence_sum / n;
@@ -285,7 +331,8 @@ bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
   return underside_m > settings_.max_floor_gap_m;
 }
 
-Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const {
+Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
+                              const MapPoints& map) const {
   Refinement result;
   result.stages.raw = raw_;
   result.stages.valid = valid_;
@@ -293,7 +340,8 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported) const
   std::vector<Tracked> kept;
   for (const Tracked& object : objects_) {
     Tracked copy = object;
-    Recompute(copy);
+    Recompute(copy, map.room_yaw_rad);
+    if (map.positions) TrimToFaces(copy, *map.positions);
     copy.estimate.confidence = Confidence(copy);
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty

@@ -38,6 +38,13 @@ struct ReportedObject {
 };
 inline constexpr double kSameObjectM = 0.5;
 
+// The map the final objects are fitted to: its points' positions by id, and the turn of its
+// walls when known.
+struct MapPoints {
+  const std::unordered_map<uint64_t, Eigen::Vector3d>* positions = nullptr;
+  std::optional<double> room_yaw_rad;
+};
+
 class ObjectMap {
  public:
   ObjectMap(const CameraProfile& camera, const MappingSettings& settings);
@@ -48,8 +55,8 @@ class ObjectMap {
 
   // The objects worth reporting (enough observations and confidence, not contradicted), after
   // a last merge of duplicates, with the stage counts. Those in `reported` need only
-  // keep_confidence.
-  Refinement Objects(const std::vector<ReportedObject>& reported) const;
+  // keep_confidence. Given the map's points, boxes end at the faces they show the cameras.
+  Refinement Objects(const std::vector<ReportedObject>& reported, const MapPoints& map = {}) const;
 
  private:
   struct Tracked {
@@ -67,11 +74,16 @@ class ObjectMap {
     Eigen::Vector2d low_m, high_m;  // as filed in the grid
   };
   void Absorb(Tracked& object, const ObjectVolume& volume);
-  void Recompute(Tracked& object) const;
+  void Recompute(Tracked& object, std::optional<double> room_yaw_rad = std::nullopt) const;
   // The most voted class whose size limits the box keeps to (the most voted if none).
   std::string VotedClass(const std::map<std::string, double>& votes, const OrientedBox& box) const;
   void File(int index);
   double Confidence(const Tracked& object) const;
+  // The views' hull reaches out past an object's faces toward the cameras (two views at an
+  // angle meet in front of its face): each side that many views saw ends where the object's
+  // points do.
+  void TrimToFaces(Tracked& object,
+                   const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
   // Two boxes of other classes in line, their tops level, that together are an object of one of
   // the classes and too long for the other: that class, whose object's end the other is (a
   // bench's end seen end-on and taken for a chair).

@@ -1,5 +1,6 @@
 #include "mapping/survey_mapper.h"
 
+#include "mapping/room_axes.h"
 #include "mapping/wall_pieces.h"
 
 namespace amaius {
@@ -49,8 +50,11 @@ SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
   map.duration_s = last_t_s_ - first_t_s_;
   map.volumes = builder_.stats();
   map.paper = RefinePaper(raw_, settings_);
-  map.amaius = object_map_.Objects(reported);
-  RemoveWallPieces(map.amaius.objects, points_world, point_ids);
+  std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+  positions.reserve(point_ids.size());
+  for (size_t i = 0; i < point_ids.size(); ++i) positions.emplace(point_ids[i], points_world[i]);
+  map.amaius = object_map_.Objects(reported, {&positions, RoomYaw(points_world)});
+  RemoveWallPieces(map.amaius.objects, points_world, positions);
   map.amaius.stages.reported = static_cast<int64_t>(map.amaius.objects.size());
   map.paper_chosen = settings_.refine == "paper";
   map.points_world = points_world;

@@ -22,19 +22,20 @@ struct Plane {
 };
 
 bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d>& points_world,
-                   const std::unordered_map<uint64_t, size_t>& index_of) {
-  std::vector<size_t> own;
+                   const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) {
+  std::vector<Eigen::Vector3d> own;
   for (uint64_t id : object.point_ids) {
-    if (const auto found = index_of.find(id); found != index_of.end()) own.push_back(found->second);
+    if (const auto found = positions.find(id); found != positions.end())
+      own.push_back(found->second);
   }
   if (own.size() < kMinPoints) return false;
   Plane plane;
   plane.centre_m.setZero();
-  for (size_t i : own) plane.centre_m += points_world[i].head<2>();
+  for (const Eigen::Vector3d& p : own) plane.centre_m += p.head<2>();
   plane.centre_m /= static_cast<double>(own.size());
   Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (size_t i : own) {
-    const Eigen::Vector2d d = points_world[i].head<2>() - plane.centre_m;
+  for (const Eigen::Vector3d& p : own) {
+    const Eigen::Vector2d d = p.head<2>() - plane.centre_m;
     scatter += d * d.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(scatter /
@@ -44,12 +45,12 @@ bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d
   plane.along = solver.eigenvectors().col(1);
   plane.low_m = plane.bottom_m = 1e300;
   plane.high_m = plane.top_m = -1e300;
-  for (size_t i : own) {
-    const double s = (points_world[i].head<2>() - plane.centre_m).dot(plane.along);
+  for (const Eigen::Vector3d& p : own) {
+    const double s = (p.head<2>() - plane.centre_m).dot(plane.along);
     plane.low_m = std::min(plane.low_m, s);
     plane.high_m = std::max(plane.high_m, s);
-    plane.bottom_m = std::min(plane.bottom_m, points_world[i].z());
-    plane.top_m = std::max(plane.top_m, points_world[i].z());
+    plane.bottom_m = std::min(plane.bottom_m, p.z());
+    plane.top_m = std::max(plane.top_m, p.z());
   }
   // Over its upper half: below, the floor runs on past any object.
   const double from_m = (plane.bottom_m + plane.top_m) / 2;
@@ -71,12 +72,9 @@ bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d
 
 int64_t RemoveWallPieces(std::vector<ObjectVolume>& objects,
                          const std::vector<Eigen::Vector3d>& points_world,
-                         const std::vector<uint64_t>& point_ids) {
-  std::unordered_map<uint64_t, size_t> index_of;
-  index_of.reserve(point_ids.size());
-  for (size_t i = 0; i < point_ids.size(); ++i) index_of.emplace(point_ids[i], i);
+                         const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) {
   const auto wall = std::remove_if(objects.begin(), objects.end(), [&](const ObjectVolume& o) {
-    return IsPieceOfWall(o, points_world, index_of);
+    return IsPieceOfWall(o, points_world, positions);
   });
   const auto removed = static_cast<int64_t>(objects.end() - wall);
   objects.erase(wall, objects.end());

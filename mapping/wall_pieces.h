@@ -6,16 +6,17 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "mapping/refinement.h"
 
 namespace amaius {
 
-// Removes the objects that are pieces of a wall from `objects`, by the map's points and their
-// ids (the objects' point_ids are of these); returns how many it removed.
+// Removes the objects that are pieces of a wall from `objects`, by the map's points (and their
+// positions by id, those of the objects' point_ids); returns how many it removed.
 int64_t RemoveWallPieces(std::vector<ObjectVolume>& objects,
                          const std::vector<Eigen::Vector3d>& points_world,
-                         const std::vector<uint64_t>& point_ids);
+                         const std::unordered_map<uint64_t, Eigen::Vector3d>& positions);
 
 }  // namespace amaius

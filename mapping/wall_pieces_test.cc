@@ -9,6 +9,12 @@ struct Cloud {
   std::vector<Eigen::Vector3d> points_world;
   std::vector<uint64_t> ids;
 
+  std::unordered_map<uint64_t, Eigen::Vector3d> Positions() const {
+    std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+    for (size_t i = 0; i < ids.size(); ++i) positions.emplace(ids[i], points_world[i]);
+    return positions;
+  }
+
   // A vertical face at y = y_m, points every 5 cm; the ids of those within [hold_from_m,
   // hold_to_m] along x go to `held` (the points an object holds).
   void Face(double y_m, double from_m, double to_m, double bottom_m, double top_m,
@@ -55,7 +61,7 @@ TEST(WallPieces, APictureOnAWallIsPartOfItAFlatFaceOrASolidBeforeItIsNot) {
   }
   std::vector<ObjectVolume> objects = {Holding("couch", couch), Holding("tv", picture),
                                        Holding("chair", chair)};
-  EXPECT_EQ(RemoveWallPieces(objects, cloud.points_world, cloud.ids), 1);
+  EXPECT_EQ(RemoveWallPieces(objects, cloud.points_world, cloud.Positions()), 1);
   ASSERT_EQ(objects.size(), 2u);
   EXPECT_EQ(objects[0].class_name, "couch");
   EXPECT_EQ(objects[1].class_name, "chair");
@@ -71,7 +77,7 @@ TEST(WallPieces, APictureOnAWallIsPartOfItAFlatFaceOrASolidBeforeItIsNot) {
     return z < 0.8 || z > 1.9;
   });
   std::vector<ObjectVolume> one = {Holding("tv", held)};
-  EXPECT_EQ(RemoveWallPieces(one, corner.points_world, corner.ids), 0);
+  EXPECT_EQ(RemoveWallPieces(one, corner.points_world, corner.Positions()), 0);
 }
 
 }  // namespace
