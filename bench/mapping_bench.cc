@@ -1,9 +1,12 @@
 // Mapping speed: refinement of 1 000, 10 000 and 100 000 raw volumes in both modes (target:
-// 100 000 in under 1 s in amaius mode), and volume building for a frame with 20 detections and
-// 2 000 visible points (target under 2 ms).
+// 100 000 in under 1 s in amaius mode), volume building for a frame with 20 detections and
+// 2 000 visible points (target under 2 ms), and finding the walls' turn in a 100 000-point map
+// (each map the survey reports does it once).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -11,6 +14,7 @@
 #include "core/settings.h"
 #include "mapping/object_map.h"
 #include "mapping/refinement.h"
+#include "mapping/room_axes.h"
 #include "mapping/volume_builder.h"
 
 namespace amaius {
@@ -110,6 +114,37 @@ void VolumeBuildingSpeed(const MappingSettings& settings) {
       seconds[seconds.size() / 2] * 1e3, seconds[seconds.size() * 95 / 100] * 1e3, volumes.size());
 }
 
+void RoomYawSpeed() {
+  // A 10 m by 8 m room turned by 20 deg: 60 000 points on its walls (1 cm off them), 40 000 on
+  // the furniture and clutter inside.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> share(0, 1);
+  std::normal_distribution<double> off(0, 0.01);
+  const double c = std::cos(20 * M_PI / 180), s = std::sin(20 * M_PI / 180);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < 100000; ++i) {
+    double x = 10 * share(rng), y = 8 * share(rng);
+    if (i < 60000) {
+      const int wall = i % 4;
+      if (wall < 2)
+        x = wall * 10 + off(rng);
+      else
+        y = (wall - 2) * 8 + off(rng);
+    }
+    points.emplace_back(c * x - s * y, s * x + c * y, 0.1 + 1.8 * share(rng));
+  }
+  std::vector<double> seconds;
+  double yaw_deg = 0;
+  for (int run = 0; run < 5; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    yaw_deg = RoomYaw(points).value_or(NAN) * 180 / M_PI;
+    seconds.push_back(Since(start));
+  }
+  std::sort(seconds.begin(), seconds.end());
+  std::printf("mapping_room_yaw points=100000 median_ms=%.1f yaw_deg=%.1f (walls at 20.0)\n",
+              seconds[seconds.size() / 2] * 1e3, yaw_deg);
+}
+
 }  // namespace
 }  // namespace amaius
 
@@ -117,5 +152,6 @@ int main() {
   const amaius::MappingSettings settings;
   amaius::RefinementSpeed(settings);
   amaius::VolumeBuildingSpeed(settings);
+  amaius::RoomYawSpeed();
   return 0;
 }
