@@ -341,7 +341,6 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
   for (const Tracked& object : objects_) {
     Tracked copy = object;
     Recompute(copy, map.room_yaw_rad);
-    if (map.positions) TrimToFaces(copy, *map.positions);
     copy.estimate.confidence = Confidence(copy);
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
@@ -353,6 +352,7 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     if (!ValidObject(copy.estimate, settings_) ||
         !FitsClassFootprint(copy.estimate.box, copy.estimate.class_name, settings_))
       continue;
+    if (map.positions) TrimToFaces(copy, *map.positions);
     kept.push_back(std::move(copy));
   }
   // Duplicates that grew apart and together again: the better-seen one absorbs the other.
