@@ -31,7 +31,7 @@ constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one obj
 constexpr double kFacingShare = 0.2;
 constexpr double kFaceQuantile = 0.95, kFaceMarginM = 0.03;
 constexpr size_t kMinFacePoints = 10;
-constexpr double kMinDepthM = 0.1;
+constexpr double kMinSideM = 0.1;  // a side trimmed shorter is left as the views have it
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -309,7 +309,7 @@ void ObjectMap::TrimToFaces(Tracked& object,
       high = std::min(high, Quantile(along[k], kFaceQuantile) + kFaceMarginM);
     if (beyond_low >= needed)
       low = std::max(low, Quantile(along[k], 1 - kFaceQuantile) - kFaceMarginM);
-    if (high - low < kMinDepthM) continue;
+    if (high - low < kMinSideM) continue;
     box.size_m(static_cast<int>(k)) = high - low;
     shift += axes[k] * (low + high) / 2;
   }

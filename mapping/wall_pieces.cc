@@ -8,7 +8,8 @@
 namespace amaius {
 namespace {
 
-constexpr double kFlatM = 0.03;  // points' spread across the plane: a flat thing
+constexpr double kFlatM =
+    0.03;  // a flat thing's points' spread across its plane, and the plane's thickness
 // Where past each end the plane is looked for: not just past it, where the object's own face
 // may go on a little beyond the points it holds.
 constexpr double kPastEndFromM = 0.2, kPastEndToM = 1.0;
