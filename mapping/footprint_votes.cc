@@ -75,23 +75,12 @@ std::optional<Footprint> FootprintVotes::Estimate(double share,
   }
   const cv::RotatedRect least = cv::minAreaRect(corners);
   if (room_yaw_rad) {
-    const double c = std::cos(*room_yaw_rad), s = std::sin(*room_yaw_rad);
-    Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::max()),
-                    high = -low;
-    for (const cv::Point2f& p : corners) {
-      const Eigen::Vector2d turned(c * p.x + s * p.y, -s * p.x + c * p.y);
-      low = low.cwiseMin(turned);
-      high = high.cwiseMax(turned);
-    }
-    const Eigen::Vector2d size = high - low;
-    if (size.prod() <= kSquareAreaMax * least.size.area()) {
-      const Eigen::Vector2d mid = (low + high) / 2;
-      Footprint footprint;
-      footprint.centre_m = origin_m_ + cell_m_ * Eigen::Vector2d(c * mid.x() - s * mid.y(),
-                                                                 s * mid.x() + c * mid.y());
-      footprint.size_m = cell_m_ * size;
-      footprint.yaw_rad = *room_yaw_rad;
-      return footprint;
+    std::vector<Eigen::Vector3d> corners_m;
+    for (const cv::Point2f& p : corners)
+      corners_m.emplace_back(origin_m_.x() + cell_m_ * p.x, origin_m_.y() + cell_m_ * p.y, 0);
+    const OrientedBox squared = BoundingBox(corners_m.data(), corners_m.size(), *room_yaw_rad);
+    if (squared.size_m.head<2>().prod() <= kSquareAreaMax * least.size.area() * cell_m_ * cell_m_) {
+      return Footprint{squared.centre_m.head<2>(), squared.size_m.head<2>(), *room_yaw_rad};
     }
   }
   cv::Point2f rect[4];
