@@ -105,11 +105,14 @@ void DiscoverPassages(AccessibilityMap& map, const MappingSettings& settings) {
       return (a - mean).dot(along) < (b - mean).dot(along);
     });
     PassageReport passage;
-    passage.name = "passage " + std::to_string(++discovered);
     passage.from_m = mean + lo * along;
     passage.to_m = mean + hi * along;
     passage.length_m = hi - lo;
     Finish(passage, MeasureAcross(grid, samples, along), samples, along, map, settings);
+    // Narrow by its clearance but not across (the rays run out past a fringe of free cells
+    // beyond a wall): not a passage.
+    if (passage.clear_width_m >= settings.passage_max_width_m) continue;
+    passage.name = "passage " + std::to_string(++discovered);
     map.passages.push_back(std::move(passage));
   }
 }

@@ -677,6 +677,25 @@ TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   EXPECT_TRUE(map.turning_spaces.empty());
 }
 
+TEST(Accessibility, AFringeOfFreeCellsBeyondAWallIsNoPassage) {
+  // Stray points 0.35 m behind the south wall, one to a cell: the rays to them make a strip of
+  // free cells there, narrow by its clearance, but nothing bounds it on its far side.
+  Corridor corridor;
+  for (double x = 0.5; x < 5.5; x += 0.25) corridor.points.emplace_back(x, -0.35, 1.0);
+  for (MapObservation& view : corridor.views) {
+    for (size_t i = corridor.points.size() - 20; i < corridor.points.size(); ++i)
+      view.points.push_back({i, corridor.points[i], {0, 0}});
+  }
+  const MappingSettings settings;
+  const AccessibilityMap map = AnalyseAccessibility(corridor.Input(), {}, settings);
+  bool corridor_found = false;
+  for (const PassageReport& p : map.passages) {
+    EXPECT_LT(p.clear_width_m, settings.passage_max_width_m) << p.name;
+    corridor_found |= p.clear_width_m > 1.1 && p.clear_width_m < 1.3 && p.length_m > 2;
+  }
+  EXPECT_TRUE(corridor_found);
+}
+
 TEST(Accessibility, FlagsAShelfThatProtrudesOverThePath) {
   GridInput input = Corridor().Input();
   ObjectVolume shelf =
