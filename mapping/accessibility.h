@@ -5,7 +5,7 @@
 // Passages come two ways: routes the surveyor names (a walking line each, e.g. from config or
 // from a simulator folder's objects.json), measured like the ground truth; and discovered ones,
 // the stretches of the free space's medial axis where it is narrower than
-// passage_max_width_m. Widths are measured perpendicular to the walking line every 2 cm as the
+// passage_max_width_m, by its clearance and measured across. Widths are measured perpendicular to the walking line every 2 cm as the
 // sum of the reaches to the first obstacle on either side.
 #pragma once
 
