@@ -470,8 +470,8 @@ TEST(ObjectMap, ABoxEndsAtTheFacesItsPointsShowTheCameras) {
     view.box.size_m.x() = 1.6 * std::cos(0.5) + 1.2 * std::sin(0.5);
     map.Add(view);
   }
-  const Refinement seen = map.Objects({}, {nullptr, 0.0});
-  const Refinement fitted = map.Objects({}, {&positions, 0.0});
+  const Refinement seen = map.Objects({}, {.room_yaw_rad = 0.0});
+  const Refinement fitted = map.Objects({}, {.positions = &positions, .room_yaw_rad = 0.0});
   ASSERT_EQ(seen.objects.size(), 1u);
   ASSERT_EQ(fitted.objects.size(), 1u);
   const OrientedBox& before = seen.objects[0].box;

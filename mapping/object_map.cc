@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "mapping/wall_pieces.h"
+
 namespace amaius {
 namespace {
 
@@ -411,6 +413,8 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     std::sort(object.point_ids.begin(), object.point_ids.end());
     result.objects.push_back(std::move(object));
   }
+  if (map.points_world && map.positions)
+    RemoveWallPieces(result.objects, *map.points_world, *map.positions);
   result.stages.reported = static_cast<int64_t>(result.objects.size());
   return result;
 }

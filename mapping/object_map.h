@@ -38,9 +38,10 @@ struct ReportedObject {
 };
 inline constexpr double kSameObjectM = 0.5;
 
-// The map the final objects are fitted to: its points' positions by id, and the turn of its
-// walls when known.
+// The map the final objects are fitted to: its points (and their positions by id), and the
+// turn of its walls when known.
 struct MapPoints {
+  const std::vector<Eigen::Vector3d>* points_world = nullptr;
   const std::unordered_map<uint64_t, Eigen::Vector3d>* positions = nullptr;
   std::optional<double> room_yaw_rad;
 };
@@ -55,7 +56,8 @@ class ObjectMap {
 
   // The objects worth reporting (enough observations and confidence, not contradicted), after
   // a last merge of duplicates, with the stage counts. Those in `reported` need only
-  // keep_confidence. Given the map's points, boxes end at the faces they show the cameras.
+  // keep_confidence. Given the map's points, boxes end at the faces they show the cameras and
+  // pieces of wall taken for objects are left out.
   Refinement Objects(const std::vector<ReportedObject>& reported, const MapPoints& map = {}) const;
 
  private:

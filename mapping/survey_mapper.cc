@@ -1,7 +1,6 @@
 #include "mapping/survey_mapper.h"
 
 #include "mapping/room_axes.h"
-#include "mapping/wall_pieces.h"
 
 namespace amaius {
 namespace {
@@ -53,9 +52,7 @@ SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,
   std::unordered_map<uint64_t, Eigen::Vector3d> positions;
   positions.reserve(point_ids.size());
   for (size_t i = 0; i < point_ids.size(); ++i) positions.emplace(point_ids[i], points_world[i]);
-  map.amaius = object_map_.Objects(reported, {&positions, RoomYaw(points_world)});
-  RemoveWallPieces(map.amaius.objects, points_world, positions);
-  map.amaius.stages.reported = static_cast<int64_t>(map.amaius.objects.size());
+  map.amaius = object_map_.Objects(reported, {&points_world, &positions, RoomYaw(points_world)});
   map.paper_chosen = settings_.refine == "paper";
   map.points_world = points_world;
 
