@@ -15,6 +15,7 @@ namespace {
 
 constexpr double kThresholdsM[] = {0.25, 0.5, 1.0};
 constexpr double kMatchM = 1.0;
+constexpr double kSameOverlapM = 0.05;  // passages' runs along a true one this close are a tie
 
 double Distance(const MapObject& a, const MapObject& b) { return (a.centre_m - b.centre_m).norm(); }
 
@@ -149,6 +150,17 @@ double PointToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const 
   return (a + s * ab - p).norm();
 }
 
+// How far the estimated passage runs along the true one: the length of its projection onto the
+// true walking line, within the line's ends.
+double AlongOverlap(const MapPassage& estimate, const MapPassage& truth) {
+  const Eigen::Vector2d line = truth.to_m - truth.from_m;
+  const double length_m = line.norm();
+  if (length_m == 0) return 0;
+  const Eigen::Vector2d along = line / length_m;
+  const double a = (estimate.from_m - truth.from_m).dot(along), b = (estimate.to_m - truth.from_m).dot(along);
+  return std::max(0.0, std::min(std::max(a, b), length_m) - std::max(std::min(a, b), 0.0));
+}
+
 }  // namespace
 
 PassageMetrics EvaluatePassages(const MapFile& truth, const MapFile& estimate) {
@@ -160,13 +172,16 @@ PassageMetrics EvaluatePassages(const MapFile& truth, const MapFile& estimate) {
     match.name = t.name;
     match.true_width_m = t.clear_width_m;
     const Eigen::Vector2d middle = 0.5 * (t.from_m + t.to_m);
-    double best = kMatchM;
+    double best_overlap_m = -1, best_d = 0;
     for (const MapPassage& e : estimate.passages) {
       // The estimate must lie along the true passage: near its line and overlapping it.
       const double d = std::min(PointToSegment(middle, e.from_m, e.to_m),
                                 std::min(PointToSegment(e.from_m, t.from_m, t.to_m), PointToSegment(e.to_m, t.from_m, t.to_m)));
-      if (d <= best) {
-        best = d;
+      if (d > kMatchM) continue;
+      // Of those, the one that runs along it the farthest: a stub off its side is another gap.
+      const double overlap_m = AlongOverlap(e, t);
+      if (overlap_m > best_overlap_m + kSameOverlapM || (overlap_m > best_overlap_m - kSameOverlapM && d < best_d)) {
+        best_overlap_m = overlap_m, best_d = d;
         match.found = true;
         match.estimated_width_m = e.clear_width_m;
       }

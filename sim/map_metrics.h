@@ -6,8 +6,9 @@
 // and phantoms (estimates farther than 1 m from every true object of their class). True objects
 // of a class the detector cannot report (a waste bin for a COCO detector) are listed on their own
 // rows but left out of the totals: no object map could name them.
-// Passages: each true passage takes the estimated passage nearest its narrowest point (within
-// 1 m); clear-width error and the pass / pinch / fail confusion (ADA 403.5.1 widths).
+// Passages: each true passage takes, of the estimated passages within 1 m of its walking line, the
+// one that runs along it the farthest (the nearest of those that run as far); clear-width error
+// and the pass / pinch / fail confusion (ADA 403.5.1 widths).
 #pragma once
 
 #include <array>

@@ -103,5 +103,21 @@ TEST(MapMetrics, PassageWidthErrorsAndVerdicts) {
   EXPECT_EQ(WidthVerdict(0.8149), Verdict::kFail);
 }
 
+TEST(MapMetrics, APassageTakesTheEstimateThatRunsAlongItNotAStubOffItsSide) {
+  MapFile truth, estimate;
+  truth.passages = {{"corridor", {0, 0}, {6, 0}, 1.45}};
+  // The corridor measured along its length, and a short gap behind a table that ends on its line.
+  estimate.passages = {{"", {0.1, 0.05}, {5.9, -0.05}, 1.40}, {"", {3.0, 0.0}, {3.3, 0.6}, 0.66}};
+  PassageMetrics metrics = EvaluatePassages(truth, estimate);
+  ASSERT_TRUE(metrics.passages[0].found);
+  EXPECT_NEAR(metrics.passages[0].estimated_width_m, 1.40, 1e-9);
+  std::swap(estimate.passages[0], estimate.passages[1]);
+  metrics = EvaluatePassages(truth, estimate);
+  EXPECT_NEAR(metrics.passages[0].estimated_width_m, 1.40, 1e-9);
+  // Two that run as far along it: the nearer.
+  estimate.passages = {{"", {0, 0.8}, {6, 0.8}, 1.0}, {"", {0, 0.2}, {6, 0.2}, 1.2}};
+  EXPECT_NEAR(EvaluatePassages(truth, estimate).passages[0].estimated_width_m, 1.2, 1e-9);
+}
+
 }  // namespace
 }  // namespace amaius
