@@ -343,6 +343,24 @@ TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
   EXPECT_EQ(reported(30), 2u);  // as well seen: another chair
 }
 
+TEST(ObjectMap, AFewViewsOfAnotherClassTouchingAWellSeenObjectAreOfIt) {
+  // A few views naming a chair and the gap beside it a table: a box that touches the chair's,
+  // its centre outside it (IoU 0.14, too weak to join as they come).
+  MappingSettings settings;
+  const auto classes = [&](int table_views, double table_x_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) map.Add(Volume("chair", {2, 1, 0.45}, {0.5, 0.5, 0.9}));
+    for (int i = 0; i < table_views; ++i)
+      map.Add(Volume("dining table", {table_x_m, 1, 0.45}, {0.4, 0.3, 0.9}));
+    std::string names;
+    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
+    return names;
+  };
+  EXPECT_EQ(classes(6, 2.3), "chair;");
+  EXPECT_EQ(classes(30, 2.3), "chair;dining table;");  // as well seen: a table beside it
+  EXPECT_EQ(classes(6, 2.47), "chair;dining table;");  // not touching it: another thing
+}
+
 TEST(ObjectMap, TwoBoxesOfAClassThatOverlapAreOneObjectThoughEachIsWellSeen) {
   // A plant whose views fall into two clusters, 0.25 m apart and overlapping; as far apart but
   // with room between them, two plants.

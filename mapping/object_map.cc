@@ -368,9 +368,10 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
       if (absorbed[j]) continue;
       const OrientedBox& a = kept[i].estimate.box;
       const OrientedBox& b = kept[j].estimate.box;
-      // Another class only when it is a few confused detections of a well-seen object; of the
-      // same class, a few stray views near it (the match distance) are of it too, and so is a
-      // near box that overlaps it however well seen (two things of a class do not interpenetrate).
+      // Another class only when it is a few confused detections of a well-seen object, in it or
+      // near and touching it (two chairs and the gap between them named a table); of the same
+      // class, a few stray views near it (the match distance) are of it too, and so is a near
+      // box that overlaps it however well seen (two things of a class do not interpenetrate).
       const bool outvoted = kept[i].observations.size() >= kOutvoted * kept[j].observations.size();
       const bool same_class = kept[j].estimate.class_name == kept[i].estimate.class_name;
       const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
@@ -388,8 +389,9 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
         kept[i].estimate.box = *EndsOfOne(a, b);
         kept[i].estimate.class_name = *parts_class;
       } else if (!inside) {
+        const bool touching = BoxIntersection(a, b) > 0;
         if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
-            !(same_class && (outvoted || BoxIntersection(a, b) > 0) && near))
+            !(near && (same_class ? outvoted || touching : outvoted && touching)))
           continue;
         if (!same_class && !outvoted) continue;
       }
