@@ -333,6 +333,42 @@ bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
   return underside_m > settings_.max_floor_gap_m;
 }
 
+bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
+  const OrientedBox& a = whole.box;
+  const OrientedBox& b = part.box;
+  // Another class only when it is a few confused detections of a well-seen object, in it or
+  // near and touching it (two chairs and the gap between them named a table); of the same
+  // class, a few stray views near it (the match distance) are of it too, and so is a near
+  // box that overlaps it however well seen (two things of a class do not interpenetrate).
+  const bool outvoted = whole.appearances >= static_cast<int>(kOutvoted) * part.appearances;
+  const bool same_class = part.class_name == whole.class_name;
+  const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
+  // Whatever the classes, a box mostly inside another is the same thing seen twice.
+  const bool inside = BoxIntersection(a, b) >= kInsideShare * std::min(a.Volume(), b.Volume());
+  // Of a class with a length limit, two boxes that are the two ends of one object keeping to
+  // it are that object, each end seen from its own side (a table's, each a thin box).
+  const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
+  const std::optional<OrientedBox> ends =
+      same_class && limit && limit->max_length_m > 0 ? EndsOfOne(a, b) : std::nullopt;
+  const std::optional<std::string> parts_class = PartsClass(whole, part);
+  if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
+    whole.box = *ends;
+  } else if (parts_class) {
+    whole.box = *EndsOfOne(a, b);
+    whole.class_name = *parts_class;
+  } else if (!inside) {
+    const bool touching = BoxIntersection(a, b) > 0;
+    if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
+        !(near && (same_class ? outvoted || touching : outvoted && touching)))
+      return false;
+    if (!same_class && !outvoted) return false;
+  }
+  whole.appearances += part.appearances;
+  whole.first_seen_s = std::min(whole.first_seen_s, part.first_seen_s);
+  whole.last_seen_s = std::max(whole.last_seen_s, part.last_seen_s);
+  return true;
+}
+
 Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
                               const MapPoints& map) const {
   Refinement result;
@@ -357,50 +393,21 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     if (map.positions) TrimToFaces(copy, *map.positions);
     kept.push_back(std::move(copy));
   }
-  // Duplicates that grew apart and together again: the better-seen one absorbs the other.
+  // Duplicates that grew apart and together again: the better-seen one absorbs the other, over
+  // and over until none does (a box grown by one merge may take in another).
   std::sort(kept.begin(), kept.end(), [](const Tracked& a, const Tracked& b) {
     return a.observations.size() > b.observations.size();
   });
   std::vector<char> absorbed(kept.size(), 0);
-  for (size_t i = 0; i < kept.size(); ++i) {
-    if (absorbed[i]) continue;
-    for (size_t j = i + 1; j < kept.size(); ++j) {
-      if (absorbed[j]) continue;
-      const OrientedBox& a = kept[i].estimate.box;
-      const OrientedBox& b = kept[j].estimate.box;
-      // Another class only when it is a few confused detections of a well-seen object, in it or
-      // near and touching it (two chairs and the gap between them named a table); of the same
-      // class, a few stray views near it (the match distance) are of it too, and so is a near
-      // box that overlaps it however well seen (two things of a class do not interpenetrate).
-      const bool outvoted = kept[i].observations.size() >= kOutvoted * kept[j].observations.size();
-      const bool same_class = kept[j].estimate.class_name == kept[i].estimate.class_name;
-      const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
-      // Whatever the classes, a box mostly inside another is the same thing seen twice.
-      const bool inside = BoxIntersection(a, b) >= kInsideShare * std::min(a.Volume(), b.Volume());
-      // Of a class with a length limit, two boxes that are the two ends of one object keeping to
-      // it are that object, each end seen from its own side (a table's, each a thin box).
-      const ObjectSizeLimit* limit = settings_.SizeLimitOf(kept[i].estimate.class_name);
-      const std::optional<OrientedBox> ends =
-          same_class && limit && limit->max_length_m > 0 ? EndsOfOne(a, b) : std::nullopt;
-      const std::optional<std::string> parts_class = PartsClass(kept[i].estimate, kept[j].estimate);
-      if (ends && FitsClassFootprint(*ends, kept[i].estimate.class_name, settings_)) {
-        kept[i].estimate.box = *ends;
-      } else if (parts_class) {
-        kept[i].estimate.box = *EndsOfOne(a, b);
-        kept[i].estimate.class_name = *parts_class;
-      } else if (!inside) {
-        const bool touching = BoxIntersection(a, b) > 0;
-        if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
-            !(near && (same_class ? outvoted || touching : outvoted && touching)))
-          continue;
-        if (!same_class && !outvoted) continue;
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < kept.size(); ++i) {
+      if (absorbed[i]) continue;
+      for (size_t j = i + 1; j < kept.size(); ++j) {
+        if (absorbed[j] || !Absorbs(kept[i].estimate, kept[j].estimate)) continue;
+        absorbed[j] = 1;
+        merged = true;
       }
-      absorbed[j] = 1;
-      kept[i].estimate.appearances += kept[j].estimate.appearances;
-      kept[i].estimate.first_seen_s =
-          std::min(kept[i].estimate.first_seen_s, kept[j].estimate.first_seen_s);
-      kept[i].estimate.last_seen_s =
-          std::max(kept[i].estimate.last_seen_s, kept[j].estimate.last_seen_s);
     }
   }
   for (size_t i = 0; i < kept.size(); ++i) {

@@ -90,6 +90,9 @@ class ObjectMap {
   // the classes and too long for the other: that class, whose object's end the other is (a
   // bench's end seen end-on and taken for a chair).
   std::optional<std::string> PartsClass(const ObjectVolume& a, const ObjectVolume& b) const;
+  // At the final merge: whether the better-seen whole takes in part (a duplicate, a confused
+  // detection of it, its other end), growing or renaming it to do so.
+  bool Absorbs(ObjectVolume& whole, const ObjectVolume& part) const;
   bool FloatsAboveTheFloor(const ObjectVolume& object) const;  // of a floor-standing class
 
   CameraProfile camera_;
