@@ -292,8 +292,9 @@ int RunSurvey(const CommonSetup& setup, const SurveyRun& run) {
   if (journal) journal->MapState(result.slam.snapshot, result.slam.frames, result.slam.summary);
   meta.created_utc = NowUtc();
   try {
-    WriteSurvey(result.map, meta, mapping, out);
+    // The SLAM's own outputs first: the survey's map.ply, its points with their objects, is kept.
     WriteSlamOutputs(result.slam, out);
+    WriteSurvey(result.map, meta, mapping, out);
   } catch (const std::runtime_error& e) {
     // A full disk or a folder that cannot be written: the journal stays for amaius finalize.
     throw InputError(e.what());

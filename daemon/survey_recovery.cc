@@ -87,8 +87,8 @@ FinalizeReport FinalizeSurvey(const std::filesystem::path& dir) {
   FinalizeReport report{journal::ReadJournal(path), {}};
   report.survey = RecoverSurvey(report.journal);
   const RecoveredSurvey& r = report.survey;
+  WriteSlamOutputs(r.survey.slam, dir);  // first: the survey's map.ply replaces the SLAM's
   WriteSurvey(r.map, r.survey.meta, r.survey.settings.mapping, dir);
-  WriteSlamOutputs(r.survey.slam, dir);
   TelemetryCsvWriter telemetry(dir / "telemetry.csv");
   for (const TelemetrySample& sample : report.journal.telemetry) telemetry.Write(sample);
   telemetry.Close();

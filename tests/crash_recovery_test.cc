@@ -79,6 +79,7 @@ TEST(CrashRecovery, KillNineThenRestartRecoversEveryConfirmedObject) {
        {"report.json", "floorplan.svg", "occupancy.pgm", "map.ply", "map.geojson", "trajectory.txt",
         "trajectory_kf.txt", "summary.yaml", "telemetry.csv"})
     EXPECT_TRUE(fs::exists(survey / file)) << file;
+  EXPECT_TRUE(PlyHoldsObjects(survey / "map.ply"));
   const journal::JournalContents journal = journal::ReadJournal(journal_file);
   EXPECT_TRUE(journal.stop_reason.empty()) << "the torn end is cut off: " << journal.stop_reason;
   ASSERT_TRUE(journal.end);

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <string>
@@ -96,6 +98,15 @@ inline double NearestInReport(const YAML::Node& report, const LiveObject& object
     nearest_m = std::min(nearest_m, (at - object.centre_m).norm());
   }
   return nearest_m;
+}
+
+// Whether a map.ply is the survey's, its points with the objects they lie in (not the SLAM's).
+inline bool PlyHoldsObjects(const std::filesystem::path& ply) {
+  std::ifstream in(ply);
+  for (std::string line; std::getline(in, line) && line != "end_header";) {
+    if (line == "property int object") return true;
+  }
+  return false;
 }
 
 }  // namespace amaius

@@ -15,6 +15,7 @@
 #include "journal/journal_replay.h"
 #include "sim/scene.h"
 #include "sim/survey_render.h"
+#include "tests/live_survey_util.h"
 
 namespace amaius {
 namespace {
@@ -97,6 +98,7 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
         "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
+  EXPECT_TRUE(PlyHoldsObjects(out / "map.ply"));
   const YAML::Node report = YAML::LoadFile((out / "report.json").string());
   EXPECT_EQ(report["schema"].as<std::string>(), "amaius.report/1");
   EXPECT_TRUE(report["objects"].IsSequence());
