@@ -1,5 +1,6 @@
 #include "core/camera_profile.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -34,6 +35,8 @@ CameraProfile BindCameraProfile(const YAML::Node& node, const std::string& sourc
   reader.Read("cx", camera.cx, 0.0, 8192.0);
   reader.Read("cy", camera.cy, 0.0, 8192.0);
   reader.Read("distortion", distortion, 5);
+  std::vector<double> detector_input_px{0, 0};
+  reader.Read("detector_input_px", detector_input_px, 2);
   reader.Section("body_from_cam", [&](ConfigReader& r) {
     r.Read("rotation", rotation, 9);
     r.Read("translation_m", translation_m, 3);
@@ -46,6 +49,13 @@ CameraProfile BindCameraProfile(const YAML::Node& node, const std::string& sourc
   if (camera.width_px == 0) reader.Fail("width_px", "the image width in pixels");
   if (camera.height_px == 0) reader.Fail("height_px", "the image height in pixels");
   if (camera.fx == 0 || camera.fy == 0) reader.Fail("fx", "focal lengths fx and fy in pixels");
+  const auto input_side = [](double px) { return px >= 0 && px <= 4096 && std::fmod(px, 32) == 0; };
+  if (!input_side(detector_input_px[0]) || !input_side(detector_input_px[1]) ||
+      (detector_input_px[0] == 0) != (detector_input_px[1] == 0)) {
+    reader.Fail("detector_input_px", "[width, height] in pixels, multiples of 32 up to 4096");
+  }
+  camera.detector_input_width_px = static_cast<int>(detector_input_px[0]);
+  camera.detector_input_height_px = static_cast<int>(detector_input_px[1]);
   reader.Finish();
 
   std::copy(distortion.begin(), distortion.end(), camera.distortion.begin());

@@ -17,6 +17,9 @@ struct CameraProfile {
   double fx = 0, fy = 0, cx = 0, cy = 0;      // pixels
   std::array<double, 5> distortion{};          // k1, k2, p1, p2, k3 (OpenCV order)
   Eigen::Isometry3d body_from_cam = Eigen::Isometry3d::Identity();
+  // The detector's network input that suits this camera's frames (multiples of 32); 0 x 0: the
+  // model's own. The detector settings' input size, when set, goes before it.
+  int detector_input_width_px = 0, detector_input_height_px = 0;
 
   cv::Matx33d K() const { return {fx, 0, cx, 0, fy, cy, 0, 0, 1}; }
   cv::Mat DistortionCoefficients() const { return cv::Mat(distortion, true).reshape(1, 1); }

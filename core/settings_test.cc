@@ -121,6 +121,26 @@ TEST(CameraProfile, ShippedProfilesLoad) {
   EXPECT_EQ(bebop.width_px, 856);
   EXPECT_EQ(bebop.height_px, 480);
   EXPECT_DOUBLE_EQ(bebop.cy, 240.226888);
+  // Its 16:9 frames fill a 16:9 network input; the Tello's keep the model's.
+  EXPECT_EQ(bebop.detector_input_width_px, 448);
+  EXPECT_EQ(bebop.detector_input_height_px, 256);
+  EXPECT_EQ(tello.detector_input_width_px, 0);
+}
+
+TEST(CameraProfile, RejectsADetectorInputNotInMultiplesOf32) {
+  const std::string camera = "width_px: 10\nheight_px: 10\nfx: 1\nfy: 1\ncx: 1\ncy: 1\n";
+  for (const char* input : {"[448, 250]", "[448, 0]", "[-32, 32]", "[448.5, 256]", "[448]"}) {
+    const auto path =
+        WriteTemp("amaius_bad_camera.yaml", camera + "detector_input_px: " + input + "\n");
+    EXPECT_THROW(LoadCameraProfile(path), ConfigError) << input;
+  }
+  const auto path = WriteTemp("amaius_bad_camera.yaml", camera + "detector_input_px: [448, 250]\n");
+  try {
+    LoadCameraProfile(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("detector_input_px: expected [width, height] in pixels"));
+  }
 }
 
 TEST(CameraProfile, RejectsARotationThatIsNotOne) {

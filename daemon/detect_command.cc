@@ -38,6 +38,9 @@ CommandLine Spec() {
       .Option("annotated", "FILE", "with --video: also write the video with boxes drawn (.mp4)")
       .Option("every", "N", "detect on every Nth frame only (default 1)")
       .Option("workers", "N", "detector threads, one network each (detector.workers)")
+      .Option("camera", "PROFILE",
+              "camera profile whose detector input size to use (camera.profile); "
+              "detector.input_width_px and input_height_px go before it")
       .Flag("all-classes", "keep all 80 COCO classes instead of the obstacle classes")
       .Flag("progress", "show progress even when stderr is not a terminal")
       .Flag("quiet", "no progress line");
@@ -59,7 +62,9 @@ Run Prepare(const CommandLine& cli) {
   Run run{LoadCommon(cli, overrides), {}, {}};
   const DetectorSettings& detector = run.setup.settings.detector;
   run.model = FindModel(detector.model, detector.model_dir);
-  run.options = YoloOptions::From(detector);
+  const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath(
+      cli.Get("camera", run.setup.settings.camera.profile), run.setup.config_dir));
+  run.options = YoloOptions::From(detector, &camera);
   ModuleLogger("detect")->info("model {} ({}), {} worker(s)", run.model.name,
                                run.model.cfg.string(), detector.workers);
   return run;

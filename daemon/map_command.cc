@@ -57,7 +57,9 @@ int Run(const CommandLine& cli) {
     // The detector as `amaius detect` runs it, with the same settings.
     const std::filesystem::path csv = std::filesystem::path(cli.Get("out")) / "detections.csv";
     std::filesystem::create_directories(cli.Get("out"));
-    std::vector<std::string> args = {"--video", (dir / "video.h264").string(), "--out", csv.string()};
+    std::vector<std::string> args = {"--video",  (dir / "video.h264").string(),
+                                     "--out",    csv.string(),
+                                     "--camera", RecordingCameraProfile(dir, setup.settings)};
     if (cli.Has("quiet")) args.push_back("--quiet");
     if (cli.Has("config")) args.insert(args.end(), {"--config", cli.Get("config")});
     for (const std::string& assignment : cli.GetAll("set")) args.insert(args.end(), {"--set", assignment});

@@ -75,16 +75,20 @@ SlamRun CollectSlamRun(const slam::Slam& slam) {
   return run;
 }
 
-CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
-                              const std::filesystem::path& config_dir) {
-  std::string profile = settings.camera.profile;
+std::string RecordingCameraProfile(const std::filesystem::path& dir, const Settings& settings) {
   try {
     const YAML::Node meta = YAML::LoadFile((dir / "meta.yaml").string());
-    if (meta["camera_profile"]) profile = meta["camera_profile"].as<std::string>();
+    if (meta["camera_profile"]) return meta["camera_profile"].as<std::string>();
   } catch (const YAML::Exception& e) {
     throw std::runtime_error((dir / "meta.yaml").string() + ": " + e.what());
   }
-  return LoadCameraProfile(ResolveCameraProfilePath(profile, config_dir));
+  return settings.camera.profile;
+}
+
+CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
+                              const std::filesystem::path& config_dir) {
+  return LoadCameraProfile(
+      ResolveCameraProfilePath(RecordingCameraProfile(dir, settings), config_dir));
 }
 
 SlamRun RunSlamOnRecording(const std::filesystem::path& dir, const Settings& settings,

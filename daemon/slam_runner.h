@@ -32,8 +32,9 @@ struct SlamRun {
 // Call after Slam::Finish.
 SlamRun CollectSlamRun(const slam::Slam& slam);
 
-// The camera profile a recording names in its meta.yaml (else settings.camera.profile).
-// Throws std::runtime_error.
+// The camera profile a recording names in its meta.yaml (else settings.camera.profile): its
+// name or path, and the profile loaded. Throw std::runtime_error.
+std::string RecordingCameraProfile(const std::filesystem::path& dir, const Settings& settings);
 CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
                               const std::filesystem::path& config_dir);
 

@@ -138,7 +138,7 @@ void SurveyPipeline::Track() {
 }
 
 void SurveyPipeline::Detect(const ModelFiles& model) {
-  YoloDetector detector(model, YoloOptions::From(settings_.detector));
+  YoloDetector detector(model, YoloOptions::From(settings_.detector, &camera_));
   while (std::optional<Frame> frame = detect_.Pop()) {
     const Timestamp start = Clock::Now();
     std::vector<Detection> detections = detector.Detect(*frame);

@@ -29,10 +29,14 @@ std::vector<int> Suppress(const std::vector<cv::Rect2d>& boxes, const std::vecto
 
 }  // namespace
 
-YoloOptions YoloOptions::From(const DetectorSettings& settings) {
+YoloOptions YoloOptions::From(const DetectorSettings& settings, const CameraProfile* camera) {
   YoloOptions options;
   options.input_width_px = settings.input_width_px;
   options.input_height_px = settings.input_height_px;
+  if (camera && options.input_width_px == 0 && options.input_height_px == 0) {
+    options.input_width_px = camera->detector_input_width_px;
+    options.input_height_px = camera->detector_input_height_px;
+  }
   options.letterbox = settings.letterbox;
   options.confidence_threshold = static_cast<float>(settings.confidence_threshold);
   options.nms_iou_threshold = static_cast<float>(settings.nms_iou_threshold);

@@ -6,6 +6,7 @@
 #include <set>
 #include <vector>
 
+#include "core/camera_profile.h"
 #include "core/detection.h"
 #include "core/frame.h"
 #include "core/settings.h"
@@ -22,7 +23,8 @@ struct YoloOptions {
   bool nms_per_class = true;
   std::set<int> keep_class_ids;  // empty keeps every class
 
-  static YoloOptions From(const DetectorSettings& settings);
+  // The settings' input size, else the camera's (when given), else the cfg's.
+  static YoloOptions From(const DetectorSettings& settings, const CameraProfile* camera = nullptr);
 };
 
 class YoloDetector {

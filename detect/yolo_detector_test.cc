@@ -114,6 +114,22 @@ TEST(YoloDetector, LoadsTheSmallerModelAndAnotherInputSize) {
   EXPECT_TRUE(Find(detector.Detect(Image("dog.jpg")), "dog"));
 }
 
+TEST(YoloDetector, TakesTheCamerasInputUnlessTheSettingsNameOne) {
+  CameraProfile bebop;
+  bebop.detector_input_width_px = 448;
+  bebop.detector_input_height_px = 256;
+  DetectorSettings settings;
+  const YoloOptions camera = YoloOptions::From(settings, &bebop);
+  EXPECT_EQ(camera.input_width_px, 448);
+  EXPECT_EQ(camera.input_height_px, 256);
+  EXPECT_EQ(YoloOptions::From(settings).input_width_px, 0);  // the cfg's
+  settings.input_width_px = settings.input_height_px = 320;
+  EXPECT_EQ(YoloOptions::From(settings, &bebop).input_width_px, 320);
+  YoloDetector detector(Xl(), YoloOptions::From(DetectorSettings{}, &bebop));
+  EXPECT_EQ(detector.input_size(), cv::Size(448, 256));
+  EXPECT_TRUE(Find(detector.Detect(Image("dog.jpg")), "bicycle"));
+}
+
 // yolov3-tiny's weights are not on this machine: made-up weights of the right size check that
 // its cfg loads and runs through the same code.
 TEST(YoloDetector, RunsYolov3TinyFromItsDebianCfg) {
