@@ -26,9 +26,9 @@ objects:
   - {class: potted plant, position_m: [0.35, 4.6], size_m: [0.5, 0.5, 1.2], photo_of: 2007_000187.jpg}
   - {class: tv, position_m: [6.85, 0.9], yaw_deg: 90, bottom_m: 1.0, size_m: [1.0, 0.1, 0.6], photo_of: 2007_000187.jpg}
   - {class: bench, position_m: [0.35, 2.5], yaw_deg: 90, size_m: [1.4, 0.45, 0.5]}
+# A walking line across the gap it measures: the table's north face to the couch's south face.
 passages:
-  - {name: between table and couch, from_m: [3.5, 1.1], to_m: [3.5, 3.9]}
-  - {name: along the bench, from_m: [1.0, 1.8], to_m: [1.0, 3.2]}
+  - {name: between table and couch, from_m: [2.6, 2.5], to_m: [4.4, 2.5]}
 # A lap of an ellipse round the room facing its centre, so that the camera looks across the room
 # at the furniture along the far walls, then the same lap the other way round: the drone moves
 # sideways one way and then the other, which tells the telemetry's velocity bias from the scale.
