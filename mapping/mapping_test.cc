@@ -356,9 +356,9 @@ TEST(ObjectMap, AFewViewsOfAnotherClassTouchingAWellSeenObjectAreOfIt) {
     for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
     return names;
   };
-  EXPECT_EQ(classes(6, 2.3), "chair;");
-  EXPECT_EQ(classes(30, 2.3), "chair;dining table;");  // as well seen: a table beside it
-  EXPECT_EQ(classes(6, 2.47), "chair;dining table;");  // not touching it: another thing
+  EXPECT_EQ(classes(7, 2.3), "chair;");                // a quarter of its views
+  EXPECT_EQ(classes(10, 2.3), "chair;dining table;");  // a third: a table beside it
+  EXPECT_EQ(classes(7, 2.47), "chair;dining table;");  // not touching it: another thing
 }
 
 TEST(ObjectMap, TwoBoxesOfAClassThatOverlapAreOneObjectThoughEachIsWellSeen) {

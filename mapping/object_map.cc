@@ -22,7 +22,7 @@ constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
 constexpr int kRecomputeEvery = 16;
 constexpr double kInsideShare = 0.5;    // of the smaller box, for two boxes to be one object
-constexpr size_t kOutvoted = 5;         // observations of an object that absorbs another class's
+constexpr size_t kOutvoted = 4;         // observations of an object that absorbs another class's
 constexpr double kCarveQuantile = 0.5;     // share of the views that agree on an extent
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
@@ -336,10 +336,11 @@ bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
 bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
   const OrientedBox& a = whole.box;
   const OrientedBox& b = part.box;
-  // Another class only when it is a few confused detections of a well-seen object, in it or
-  // near and touching it (two chairs and the gap between them named a table); of the same
-  // class, a few stray views near it (the match distance) are of it too, and so is a near
-  // box that overlaps it however well seen (two things of a class do not interpenetrate).
+  // Another class only when it is a few confused detections of a well-seen object (a quarter of
+  // its views or fewer), in it or near and touching it (two chairs and the gap between them
+  // named a table); of the same class, a few stray views near it (the match distance) are of it
+  // too, and so is a near box that overlaps it however well seen (two things of a class do not
+  // interpenetrate).
   const bool outvoted = whole.appearances >= static_cast<int>(kOutvoted) * part.appearances;
   const bool same_class = part.class_name == whole.class_name;
   const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
