@@ -154,6 +154,7 @@ mapping:
   keep_confidence: 0.2          # amaius mode: an object already reported (live) stays down to this
   floor_standing_classes: [bench, chair, couch, bed, dining table, toilet, refrigerator]
   max_floor_gap_m: 0.3          # amaius mode: nor those of the classes above whose underside is higher above the floor
+  closed_base_classes: [couch, bed, refrigerator]  # amaius mode: nor those of these with the floor seen under them
   cell_m: 0.05                  # occupancy grid cell
   floor_clearance_m: 0.05       # map points this far above the floor are obstacles
   headroom_m: 2.03              # up to this height (ADA 307.4)

@@ -178,6 +178,7 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
     reader.Fail("keep_confidence", "at most min_confidence");
   ReadCocoClasses(reader, "floor_standing_classes", m.floor_standing_classes);
   reader.Read("max_floor_gap_m", m.max_floor_gap_m, 0.0, 10.0);
+  ReadCocoClasses(reader, "closed_base_classes", m.closed_base_classes);
   reader.Read("cell_m", m.cell_m, 0.005, 1.0);
   reader.Read("floor_clearance_m", m.floor_clearance_m, 0.0, 1.0);
   reader.Read("headroom_m", m.headroom_m, 0.5, 10.0);

@@ -227,6 +227,9 @@ struct MappingSettings {
   std::vector<std::string> floor_standing_classes = {"bench", "chair", "couch", "bed",
                                                      "dining table", "toilet", "refrigerator"};
   double max_floor_gap_m = 0.3;
+  // amaius mode: objects of these classes hide the floor under them; one with the floor seen
+  // within its footprint is not reported.
+  std::vector<std::string> closed_base_classes = {"couch", "bed", "refrigerator"};
   double cell_m = 0.05;                  // occupancy grid
   double floor_clearance_m = 0.05;       // map points this far above the floor count as obstacles
   double headroom_m = 2.03;              // up to this height (ADA 307.4)

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "mapping/floor_under.h"
 #include "mapping/wall_pieces.h"
 
 namespace amaius {
@@ -425,6 +426,8 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
   }
   if (map.points_world && map.positions)
     RemoveWallPieces(result.objects, *map.points_world, *map.positions);
+  if (map.points_world)
+    RemoveSeenUnder(result.objects, *map.points_world, settings_.closed_base_classes);
   result.stages.reported = static_cast<int64_t>(result.objects.size());
   return result;
 }
