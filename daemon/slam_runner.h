@@ -33,7 +33,7 @@ struct SlamRun {
 SlamRun CollectSlamRun(const slam::Slam& slam);
 
 // The camera profile a recording names in its meta.yaml (else settings.camera.profile): its
-// name or path, and the profile loaded. Throw std::runtime_error.
+// name or path, and the profile itself. Both throw std::runtime_error.
 std::string RecordingCameraProfile(const std::filesystem::path& dir, const Settings& settings);
 CameraProfile RecordingCamera(const std::filesystem::path& dir, const Settings& settings,
                               const std::filesystem::path& config_dir);

@@ -346,7 +346,8 @@ bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
   const bool same_class = part.class_name == whole.class_name;
   const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
   // Whatever the classes, a box mostly inside another is the same thing seen twice.
-  const bool inside = BoxIntersection(a, b) >= kInsideShare * std::min(a.Volume(), b.Volume());
+  const double overlap_m3 = BoxIntersection(a, b);
+  const bool inside = overlap_m3 >= kInsideShare * std::min(a.Volume(), b.Volume());
   // Of a class with a length limit, two boxes that are the two ends of one object keeping to
   // it are that object, each end seen from its own side (a table's, each a thin box).
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
@@ -359,7 +360,7 @@ bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
     whole.box = *EndsOfOne(a, b);
     whole.class_name = *parts_class;
   } else if (!inside) {
-    const bool touching = BoxIntersection(a, b) > 0;
+    const bool touching = overlap_m3 > 0;
     if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
         !(near && (same_class ? outvoted || touching : outvoted && touching)))
       return false;
