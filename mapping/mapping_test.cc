@@ -409,7 +409,8 @@ TEST(ObjectMap, ABoxMostlyInsideAnotherIsOneObjectWhateverTheClasses) {
 
 TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   // A 1.2 m table along x at (6, 1.8): flying out, the views see its west end as a thin box,
-  // flying back its east end. Two chairs 0.2 m apart together are longer than a chair may be.
+  // flying back its east end. Two chairs 0.2 m apart together are longer than a chair may be;
+  // two more, seen as thin boxes, together are not, but a chair is seen whole from anywhere.
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
   for (int i = 0; i < 10; ++i) {
@@ -418,9 +419,11 @@ TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
     map.Add(Volume("dining table", {6.5 + j, 1.8, 0.375}, {0.2, 0.7, 0.75}));
     map.Add(Volume("chair", {3.0 + j, 0.35, 0.45}, {0.5, 0.5, 0.9}));
     map.Add(Volume("chair", {3.7 + j, 0.35, 0.45}, {0.5, 0.5, 0.9}));
+    map.Add(Volume("chair", {8.0 + j, 0.35, 0.45}, {0.2, 0.45, 0.9}));
+    map.Add(Volume("chair", {8.7 + j, 0.35, 0.45}, {0.2, 0.45, 0.9}));
   }
   const Refinement r = map.Objects({});
-  ASSERT_EQ(r.objects.size(), 3u);
+  ASSERT_EQ(r.objects.size(), 5u);
   int chairs = 0;
   for (const ObjectVolume& o : r.objects) {
     if (o.class_name == "chair") {
@@ -431,7 +434,7 @@ TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
     EXPECT_NEAR(o.box.centre_m.x(), 6.0, 0.05);
     EXPECT_NEAR(o.box.size_m.head<2>().maxCoeff(), 1.2, 0.05);
   }
-  EXPECT_EQ(chairs, 2);
+  EXPECT_EQ(chairs, 4);
 }
 
 TEST(ObjectMap, ABenchsEndTakenForAChairIsTheBenchAChairByATableIsNot) {

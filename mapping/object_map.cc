@@ -348,11 +348,12 @@ bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
   // Whatever the classes, a box mostly inside another is the same thing seen twice.
   const double overlap_m3 = BoxIntersection(a, b);
   const bool inside = overlap_m3 >= kInsideShare * std::min(a.Volume(), b.Volume());
-  // Of a class with a length limit, two boxes that are the two ends of one object keeping to
-  // it are that object, each end seen from its own side (a table's, each a thin box).
+  // Of a class with a length limit past the ends' reach, two boxes that are the two ends of one
+  // object keeping to it are that object, each end seen from its own side (a table's, each a thin
+  // box); a smaller thing (a chair) is seen whole, and two of them side by side are two.
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
   const std::optional<OrientedBox> ends =
-      same_class && limit && limit->max_length_m > 0 ? EndsOfOne(a, b) : std::nullopt;
+      same_class && limit && limit->max_length_m > kEndsGapM ? EndsOfOne(a, b) : std::nullopt;
   const std::optional<std::string> parts_class = PartsClass(whole, part);
   if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
     whole.box = *ends;
