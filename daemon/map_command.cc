@@ -53,21 +53,22 @@ int Run(const CommandLine& cli) {
     throw UsageError("--poses: expected groundtruth or slam, got '" + options.poses + "'");
   }
   options.detections = cli.Get("detections", "yolo");
-  if (options.detections == "yolo") {
-    // The detector as `amaius detect` runs it, with the same settings.
-    const std::filesystem::path csv = std::filesystem::path(cli.Get("out")) / "detections.csv";
-    std::filesystem::create_directories(cli.Get("out"));
-    std::vector<std::string> args = {"--video",  (dir / "video.h264").string(),
-                                     "--out",    csv.string(),
-                                     "--camera", RecordingCameraProfile(dir, setup.settings)};
-    if (cli.Has("quiet")) args.push_back("--quiet");
-    if (cli.Has("config")) args.insert(args.end(), {"--config", cli.Get("config")});
-    for (const std::string& assignment : cli.GetAll("set")) args.insert(args.end(), {"--set", assignment});
-    if (const int status = DetectCommand(args); status != kExitOk) return status;
-    options.detections = csv.string();
-  }
   options.in_groundtruth_frame = cli.Has("groundtruth-frame");
   try {
+    if (options.detections == "yolo") {
+      // The detector as `amaius detect` runs it, with the same settings.
+      const std::filesystem::path csv = std::filesystem::path(cli.Get("out")) / "detections.csv";
+      std::filesystem::create_directories(cli.Get("out"));
+      std::vector<std::string> args = {"--video",  (dir / "video.h264").string(),
+                                       "--out",    csv.string(),
+                                       "--camera", RecordingCameraProfile(dir, setup.settings)};
+      if (cli.Has("quiet")) args.push_back("--quiet");
+      if (cli.Has("config")) args.insert(args.end(), {"--config", cli.Get("config")});
+      for (const std::string& assignment : cli.GetAll("set"))
+        args.insert(args.end(), {"--set", assignment});
+      if (const int status = DetectCommand(args); status != kExitOk) return status;
+      options.detections = csv.string();
+    }
     if (cli.Has("routes")) options.routes = ReadRoutes(cli.Get("routes"));
     const CameraProfile camera = RecordingCamera(dir, setup.settings, setup.config_dir);
     ProgressLine line("map", 0, !cli.Has("quiet") && ProgressLine::StderrIsTerminal());
