@@ -437,6 +437,33 @@ TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   EXPECT_EQ(chairs, 4);
 }
 
+TEST(ObjectMap, AChairsTwoSidesSeenFlyingOutAndBackAreOneChairTwoChairsSeenFromOneSideAreTwo) {
+  // Flying east, the views see a chair's west side as a thin box; flying back, its east side,
+  // deeper. Two chairs 0.2 m apart, both seen from the west as thin boxes, together would fit a
+  // chair too. A raw volume's yaw is its camera's heading less 90 deg.
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
+    v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
+    return v;
+  };
+  for (int i = 0; i < 12; ++i) {
+    const double j = 0.01 * (i % 3 - 1);
+    map.Add(seen_from(Volume("chair", {2.78 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    map.Add(seen_from(Volume("chair", {5.0 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    map.Add(seen_from(Volume("chair", {5.7 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    if (i < 6) map.Add(seen_from(Volume("chair", {3.2 + j, 0.4, 0.45}, {0.45, 0.4, 0.9}), 180));
+  }
+  const Refinement r = map.Objects({});
+  ASSERT_EQ(r.objects.size(), 3u);
+  for (const ObjectVolume& o : r.objects) {
+    EXPECT_EQ(o.class_name, "chair");
+    if (o.box.centre_m.x() > 4) continue;
+    EXPECT_NEAR(o.box.centre_m.x(), 3.07, 0.05);
+    EXPECT_NEAR(o.box.size_m.head<2>().maxCoeff(), 0.67, 0.05);
+  }
+}
+
 TEST(ObjectMap, ABenchsEndTakenForAChairIsTheBenchAChairByATableIsNot) {
   // A 1.5 m bench along a wall, its tops at 0.8 m: its west end seen end-on was named a chair, a
   // stretch of its middle a bench, 0.6 m apart. A chair (top 0.9 m) 0.25 m from the end of a

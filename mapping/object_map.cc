@@ -29,6 +29,9 @@ constexpr double kFootprintReachM = 2.0;  // from an object's first view: room f
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
 constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one object's parts
+// Two boxes are the ends of one object, each seen from its own side, when their views' mean
+// direction toward the cameras points this far out along the line from the other box.
+constexpr double kOwnSideMin = 0.5;
 // An object's side faces the cameras when this share of its views came from in front of it; its
 // face is then at this quantile of its points along its normal, plus the margin.
 constexpr double kFacingShare = 0.2;
@@ -43,6 +46,12 @@ double Quantile(std::vector<double>& values, double q) {
 }
 
 double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
+
+// The unit vector from a raw volume toward its camera (its yaw is the camera's heading less
+// 90 deg).
+Eigen::Vector2d TowardCamera(const OrientedBox& view) {
+  return {std::sin(view.yaw_rad), -std::cos(view.yaw_rad)};
+}
 
 double VoteShare(const std::map<std::string, double>& votes, const std::string& class_name) {
   double total = 0;
@@ -86,8 +95,9 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
 }
 
 // Two boxes as the two ends of one object: the box around both, turned as the first, when they
-// lie within kEndsGapM of each other and each spans at most half of it along its length.
-std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b) {
+// lie within kEndsGapM of each other and each spans at most max_share of it along its length.
+std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b,
+                                     double max_share = 0.5) {
   std::array<Eigen::Vector3d, 16> corners;
   const auto a_corners = a.Corners(), b_corners = b.Corners();
   std::copy(a_corners.begin(), a_corners.end(), corners.begin());
@@ -97,10 +107,21 @@ std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b)
       BoundingBox(b_corners.data(), b_corners.size(), a.yaw_rad).size_m;
   const Eigen::Vector2d gap_m = both.size_m.head<2>() - a.size_m.head<2>() - b_size_m.head<2>();
   const int along = both.size_m.x() >= both.size_m.y() ? 0 : 1;
-  if (gap_m.maxCoeff() > kEndsGapM || a.size_m(along) > both.size_m(along) / 2 ||
-      b_size_m(along) > both.size_m(along) / 2)
+  if (gap_m.maxCoeff() > kEndsGapM || a.size_m(along) > max_share * both.size_m(along) ||
+      b_size_m(along) > max_share * both.size_m(along))
     return std::nullopt;
   return both;
+}
+
+// Whether each of two boxes was seen from beyond its end away from the other: the mean of its
+// views' directions toward their cameras points out along the line between them.
+bool SeenFromTheirOwnEnds(const ObjectVolume& a, const Eigen::Vector2d& a_toward_cameras,
+                          const ObjectVolume& b, const Eigen::Vector2d& b_toward_cameras) {
+  const Eigen::Vector2d a_to_b = (b.box.centre_m - a.box.centre_m).head<2>();
+  if (a_to_b.norm() < 1e-6) return false;
+  const Eigen::Vector2d out = a_to_b.normalized();
+  return a_toward_cameras.dot(-out) > kOwnSideMin * a.appearances &&
+         b_toward_cameras.dot(out) > kOwnSideMin * b.appearances;
 }
 
 }  // namespace
@@ -159,6 +180,7 @@ void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
   if (!(volume.cut_sides & (ObjectVolume::kLeft | ObjectVolume::kRight)))
     object.footprint.Add(volume.box);
   for (uint64_t id : volume.point_ids) ++object.point_counts[id];
+  object.toward_cameras += TowardCamera(volume.box);
   object.last_frame = volume.frame_index;
   object.estimate.appearances = static_cast<int>(object.observations.size());
   object.estimate.first_seen_s = std::min(object.estimate.first_seen_s, volume.first_seen_s);
@@ -298,11 +320,10 @@ void ObjectMap::TrimToFaces(Tracked& object,
   if (along[0].size() < kMinFacePoints) return;
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   for (size_t k = 0; k < 2; ++k) {
-    // The views from beyond each side (a raw volume's yaw is its camera's heading less 90 deg).
+    // The views from beyond each side.
     int beyond_low = 0, beyond_high = 0;
     for (const OrientedBox& view : object.observations) {
-      const double toward =
-          Eigen::Vector2d(std::sin(view.yaw_rad), -std::cos(view.yaw_rad)).dot(axes[k]);
+      const double toward = TowardCamera(view).dot(axes[k]);
       beyond_high += toward > 0 ? 1 : 0;
       beyond_low += toward < 0 ? 1 : 0;
     }
@@ -334,7 +355,9 @@ bool ObjectMap::FloatsAboveTheFloor(const ObjectVolume& object) const {
   return underside_m > settings_.max_floor_gap_m;
 }
 
-bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
+bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const {
+  ObjectVolume& whole = whole_object.estimate;
+  const ObjectVolume& part = part_object.estimate;
   const OrientedBox& a = whole.box;
   const OrientedBox& b = part.box;
   // Another class only when it is a few confused detections of a well-seen object (a quarter of
@@ -348,12 +371,18 @@ bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
   // Whatever the classes, a box mostly inside another is the same thing seen twice.
   const double overlap_m3 = BoxIntersection(a, b);
   const bool inside = overlap_m3 >= kInsideShare * std::min(a.Volume(), b.Volume());
-  // Of a class with a length limit past the ends' reach, two boxes that are the two ends of one
-  // object keeping to it are that object, each end seen from its own side (a table's, each a thin
-  // box); a smaller thing (a chair) is seen whole, and two of them side by side are two.
+  // Two boxes of a class that are the two ends of one object keeping to its size are that object:
+  // a long thing's (a table's, each end a thin box), or a smaller thing's when each end's views
+  // came from beyond it (a chair's two sides, flying out and back, each as deep as the views
+  // made it); two chairs side by side, seen from one side as thin boxes, are two.
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
-  const std::optional<OrientedBox> ends =
-      same_class && limit && limit->max_length_m > kEndsGapM ? EndsOfOne(a, b) : std::nullopt;
+  std::optional<OrientedBox> ends;
+  if (same_class && limit && limit->max_length_m > kEndsGapM) {
+    ends = EndsOfOne(a, b);
+  } else if (same_class && SeenFromTheirOwnEnds(whole, whole_object.toward_cameras, part,
+                                                part_object.toward_cameras)) {
+    ends = EndsOfOne(a, b, 1.0);
+  }
   const std::optional<std::string> parts_class = PartsClass(whole, part);
   if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
     whole.box = *ends;
@@ -368,6 +397,7 @@ bool ObjectMap::Absorbs(ObjectVolume& whole, const ObjectVolume& part) const {
     if (!same_class && !outvoted) return false;
   }
   whole.appearances += part.appearances;
+  whole_object.toward_cameras += part_object.toward_cameras;
   whole.first_seen_s = std::min(whole.first_seen_s, part.first_seen_s);
   whole.last_seen_s = std::max(whole.last_seen_s, part.last_seen_s);
   return true;
@@ -408,7 +438,7 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     for (size_t i = 0; i < kept.size(); ++i) {
       if (absorbed[i]) continue;
       for (size_t j = i + 1; j < kept.size(); ++j) {
-        if (absorbed[j] || !Absorbs(kept[i].estimate, kept[j].estimate)) continue;
+        if (absorbed[j] || !Absorbs(kept[i], kept[j])) continue;
         absorbed[j] = 1;
         merged = true;
       }

@@ -69,6 +69,7 @@ class ObjectMap {
     std::vector<OrientedBox> observations;
     std::vector<uint8_t> cut_sides;  // of each observation
     std::unordered_map<uint64_t, int> point_counts;
+    Eigen::Vector2d toward_cameras = Eigen::Vector2d::Zero();  // sum over its views: unit, to each
     double confidence_sum = 0;
     int contradictions = 0;
     int64_t last_frame = -1;
@@ -92,7 +93,7 @@ class ObjectMap {
   std::optional<std::string> PartsClass(const ObjectVolume& a, const ObjectVolume& b) const;
   // At the final merge: whether the better-seen whole takes in part (a duplicate, a confused
   // detection of it, its other end), growing or renaming it to do so.
-  bool Absorbs(ObjectVolume& whole, const ObjectVolume& part) const;
+  bool Absorbs(Tracked& whole, const Tracked& part) const;
   bool FloatsAboveTheFloor(const ObjectVolume& object) const;  // of a floor-standing class
 
   CameraProfile camera_;
