@@ -129,7 +129,7 @@ int Passages(const CommandLine& cli) {
 }
 
 CommandLine SurveySpec() {
-  CommandLine cli("amaius eval survey --flight DIR --survey DIR [--json]",
+  CommandLine cli("amaius eval survey --flight DIR --survey DIR [--map OUT] [--json]",
                   "A live survey of a simulator flight (the emulator streaming it) against the\n"
                   "flight's ground truth: the trajectory's ATE after Sim(3) and SE(3) alignment,\n"
                   "scale and gravity errors; then the survey's map in the ground truth's frame\n"
@@ -137,6 +137,8 @@ CommandLine SurveySpec() {
                   "journal.");
   cli.Option("flight", "DIR", "the simulator folder the emulator streamed")
       .Option("survey", "DIR", "the survey's folder (amaius survey --out)")
+      .Option("map", "OUT",
+              "write the map it scores, in the ground truth's frame, with its exports")
       .Flag("json", "print JSON instead of text");
   AddCommonOptions(cli);
   return cli;
@@ -147,7 +149,8 @@ int Survey(const CommandLine& cli) {
   LoadCommon(cli);
   SurveyEvaluation evaluation;
   try {
-    evaluation = EvaluateSurvey(cli.Get("flight"), cli.Get("survey"));
+    evaluation = EvaluateSurvey(cli.Get("flight"), cli.Get("survey"),
+                                cli.Has("map") ? cli.Get("map") : std::string());
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }

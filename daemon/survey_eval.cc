@@ -10,6 +10,7 @@
 #include "core/tum_trajectory.h"
 #include "daemon/map_runner.h"
 #include "daemon/survey_recovery.h"
+#include "mapping/map_exports.h"
 #include "sim/map_file.h"
 
 namespace amaius {
@@ -36,7 +37,8 @@ std::optional<double> FlightClockOffsetS(const ViewList& views, const Trajectory
 }  // namespace
 
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
-                                const std::filesystem::path& survey) {
+                                const std::filesystem::path& survey,
+                                const std::filesystem::path& map_out) {
   const JournalSurvey s = SurveyFromJournal(journal::ReadJournal(survey / kJournalFile));
   const Trajectory truth = ReadTumTrajectory(flight / "groundtruth.txt");  // one pose per frame
   std::map<double, Eigen::Isometry3d> pose;
@@ -65,6 +67,10 @@ SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
   e.objects = EvaluateObjects(truth_map, ObjectsAsMapFile(mapped.map.objects()),
                               s.settings.detector.obstacle_classes);
   e.passages = EvaluatePassages(truth_map, PassagesAsMapFile(mapped.map));
+  if (!map_out.empty()) {
+    std::filesystem::create_directories(map_out);
+    WriteSurvey(mapped.map, s.meta, s.settings.mapping, map_out);
+  }
   return e;
 }
 

@@ -22,9 +22,11 @@ struct SurveyEvaluation {
   PassageMetrics passages;
 };
 
-// Throws std::runtime_error naming what cannot be read or aligned.
+// Throws std::runtime_error naming what cannot be read or aligned. With map_out, the map it
+// scores (in the ground truth's frame) is written there too, with every export.
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
-                                const std::filesystem::path& survey);
+                                const std::filesystem::path& survey,
+                                const std::filesystem::path& map_out = {});
 
 std::string FormatText(const SurveyEvaluation& evaluation);
 std::string FormatJson(const SurveyEvaluation& evaluation);
