@@ -6,7 +6,7 @@ FUZZ_SECONDS_LONG  ?= 300
 
 CMAKE_FLAGS = -G Ninja -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps models build demo test sanitize fuzz bench lint install clean
+.PHONY: all deps models build demo test test-live sanitize fuzz bench lint install clean
 
 all: build
 
@@ -30,6 +30,11 @@ demo: build models
 test: build models
 	cd $(BUILD) && ctest -j$(JOBS) --output-on-failure
 	scripts/run-fuzzers $(FUZZ_SECONDS_SHORT)
+
+# Each drone's emulator streaming the corridor's minute-long flight to a live survey, scored
+# against the mapping's SLAM + YOLO bounds (skipped in `make test`: not yet met steadily).
+test-live: build models
+	cd $(BUILD) && AMAIUS_LIVE_ACCURACY=1 ctest -R AMinuteFlight --output-on-failure
 
 # Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps

@@ -5,7 +5,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <thread>
@@ -32,7 +34,18 @@ struct DroneCase {
   std::string telemetry_port;
 };
 
+void PrintTo(const DroneCase& drone, std::ostream* out) { *out << drone.drone; }
+
 class Survey : public ::testing::TestWithParam<DroneCase> {};
+
+// The drone's emulator streaming a rendered flight for some seconds.
+FILE* StartEmulator(const DroneCase& drone, const fs::path& flight, int seconds) {
+  return popen((std::string(AMAIUS_BINARY) + " sim " + drone.drone + " --recording " +
+                flight.string() + " " + drone.emulator_ports + " --duration " +
+                std::to_string(seconds) + " --log-level warn 2>&1")
+                   .c_str(),
+               "r");
+}
 
 TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   const DroneCase& drone = GetParam();
@@ -44,10 +57,7 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
                {.drone = drone.sim_drone, .duration_s = 16}, source);
 
   const std::string amaius = AMAIUS_BINARY;
-  FILE* emulator = popen((amaius + " sim " + drone.drone + " --recording " + source.string() + " " +
-                          drone.emulator_ports + " --duration 22 --log-level warn 2>&1")
-                             .c_str(),
-                         "r");
+  FILE* emulator = StartEmulator(drone, source, 22);
   ASSERT_NE(emulator, nullptr);
   // And a lightweight client listens to its UDP telemetry.
   const fs::path datagrams = dir / "telemetry.jsonl";
@@ -117,6 +127,66 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   EXPECT_GT(journal.views.size(), 100u);
   ASSERT_TRUE(journal.survey);
   EXPECT_EQ(journal.survey->drone, drone.drone);
+}
+
+// A minute of the corridor (its whole flight) streamed live: the survey meets the mapping's
+// SLAM + YOLO bounds against the flight's ground truth, as `amaius eval survey` scores it. Not
+// yet in the default suite: a live run still misses them too often (the corridor's west chair,
+// seen a few seconds, can be lost or named a table), see the README.
+TEST_P(Survey, AMinuteFlightMeetsTheMappingBoundsLive) {
+  if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
+    GTEST_SKIP() << "a live minute's accuracy, not yet met steadily: make test-live";
+  const DroneCase& drone = GetParam();
+  const fs::path dir = fs::temp_directory_path() / ("amaius_survey_minute_" + drone.drone);
+  fs::remove_all(dir);
+  const fs::path source = dir / "flight", out = dir / "out";
+  const Scene scene =
+      LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
+  const SurveyRenderStats rendered = RenderSurvey(
+      scene, LoadCameraProfile(ResolveCameraProfilePath(drone.camera, DefaultConfigDir())),
+      {.drone = drone.sim_drone, .seed = 1}, source);
+  const int flight_s = static_cast<int>(std::ceil(rendered.duration_s));
+  ASSERT_GE(flight_s, 55);
+
+  const std::string amaius = AMAIUS_BINARY;
+  FILE* emulator = StartEmulator(drone, source, flight_s + 8);
+  ASSERT_NE(emulator, nullptr);
+  const int survey_status =
+      std::system((amaius + " survey --drone " + drone.drone + " --duration " +
+                   std::to_string(flight_s + 2) + " --out " + out.string() + " " +
+                   drone.link_ports + " --set server.port=" + drone.server_port +
+                   " --log-level warn > " + (dir / "survey.txt").string() + " 2>&1")
+                      .c_str());
+  pclose(emulator);
+  ASSERT_EQ(survey_status, 0);
+  for (const char* file : {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm",
+                           "occupancy.yaml", "map.ply", "map.geojson"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+
+  const fs::path scores = dir / "eval.json";
+  ASSERT_EQ(std::system((amaius + " eval survey --flight " + source.string() + " --survey " +
+                         out.string() + " --json > " + scores.string())
+                            .c_str()),
+            0);
+  const YAML::Node eval = YAML::LoadFile(scores.string());
+  const YAML::Node all = eval["objects"]["all"];
+  bool scored = false;
+  for (const YAML::Node& score : all["scores"]) {
+    if (score["threshold_m"].as<double>() != 0.5) continue;
+    scored = true;
+    EXPECT_GE(score["precision"].as<double>(), 0.85) << drone.drone;
+    EXPECT_GE(score["recall"].as<double>(), 0.85) << drone.drone;
+  }
+  EXPECT_TRUE(scored);
+  EXPECT_LE(eval["objects"]["duplicate_rate"].as<double>(), 0.10);
+  ASSERT_EQ(eval["passages"]["passages"].size(), 1u);
+  for (const YAML::Node& passage : eval["passages"]["passages"]) {
+    ASSERT_TRUE(passage["found"].as<bool>()) << passage["name"].as<std::string>();
+    EXPECT_LE(std::abs(passage["error_m"].as<double>()), 0.10);
+  }
+  // The trajectory is metric: the telemetry fixed the scale.
+  EXPECT_LT(eval["trajectory_se3"]["ate_m"]["rmse"].as<double>(), 0.20);
 }
 
 INSTANTIATE_TEST_SUITE_P(
