@@ -687,6 +687,22 @@ struct Corridor {
   }
 };
 
+TEST(OccupancyGrid, ARayStopsAtAFaceNotAtAStrayBeforeItButAtAThinThing) {
+  GridInput input = Corridor().Input();
+  // Two stray points 8 cm before the wall at y = 1.2 on the ray at x = 3; a thin pole of two
+  // points 0.3 m before it at x = 4.5.
+  for (const double z : {0.5, 1.0}) {
+    input.points_world.emplace_back(3.0, 1.12, z);
+    input.points_world.emplace_back(4.5, 0.9, z);
+  }
+  MappingSettings settings;
+  settings.min_points_per_cell = 1;  // every point counts
+  const OccupancyGrid grid = BuildOccupancyGrid(input, settings);
+  EXPECT_NEAR(CastRay(grid, {3.0, 0.6}, {0, 1}, 3).distance_m, 0.6, 0.005);
+  EXPECT_NEAR(CastRay(grid, {4.5, 0.6}, {0, 1}, 3).distance_m, 0.3, 0.005);
+  EXPECT_NEAR(CastRay(grid, {3.0, 0.6}, {0, -1}, 3).distance_m, 0.6, 0.005);
+}
+
 TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   GridInput input = Corridor().Input();
   // A bench against the wall, seen (points on its front and top), and a case the map has a

@@ -13,6 +13,8 @@ constexpr double kBorderM = 0.5;
 constexpr size_t kRaysPerView = 400;
 constexpr double kBelongsMarginM = 0.05;  // a point this close to an object box is its
 constexpr int kPointsToMeasureBy = 10;    // an object with fewer is measured by its footprint
+constexpr size_t kSurfacePoints = 3;      // a ray meets a surface at its third point ...
+constexpr double kSurfaceDepthM = 0.1;    // ... within this of the first
 
 cv::Point ToPoint(const Eigen::Vector2i& c) { return {c.x(), c.y()}; }
 
@@ -192,25 +194,38 @@ OccupancyGrid WithoutObject(const OccupancyGrid& grid, int object) {
 
 RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
                const Eigen::Vector2d& direction, double max_m) {
-  RayHit hit{max_m, -1};
-  // March along the ray; the nearest obstacle point within half a cell of it stops it.
+  // March along the ray, taking the obstacle points within half a cell of it; a surface stops it
+  // at the kSurfacePoints-th point from the first within kSurfaceDepthM (one stray point before
+  // a noisy face is not the face), a thin thing of fewer points at its first.
   const double tolerance = grid.cell_m / 2;
-  for (double s = 0; s <= max_m && s <= hit.distance_m + grid.cell_m; s += grid.cell_m / 2) {
+  std::vector<std::pair<double, int>> met;  // along the ray, point index
+  double first_m = max_m;
+  for (double s = 0; s <= max_m && s <= first_m + kSurfaceDepthM + grid.cell_m;
+       s += grid.cell_m / 2) {
     const Eigen::Vector2i c = grid.CellOf(origin_m + s * direction);
     if (!grid.Inside(c)) break;
     for (int y = c.y() - 1; y <= c.y() + 1; ++y) {
       for (int x = c.x() - 1; x <= c.x() + 1; ++x) {
         if (!grid.Inside({x, y})) continue;
         for (int i : grid.points_in_cell[static_cast<size_t>(y * grid.width() + x)]) {
-          const ObstaclePoint& p = grid.obstacle_points[static_cast<size_t>(i)];
-          const Eigen::Vector2d d = p.xy_m - origin_m;
+          const Eigen::Vector2d d = grid.obstacle_points[static_cast<size_t>(i)].xy_m - origin_m;
           const double along = d.dot(direction);
-          if (along < 0 || along >= hit.distance_m) continue;
+          if (along < 0 || along >= max_m) continue;
           if (std::abs(d.x() * direction.y() - d.y() * direction.x()) > tolerance) continue;
-          hit = {along, p.object};
+          met.emplace_back(along, i);
+          first_m = std::min(first_m, along);
         }
       }
     }
+  }
+  std::sort(met.begin(), met.end());
+  met.erase(std::unique(met.begin(), met.end()), met.end());  // cells are visited more than once
+  RayHit hit{max_m, -1};
+  if (!met.empty()) {
+    const bool surface =
+        met.size() >= kSurfacePoints && met[kSurfacePoints - 1].first <= first_m + kSurfaceDepthM;
+    const auto& [along, i] = met[surface ? kSurfacePoints - 1 : 0];
+    hit = {along, grid.obstacle_points[static_cast<size_t>(i)].object};
   }
   for (const ObjectVolume& object : grid.measured_by_footprint) {
     // At the box's mid-height: a footprint test.
