@@ -69,7 +69,8 @@ class ObjectMap {
     std::vector<OrientedBox> observations;
     std::vector<uint8_t> cut_sides;  // of each observation
     std::unordered_map<uint64_t, int> point_counts;
-    Eigen::Vector2d toward_cameras = Eigen::Vector2d::Zero();  // sum over its views: unit, to each
+    // Its views' unit vectors from it toward their cameras, summed.
+    Eigen::Vector2d toward_cameras = Eigen::Vector2d::Zero();
     double confidence_sum = 0;
     int contradictions = 0;
     int64_t last_frame = -1;
