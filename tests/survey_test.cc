@@ -36,6 +36,11 @@ struct DroneCase {
 
 void PrintTo(const DroneCase& drone, std::ostream* out) { *out << drone.drone; }
 
+// What a survey writes of its map when it ends.
+constexpr const char* kMapExports[] = {"report.json",   "floorplan.svg",  "floorplan.png",
+                                       "occupancy.pgm", "occupancy.yaml", "map.ply",
+                                       "map.geojson"};
+
 class Survey : public ::testing::TestWithParam<DroneCase> {};
 
 // The drone's emulator streaming a rendered flight for some seconds.
@@ -103,11 +108,9 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   EXPECT_EQ(types["snapshot"], 1);
   EXPECT_GT(types["pose"] + types["status"], 10);
 
-  for (const char* file :
-       {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm", "occupancy.yaml",
-        "map.ply", "map.geojson", "trajectory.txt", "trajectory_kf.txt", "summary.yaml"}) {
+  for (const char* file : kMapExports) EXPECT_TRUE(fs::exists(out / file)) << file;
+  for (const char* file : {"trajectory.txt", "trajectory_kf.txt", "summary.yaml"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
-  }
   EXPECT_TRUE(PlyHoldsObjects(out / "map.ply"));
   const YAML::Node report = YAML::LoadFile((out / "report.json").string());
   EXPECT_EQ(report["schema"].as<std::string>(), "amaius.report/1");
@@ -159,10 +162,7 @@ TEST_P(Survey, AMinuteFlightMeetsTheMappingBoundsLive) {
                       .c_str());
   pclose(emulator);
   ASSERT_EQ(survey_status, 0);
-  for (const char* file : {"report.json", "floorplan.svg", "floorplan.png", "occupancy.pgm",
-                           "occupancy.yaml", "map.ply", "map.geojson"}) {
-    EXPECT_TRUE(fs::exists(out / file)) << file;
-  }
+  for (const char* file : kMapExports) EXPECT_TRUE(fs::exists(out / file)) << file;
 
   const fs::path scores = dir / "eval.json";
   ASSERT_EQ(std::system((amaius + " eval survey --flight " + source.string() + " --survey " +
