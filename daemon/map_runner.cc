@@ -85,6 +85,9 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
   slam_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
                               const slam::Slam&) {
     if (options.progress) options.progress(frame.index + 1);
+    for (const slam::TrackResult& r : result.earlier)
+      if (auto view = ViewOf(r))
+        tracked.push_back(std::make_shared<const TrackedView>(std::move(*view)));
     if (auto view = ViewOf(result)) tracked.push_back(std::make_shared<const TrackedView>(std::move(*view)));
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, slam_options);

@@ -78,7 +78,8 @@ int Run(const CommandLine& cli) {
                      ? " (" + slam.last_init_failure() + ")"
                      : "");
       if (result.initialised)
-        log->info("initialised at frame {} (t {:.2f} s)", frame.index, result.t_s);
+        log->info("initialised at frame {} (t {:.2f} s), {} frames before it tracked since",
+                  frame.index, result.t_s, result.earlier.size());
       if (result.relocalised) log->info("relocalised at frame {}", frame.index);
       if (result.new_map)
         log->warn("{}: new map {} at frame {}",

@@ -93,14 +93,14 @@ void SurveyPipeline::Track() {
     const Timestamp start = Clock::Now();
     const slam::TrackResult result = slam_.Track(*frame);
     track_meter_.Done(MsSince(start));
-    std::optional<TrackedView> view = ViewOf(result);
+    for (const slam::TrackResult& earlier : result.earlier) Keep(earlier);
+    const bool tracked = Keep(result);
     {
       std::lock_guard lock(status_mutex_);
       status_.tracking = result.state == slam::TrackingState::kOk     ? "tracking"
                          : result.state == slam::TrackingState::kLost ? "lost"
                                                                       : "initialising";
       status_.metric = result.metric;
-      if (view) ++status_.frames_tracked;
       const double window_s = ToSeconds(Clock::Now() - fps_window_start_);
       if (window_s >= 1.0) {  // tracked frames per second over about the last second
         status_.tracked_fps =
@@ -109,14 +109,10 @@ void SurveyPipeline::Track() {
         fps_window_start_ = Clock::Now();
       }
     }
-    if (view) {
-      if (hooks_.on_view) hooks_.on_view(*view, result.world_from_cam);
-      {
-        std::lock_guard lock(views_mutex_);
-        views_.push_back(std::make_shared<const TrackedView>(std::move(*view)));
-      }
-      if (detecting_ && detect_.PushDropOldest(std::move(*frame))) detect_meter_.Dropped();
-    }
+    // Frames waiting for the initialisation are detected too: the map may take them later.
+    const bool may_be_mapped = tracked || result.state == slam::TrackingState::kNotInitialised;
+    if (detecting_ && may_be_mapped && detect_.PushDropOldest(std::move(*frame)))
+      detect_meter_.Dropped();
     if (hooks_.on_state && Clock::Now() - last_state >= state_period) {
       last_state = Clock::Now();
       hooks_.on_state(slam_.map_snapshot(), slam_.FrameTrajectory(), slam_.Summary());
@@ -135,6 +131,19 @@ void SurveyPipeline::Track() {
   }
   detect_.Close();
   map_inputs_.Close();
+}
+
+bool SurveyPipeline::Keep(const slam::TrackResult& result) {
+  std::optional<TrackedView> view = ViewOf(result);
+  if (!view) return false;
+  if (hooks_.on_view) hooks_.on_view(*view, result.world_from_cam);
+  {
+    std::lock_guard lock(status_mutex_);
+    ++status_.frames_tracked;
+  }
+  std::lock_guard lock(views_mutex_);
+  views_.push_back(std::make_shared<const TrackedView>(std::move(*view)));
+  return true;
 }
 
 void SurveyPipeline::Detect(const ModelFiles& model) {

@@ -104,6 +104,7 @@ class SurveyPipeline {
   };
   void Decode();
   void Track();
+  bool Keep(const slam::TrackResult& result);  // its view, where it tracked well
   void Detect(const ModelFiles& model);
   void MapLoop();
   void Rebuild(const MapInput& input);

@@ -361,6 +361,22 @@ TEST(ObjectMap, AFewViewsOfAnotherClassTouchingAWellSeenObjectAreOfIt) {
   EXPECT_EQ(classes(7, 2.47), "chair;dining table;");  // not touching it: another thing
 }
 
+TEST(ObjectMap, AFewViewsOfAnotherClassAtAWellSeenTablesCornerAreOfIt) {
+  // A table's south-west corner named a chair in a few views: the box overlaps the table's by
+  // 3 cm, its centre 0.58 m from the table's (near the table, not its centre).
+  MappingSettings settings;
+  const auto classes = [&](double chair_y_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 40; ++i) map.Add(Volume("dining table", {6.0, 1.8, 0.45}, {1.3, 0.7, 0.9}));
+    for (int i = 0; i < 8; ++i) map.Add(Volume("chair", {5.6, chair_y_m, 0.45}, {0.5, 0.2, 0.9}));
+    std::string names;
+    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
+    return names;
+  };
+  EXPECT_EQ(classes(1.38), "dining table;");
+  EXPECT_EQ(classes(1.3), "dining table;chair;");  // 5 cm from it: another thing
+}
+
 TEST(ObjectMap, TwoBoxesOfAClassThatOverlapAreOneObjectThoughEachIsWellSeen) {
   // A plant whose views fall into two clusters, 0.25 m apart and overlapping; as far apart but
   // with room between them, two plants.
@@ -494,6 +510,25 @@ TEST(ObjectMap, ABenchsEndTakenForAChairIsTheBenchAChairByATableIsNot) {
   EXPECT_EQ(classes["bench"], 1);
   EXPECT_EQ(classes["chair"], 2);
   EXPECT_EQ(classes["dining table"], 2);
+}
+
+TEST(ObjectMap, ABenchsEndSeenEndOnFromAfarIsTheBenchThoughItsTopIsLower) {
+  // The bench's west end seen end-on from afar, a thin face named a chair, its top 8 cm below
+  // that of the bench's middle; a deeper box so far below is not the bench's end.
+  MappingSettings settings;
+  const auto classes = [&](double end_depth_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 10; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      map.Add(Volume("chair", {3.76 + j, 0.28, 0.36}, {end_depth_m, 0.48, 0.72}));
+      map.Add(Volume("bench", {4.95 + j, 0.22, 0.4}, {0.6, 0.47, 0.8}));
+    }
+    std::string names;
+    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
+    return names;
+  };
+  EXPECT_EQ(classes(0.1), "bench;");
+  EXPECT_EQ(classes(0.3), "chair;bench;");
 }
 
 TEST(ObjectMap, ABoxEndsAtTheFacesItsPointsShowTheCameras) {

@@ -29,6 +29,7 @@ constexpr double kFootprintReachM = 2.0;  // from an object's first view: room f
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
 constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one object's parts
+constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
 // direction toward the cameras points this far out along the line from the other box.
 constexpr double kOwnSideMin = 0.5;
@@ -286,8 +287,7 @@ void ObjectMap::Observe(const MapObservation& observation) {
 
 std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
                                                  const ObjectVolume& b) const {
-  if (a.class_name == b.class_name || std::abs(a.box.Top() - b.box.Top()) > kSameTopM)
-    return std::nullopt;
+  if (a.class_name == b.class_name) return std::nullopt;
   const std::optional<OrientedBox> both = EndsOfOne(a.box, b.box);
   if (!both) return std::nullopt;
   const bool fits_a = FitsClassFootprint(*both, a.class_name, settings_);
@@ -298,6 +298,18 @@ std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
   // Not in the class of a few confused views beside a well-seen object.
   if (static_cast<size_t>(end.appearances) >= kOutvoted * static_cast<size_t>(whole.appearances))
     return std::nullopt;
+  // Their tops level; less so for an end seen end-on, a thin face in line (seen from afar).
+  const Eigen::Vector2d along =
+      both->size_m.x() >= both->size_m.y()
+          ? Eigen::Vector2d(std::cos(both->yaw_rad), std::sin(both->yaw_rad))
+          : Eigen::Vector2d(-std::sin(both->yaw_rad), std::cos(both->yaw_rad));
+  double low = INFINITY, high = -INFINITY;
+  for (const Eigen::Vector3d& corner : end.box.Corners()) {
+    low = std::min(low, corner.head<2>().dot(along));
+    high = std::max(high, corner.head<2>().dot(along));
+  }
+  const bool end_on = high - low <= kEndOnDepthM;
+  if (std::abs(a.box.Top() - b.box.Top()) > (end_on ? kEndOnTopM : kSameTopM)) return std::nullopt;
   return whole.class_name;
 }
 
@@ -367,7 +379,12 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
   // interpenetrate).
   const bool outvoted = whole.appearances >= static_cast<int>(kOutvoted) * part.appearances;
   const bool same_class = part.class_name == whole.class_name;
-  const bool near = (a.centre_m - b.centre_m).norm() < kSameObjectM;
+  // Near: within the match distance of its centre, or of its box for another class (a few
+  // confused views of a big thing's corner are far from its centre).
+  const bool near =
+      same_class ? (a.centre_m - b.centre_m).norm() < kSameObjectM
+                 : a.Contains(Eigen::Vector3d(b.centre_m.x(), b.centre_m.y(), a.centre_m.z()),
+                              kSameObjectM);
   // Whatever the classes, a box mostly inside another is the same thing seen twice.
   const double overlap_m3 = BoxIntersection(a, b);
   const bool inside = overlap_m3 >= kInsideShare * std::min(a.Volume(), b.Volume());

@@ -221,7 +221,7 @@ TrackResult Slam::Track(const Frame& frame) {
     result.new_map = true;
   }
   const TrackingState before = tracker_.state();
-  const TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
+  TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
   size_t untrusted_frames = 0;
   if (outcome.contradicted_since_s) {
     // What this map tracked since then was placed at a wrong scale: not kept, and a new map.
@@ -254,32 +254,27 @@ TrackResult Slam::Track(const Frame& frame) {
   result.map_index = static_cast<int>(maps_.size()) - 1;
   if (outcome.state == TrackingState::kOk) {
     std::lock_guard lock(map.mutex);
-    // The mapper may have moved the map (a scale correction) since the tracker let go of it.
-    for (uint64_t g = tracker_.seen_generation(); g < map.generation(); ++g)
-      tracking.cam_from_world =
-          TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
-    // The frame's pose as tracked now.
-    result.has_pose = true;
-    result.world_from_cam = tracking.cam_from_world.inverse();
-    result.metric = map.metric;
-    for (size_t i = 0; i < tracking.points.size(); ++i) {
-      const MapPoint* p = tracking.points[i];
-      if (p == nullptr || p->bad) continue;
-      const cv::Point2f& px = tracking.features.distorted_px[i];
-      result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
+    if (!outcome.tracked_before.empty()) {
+      KeyFrame* first = map.KeyFrames().front();
+      for (TrackingFrame& waited : outcome.tracked_before) {
+        TrackResult& earlier = result.earlier.emplace_back();
+        earlier.frame_index = waited.index;
+        earlier.t_s = waited.t_s;
+        earlier.state = TrackingState::kOk;
+        earlier.map_index = result.map_index;
+        Record(map, waited, first, earlier);
+      }
     }
     // The trajectory entry follows the newest keyframe, its neighbour in time: the tracker's
     // reference, the keyframe sharing the most points, may come from an earlier pass over the
     // same place, which closing the loop moves by another correction.
-    KeyFrame* reference = tracker_.last_keyframe();
-    if (reference != nullptr)
-      frames_.push_back({result.t_s, maps_.size() - 1, reference,
-                         tracking.cam_from_world * reference->CamFromWorld().inverse(),
-                         map.generation()});
+    Record(map, tracking, tracker_.last_keyframe(), result);
   }
 
   std::lock_guard lock(summary_mutex_);
   ++summary_.frames;
+  summary_.tracked += static_cast<int64_t>(result.earlier.size());
+  summary_.before_initialisation -= static_cast<int64_t>(result.earlier.size());
   summary_.tracking_ms.push_back(result.tracking_ms);
   if (outcome.relocalised) ++summary_.relocalisations;
   summary_.relocalisations_refused = tracker_.relocalisations_refused();
@@ -299,6 +294,27 @@ TrackResult Slam::Track(const Frame& frame) {
   else
     ++summary_.before_initialisation;
   return result;
+}
+
+void Slam::Record(const Map& map, TrackingFrame& tracking, KeyFrame* reference,
+                  TrackResult& result) {
+  // The mapper may have moved the map (a scale correction) since the tracker let go of it.
+  for (uint64_t g = tracker_.seen_generation(); g < map.generation(); ++g)
+    tracking.cam_from_world =
+        TransformCamFromWorld(tracking.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
+  result.has_pose = true;
+  result.world_from_cam = tracking.cam_from_world.inverse();
+  result.metric = map.metric;
+  for (size_t i = 0; i < tracking.points.size(); ++i) {
+    const MapPoint* p = tracking.points[i];
+    if (p == nullptr || p->bad) continue;
+    const cv::Point2f& px = tracking.features.distorted_px[i];
+    result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
+  }
+  if (reference != nullptr)
+    frames_.push_back({result.t_s, maps_.size() - 1, reference,
+                       tracking.cam_from_world * reference->CamFromWorld().inverse(),
+                       map.generation()});
 }
 
 TelemetryTerms Slam::Telemetry() const {

@@ -38,6 +38,9 @@ struct TrackResult {
   bool metric = false;  // the map has a metric, gravity-aligned frame
   int map_index = 0;
   double tracking_ms = 0;
+  // At initialisation: the frames before this one from its first view on, tracked only now
+  // (oldest first). They are in the trajectory as any tracked frame.
+  std::vector<TrackResult> earlier;
 };
 
 struct ScaleRecord {
@@ -116,6 +119,9 @@ class Slam {
                                                                   double to_t_s) const;
   std::optional<MeasuredHeight> MeasuredHeightAt(double t_s) const;
   std::optional<MeasuredHeading> MeasuredHeadingAt(double t_s) const;
+  // A tracked frame's pose and points into `result`, and its trajectory entry, which follows
+  // `reference`; under map.mutex.
+  void Record(const Map& map, TrackingFrame& tracking, KeyFrame* reference, TrackResult& result);
   void StartNewMap();
   void EmptyCurrentMap();    // a fresh map in its place (the mapper idle)
   void DiscardCurrentMap();  // its frames and keyframes, and tracking starts over in its place

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <tuple>
 
 #include "slam/bundle_adjustment.h"
 #include "slam/matcher.h"
@@ -12,6 +13,7 @@ namespace {
 
 constexpr double kMotionSearchRadiusPx = 15;  // ORB-SLAM's monocular window
 constexpr double kInitWindowPx = 100;
+constexpr size_t kMaxWaitingFrames = 150;  // 5 s at 30 fps: about 15 MB of features
 
 MapPoint* Current(MapPoint* point) {
   while (point != nullptr && point->bad && point->replaced_by != nullptr)
@@ -47,6 +49,7 @@ Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbE
 void Tracker::Reset() {
   state_ = TrackingState::kNotInitialised;
   init_reference_.reset();
+  waiting_.clear();
   velocity_.reset();
   reference_ = last_keyframe_ = nullptr;
   local_keyframes_.clear();
@@ -130,10 +133,8 @@ void Tracker::FollowMapTransforms(Map& map) {
 TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   TrackingOutcome outcome;
   if (!init_reference_ || static_cast<int>(frame.features.size()) <= init_settings_.min_matches) {
-    if (static_cast<int>(frame.features.size()) > init_settings_.min_matches) {
-      init_reference_ = frame;
-      init_predicted_px_ = frame.features.points_px;
-    }
+    if (static_cast<int>(frame.features.size()) > init_settings_.min_matches)
+      RestartInitialisation(frame);
     return outcome;
   }
   const MatchContext context{camera_, orb_};
@@ -142,8 +143,7 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
                                               init_predicted_px_, matches, kInitWindowPx);
   if (matched < init_settings_.min_matches) {
     last_init_failure_ = "too few matches (" + std::to_string(matched) + ")";
-    init_reference_ = frame;
-    init_predicted_px_ = frame.features.points_px;
+    RestartInitialisation(frame);
     return outcome;
   }
   std::vector<Eigen::Vector2d> px1, px2;
@@ -157,6 +157,7 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   const InitialisationOutcome attempt = ReconstructTwoViews(camera_, px1, px2, init_settings_);
   if (!attempt.reconstruction) {
     last_init_failure_ = attempt.reason;
+    if (waiting_.size() < kMaxWaitingFrames) waiting_.push_back(frame);
     return outcome;
   }
   std::lock_guard lock(map.mutex);
@@ -177,8 +178,7 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   const double median_depth = first->MedianDepth();
   if (median_depth <= 0 || second->TrackedPoints(1) < init_settings_.min_triangulated) {
     last_init_failure_ = "too few points after bundle adjustment";
-    init_reference_ = frame;
-    init_predicted_px_ = frame.features.points_px;
+    RestartInitialisation(frame);
     outcome.discard_map = true;
     return outcome;
   }
@@ -187,6 +187,7 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   normalise.scale = 1 / median_depth;
   map.Transform(normalise);
   seen_generation_ = map.generation();
+  outcome.tracked_before = TrackWaitingFrames(map, *first);
 
   frame.cam_from_world = second->cam_from_world;
   frame.ResetMatches();
@@ -202,6 +203,37 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   outcome.keyframe = true;
   outcome.inliers = second->TrackedPoints(1);
   return outcome;
+}
+
+void Tracker::RestartInitialisation(const TrackingFrame& reference) {
+  init_reference_ = reference;
+  init_predicted_px_ = reference.features.points_px;
+  waiting_.clear();
+}
+
+std::vector<TrackingFrame> Tracker::TrackWaitingFrames(const Map& map, const KeyFrame& first) {
+  std::vector<TrackingFrame> tracked;
+  std::vector<std::tuple<MapPoint*, int, int>> counts;
+  for (MapPoint* p : map.Points()) counts.emplace_back(p, p->visible, p->found);
+  last_ = *init_reference_;
+  last_.points = first.points;
+  last_.outlier.assign(last_.points.size(), 0);
+  last_.cam_from_world = first.cam_from_world;
+  tracked.push_back(last_);                   // the first keyframe's own frame
+  velocity_ = Eigen::Isometry3d::Identity();  // it hovered or crept: too little parallax
+  centre_prior_.reset();
+  for (TrackingFrame& frame : waiting_) {
+    frame.ResetMatches();
+    if (!TrackWithMotionModel(frame) || !TrackLocalMap(frame)) break;
+    DiscardOutliers(frame);
+    velocity_ = frame.cam_from_world * last_.cam_from_world.inverse();
+    last_ = frame;
+    tracked.push_back(std::move(frame));
+  }
+  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
+  waiting_.clear();
+  velocity_.reset();
+  return tracked;
 }
 
 bool Tracker::TrackWithMotionModel(TrackingFrame& frame) {

@@ -29,6 +29,9 @@ struct TrackingOutcome {
   // trusted, and a new map is due.
   std::optional<double> contradicted_since_s;
   int inliers = 0;
+  // At initialisation: the first view's frame and the frames after it, which waited for
+  // parallax, tracked now from the first keyframe on (oldest first, up to one that fails).
+  std::vector<TrackingFrame> tracked_before;
 };
 
 class Tracker {
@@ -65,6 +68,10 @@ class Tracker {
  private:
   void FollowMapTransforms(Map& map);
   TrackingOutcome Initialise(Map& map, TrackingFrame& frame);
+  void RestartInitialisation(const TrackingFrame& reference);
+  // The waiting frames, from the first keyframe on with the constant-velocity model; the map's
+  // points are left as they were (their found / visible counts, which cull them).
+  std::vector<TrackingFrame> TrackWaitingFrames(const Map& map, const KeyFrame& first);
   bool TrackWithMotionModel(TrackingFrame& frame);
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(TrackingFrame& frame);
@@ -90,6 +97,7 @@ class Tracker {
   TrackingState state_ = TrackingState::kNotInitialised;
   std::optional<TrackingFrame> init_reference_;
   std::vector<Eigen::Vector2d> init_predicted_px_;
+  std::vector<TrackingFrame> waiting_;  // since init_reference_, not initialised
   std::string last_init_failure_;
   TrackingFrame last_;
   std::optional<Eigen::Isometry3d> velocity_;  // cam_now_from_cam_last

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 
@@ -118,6 +119,49 @@ TEST(SlamOnSimulatedFlight, IsMetricAndGravityAligned) {
   for (size_t i = 0; i < a.frames.size(); ++i)
     ASSERT_TRUE(a.frames[i].world_from_cam.matrix() == b.frames[i].world_from_cam.matrix())
         << "frame " << i;
+  fs::remove_all(dir);
+}
+
+TEST(SlamOnSimulatedFlight, PlacesTheFramesThatWaitedForParallaxOnceItHasAMap) {
+  const fs::path dir = TempDir("waiting");
+  RenderLabFlight(1, 8, dir);  // it hovers 2 s, then moves
+  int64_t initialised_frame = -1;
+  std::vector<int64_t> earlier;
+  SlamRunOptions options;
+  options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
+    if (!result.initialised) return;
+    initialised_frame = frame.index;
+    for (const slam::TrackResult& e : result.earlier) {
+      earlier.push_back(e.frame_index);
+      EXPECT_TRUE(e.has_pose);
+      EXPECT_GE(e.points.size(), 50u) << "frame " << e.frame_index;
+    }
+  };
+  const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), options);
+  ASSERT_GT(initialised_frame, 30);
+  // The first view's frame and every one after it, in order.
+  ASSERT_FALSE(earlier.empty());
+  for (size_t i = 1; i < earlier.size(); ++i) EXPECT_EQ(earlier[i], earlier[i - 1] + 1);
+  EXPECT_EQ(earlier.back(), initialised_frame - 1);
+  EXPECT_EQ(run.summary.before_initialisation, earlier.front());
+  EXPECT_EQ(run.summary.tracked + run.summary.lost, run.summary.frames - earlier.front());
+  // In the trajectory, and placed as well as the frames after them.
+  const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+  const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
+  const double initialised_t_s = run.summary.initialised_t_s;
+  int before = 0;
+  for (const StampedPose& estimate : run.frames) {
+    if (estimate.t_s >= initialised_t_s) break;
+    ++before;
+    const auto nearest = std::min_element(truth.begin(), truth.end(), [&](auto& a, auto& b) {
+      return std::abs(a.t_s - estimate.t_s) < std::abs(b.t_s - estimate.t_s);
+    });
+    const Eigen::Vector3d placed =
+        sim3.ground_truth_from_estimate * Eigen::Vector3d(estimate.world_from_cam.translation());
+    EXPECT_LT((placed - nearest->world_from_cam.translation()).norm(), 0.03)
+        << "t " << estimate.t_s;
+  }
+  EXPECT_EQ(before, static_cast<int>(earlier.size()));
   fs::remove_all(dir);
 }
 
