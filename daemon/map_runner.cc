@@ -85,10 +85,12 @@ SurveyMap MapWithSlam(const std::filesystem::path& dir, const Settings& settings
   slam_options.on_frame = [&](const Frame& frame, const slam::TrackResult& result,
                               const slam::Slam&) {
     if (options.progress) options.progress(frame.index + 1);
-    for (const slam::TrackResult& r : result.earlier)
+    const auto keep = [&](const slam::TrackResult& r) {
       if (auto view = ViewOf(r))
         tracked.push_back(std::make_shared<const TrackedView>(std::move(*view)));
-    if (auto view = ViewOf(result)) tracked.push_back(std::make_shared<const TrackedView>(std::move(*view)));
+    };
+    for (const slam::TrackResult& earlier : result.earlier) keep(earlier);
+    keep(result);
   };
   const SlamRun run = RunSlamOnRecording(dir, settings, camera, slam_options);
   warnings.insert(warnings.end(), run.input_errors.begin(), run.input_errors.end());
