@@ -299,16 +299,11 @@ std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
   if (static_cast<size_t>(end.appearances) >= kOutvoted * static_cast<size_t>(whole.appearances))
     return std::nullopt;
   // Their tops level; less so for an end seen end-on, a thin face in line (seen from afar).
-  const Eigen::Vector2d along =
-      both->size_m.x() >= both->size_m.y()
-          ? Eigen::Vector2d(std::cos(both->yaw_rad), std::sin(both->yaw_rad))
-          : Eigen::Vector2d(-std::sin(both->yaw_rad), std::cos(both->yaw_rad));
-  double low = INFINITY, high = -INFINITY;
-  for (const Eigen::Vector3d& corner : end.box.Corners()) {
-    low = std::min(low, corner.head<2>().dot(along));
-    high = std::max(high, corner.head<2>().dot(along));
-  }
-  const bool end_on = high - low <= kEndOnDepthM;
+  const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
+  const auto end_corners = end.box.Corners();
+  const bool end_on =
+      BoundingBox(end_corners.data(), end_corners.size(), both->yaw_rad).size_m(along) <=
+      kEndOnDepthM;
   if (std::abs(a.box.Top() - b.box.Top()) > (end_on ? kEndOnTopM : kSameTopM)) return std::nullopt;
   return whole.class_name;
 }
