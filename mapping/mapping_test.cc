@@ -531,6 +531,35 @@ TEST(ObjectMap, ABenchsEndSeenEndOnFromAfarIsTheBenchThoughItsTopIsLower) {
   EXPECT_EQ(classes(0.3), "chair;bench;");
 }
 
+TEST(ObjectMap, ATablesEndsNamedAChairAndASuitcaseAreTheTable) {
+  // A table 1.3 m long seen end-on from the west (a face most views name a chair, some a
+  // table) and, for a few views with little confidence, from the east (named a suitcase, too
+  // few to be reported on its own). Together they are the table their views also voted for;
+  // without those votes, or with the ends' tops apart, they stay what they were.
+  MappingSettings settings;
+  const auto objects = [&](int table_every, double east_top_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 40; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      map.Add(Volume(table_every && i % table_every == 0 ? "dining table" : "chair",
+                     {5.45 + j, 1.78, 0.47}, {0.3, 0.75, 0.8}));
+    }
+    for (int i = 0; i < 12; ++i) {
+      ObjectVolume east = Volume("suitcase", {6.47, 1.78, east_top_m - 0.4}, {0.3, 0.75, 0.8});
+      east.confidence = 0.3;  // 0.3 (1 - exp(-12 / 5)) = 0.27: under min_confidence
+      map.Add(east);
+    }
+    std::string found;
+    for (const ObjectVolume& o : map.Objects({}).objects) {
+      found += o.class_name + (o.box.size_m.x() > 1.2 ? " whole;" : ";");
+    }
+    return found;
+  };
+  EXPECT_EQ(objects(3, 0.87), "dining table whole;");
+  EXPECT_EQ(objects(0, 0.87), "chair;");
+  EXPECT_EQ(objects(3, 1.0), "chair;");
+}
+
 TEST(ObjectMap, ABoxEndsAtTheFacesItsPointsShowTheCameras) {
   // A table at y 0.2 to 1.0 against a wall, seen from the room to its north: the views' boxes
   // reach 0.25 m past its north face (where two views at an angle meet); its points are on

@@ -285,27 +285,37 @@ void ObjectMap::Observe(const MapObservation& observation) {
   }
 }
 
-std::optional<std::string> ObjectMap::PartsClass(const ObjectVolume& a,
-                                                 const ObjectVolume& b) const {
-  if (a.class_name == b.class_name) return std::nullopt;
-  const std::optional<OrientedBox> both = EndsOfOne(a.box, b.box);
+std::optional<std::string> ObjectMap::PartsClass(const Tracked& a, const Tracked& b) const {
+  const ObjectVolume& a_object = a.estimate;
+  const ObjectVolume& b_object = b.estimate;
+  if (a_object.class_name == b_object.class_name) return std::nullopt;
+  const std::optional<OrientedBox> both = EndsOfOne(a_object.box, b_object.box);
   if (!both) return std::nullopt;
-  const bool fits_a = FitsClassFootprint(*both, a.class_name, settings_);
-  const bool fits_b = FitsClassFootprint(*both, b.class_name, settings_);
-  if (fits_a == fits_b) return std::nullopt;
-  const ObjectVolume& whole = fits_a ? a : b;
-  const ObjectVolume& end = fits_a ? b : a;
-  // Not in the class of a few confused views beside a well-seen object.
-  if (static_cast<size_t>(end.appearances) >= kOutvoted * static_cast<size_t>(whole.appearances))
+  // Two things each of its own class side by side, not one.
+  if (FitsClassFootprint(*both, a_object.class_name, settings_) &&
+      FitsClassFootprint(*both, b_object.class_name, settings_))
     return std::nullopt;
-  // Their tops level; less so for an end seen end-on, a thin face in line (seen from afar).
+  // The class their views voted for most that the whole keeps to, if it holds a class's share of
+  // their votes (not the class of a few confused views beside a well-seen object).
+  std::map<std::string, double> votes = a.class_votes;
+  for (const auto& [class_name, vote] : b.class_votes) votes[class_name] += vote;
+  const std::pair<const std::string, double>* best = nullptr;
+  for (const auto& vote : votes) {
+    if (FitsClassFootprint(*both, vote.first, settings_) && (!best || vote.second > best->second))
+      best = &vote;
+  }
+  if (!best || VoteShare(votes, best->first) < kClassShareMin) return std::nullopt;
+  // Their tops level; less so where one is a thin face in line (an end seen end-on from afar).
   const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
-  const auto end_corners = end.box.Corners();
+  const auto depth_along = [&](const OrientedBox& box) {
+    const auto corners = box.Corners();
+    return BoundingBox(corners.data(), corners.size(), both->yaw_rad).size_m(along);
+  };
   const bool end_on =
-      BoundingBox(end_corners.data(), end_corners.size(), both->yaw_rad).size_m(along) <=
-      kEndOnDepthM;
-  if (std::abs(a.box.Top() - b.box.Top()) > (end_on ? kEndOnTopM : kSameTopM)) return std::nullopt;
-  return whole.class_name;
+      std::min(depth_along(a_object.box), depth_along(b_object.box)) <= kEndOnDepthM;
+  if (std::abs(a_object.box.Top() - b_object.box.Top()) > (end_on ? kEndOnTopM : kSameTopM))
+    return std::nullopt;
+  return best->first;
 }
 
 void ObjectMap::TrimToFaces(Tracked& object,
@@ -395,7 +405,7 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
                                                 part_object.toward_cameras)) {
     ends = EndsOfOne(a, b, 1.0);
   }
-  const std::optional<std::string> parts_class = PartsClass(whole, part);
+  const std::optional<std::string> parts_class = PartsClass(whole_object, part_object);
   if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
     whole.box = *ends;
   } else if (parts_class) {
@@ -409,6 +419,8 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
     if (!same_class && !outvoted) return false;
   }
   whole.appearances += part.appearances;
+  for (const auto& [class_name, vote] : part_object.class_votes)
+    whole_object.class_votes[class_name] += vote;
   whole_object.toward_cameras += part_object.toward_cameras;
   whole.first_seen_s = std::min(whole.first_seen_s, part.first_seen_s);
   whole.last_seen_s = std::max(whole.last_seen_s, part.last_seen_s);
@@ -428,14 +440,15 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     copy.estimate.confidence = Confidence(copy);
     if (static_cast<int>(copy.observations.size()) < settings_.min_observations) continue;
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
-    const double min_confidence =
-        WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
-    if (copy.estimate.confidence < min_confidence) continue;
     if (FloatsAboveTheFloor(copy.estimate)) continue;
     // Not of its class's size (a wall's picture taken for a vase): not an object of the map.
     if (!ValidObject(copy.estimate, settings_) ||
         !FitsClassFootprint(copy.estimate.box, copy.estimate.class_name, settings_))
       continue;
+    // One seen with too little confidence is not reported, but may be part of one that is.
+    const double min_confidence =
+        WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
+    copy.confident = copy.estimate.confidence >= min_confidence;
     if (map.positions) TrimToFaces(copy, *map.positions);
     kept.push_back(std::move(copy));
   }
@@ -448,7 +461,7 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
   for (bool merged = true; merged;) {
     merged = false;
     for (size_t i = 0; i < kept.size(); ++i) {
-      if (absorbed[i]) continue;
+      if (absorbed[i] || !kept[i].confident) continue;
       for (size_t j = i + 1; j < kept.size(); ++j) {
         if (absorbed[j] || !Absorbs(kept[i], kept[j])) continue;
         absorbed[j] = 1;
@@ -457,7 +470,7 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     }
   }
   for (size_t i = 0; i < kept.size(); ++i) {
-    if (absorbed[i]) continue;
+    if (absorbed[i] || !kept[i].confident) continue;
     ObjectVolume object = kept[i].estimate;
     object.id = static_cast<int>(result.objects.size());
     object.point_ids.clear();

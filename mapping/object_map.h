@@ -11,8 +11,9 @@
 // and so are objects of a floor-standing class (a chair, a toilet) whose underside floats above the
 // floor, and objects outside their class's size limits. At the end a box mostly inside another
 // is of it, whatever the classes, and two boxes of a class with a length limit that together
-// keep to it are one (a table's two ends, each seen from its own side as a thin box). An object
-// an earlier map reported stays reported down to a lower confidence (hysteresis).
+// keep to it are one (a table's two ends, each seen from its own side as a thin box); an object
+// seen with too little confidence to be reported may still be such a part of one that is. An
+// object an earlier map reported stays reported down to a lower confidence (hysteresis).
 #pragma once
 
 #include <map>
@@ -76,6 +77,7 @@ class ObjectMap {
     int64_t last_frame = -1;
     int stale = 0;                  // observations added since the estimate was last recomputed
     Eigen::Vector2d low_m, high_m;  // as filed in the grid
+    bool confident = true;          // enough to be reported; else at most part of another
   };
   void Absorb(Tracked& object, const ObjectVolume& volume);
   void Recompute(Tracked& object, std::optional<double> room_yaw_rad = std::nullopt) const;
@@ -88,10 +90,10 @@ class ObjectMap {
   // points do.
   void TrimToFaces(Tracked& object,
                    const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
-  // Two boxes of other classes in line, their tops level, that together are an object of one of
-  // the classes and too long for the other: that class, whose object's end the other is (a
-  // bench's end seen end-on and taken for a chair).
-  std::optional<std::string> PartsClass(const ObjectVolume& a, const ObjectVolume& b) const;
+  // Two boxes of other classes in line, their tops level, that together are an object of a class
+  // their views voted for and too long for at least one's class: that class (a bench's end seen
+  // end-on and taken for a chair; a table's two ends, one taken for a chair, one for a suitcase).
+  std::optional<std::string> PartsClass(const Tracked& a, const Tracked& b) const;
   // At the final merge: whether the better-seen whole takes in part (a duplicate, a confused
   // detection of it, its other end), growing or renaming it to do so.
   bool Absorbs(Tracked& whole, const Tracked& part) const;
