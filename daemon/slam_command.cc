@@ -78,8 +78,9 @@ int Run(const CommandLine& cli) {
                      ? " (" + slam.last_init_failure() + ")"
                      : "");
       if (result.initialised)
-        log->info("initialised at frame {} (t {:.2f} s), {} frames before it tracked since",
-                  frame.index, result.t_s, result.earlier.size());
+        log->info("initialised at frame {} (t {:.2f} s); {} frames before it placed too, from {}",
+                  frame.index, result.t_s, result.earlier.size(),
+                  result.earlier.empty() ? frame.index : result.earlier.front().frame_index);
       if (result.relocalised) log->info("relocalised at frame {}", frame.index);
       if (result.new_map)
         log->warn("{}: new map {} at frame {}",

@@ -24,10 +24,16 @@ ViewMapping MapTrackedViews(const ViewList& views,
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : frames) pose[p.t_s] = p.world_from_cam;
 
+  // A frame placed again (by a later map, after the one that held it was discarded): as last
+  // placed.
+  std::unordered_map<int64_t, const TrackedView*> latest;
+  for (const auto& shared : views) latest[shared->index] = shared.get();
+
   ViewMapping result;
   SurveyMapper mapper(camera, settings);
   for (const auto& shared : views) {
     const TrackedView& view = *shared;
+    if (latest[view.index] != &view) continue;
     const auto found = pose.find(view.t_s);
     if (found == pose.end()) {
       ++result.views_skipped;

@@ -161,17 +161,32 @@ void Slam::EmptyCurrentMap() {
 void Slam::DiscardCurrentMap() {
   mapper_.WaitIdle();
   const size_t index = maps_.size() - 1;
-  const size_t frames =
-      std::erase_if(frames_, [&](const FrameRecord& r) { return r.map == index; });
+  std::lock_guard lock(summary_mutex_);
+  const size_t frames = std::erase_if(frames_, [&](const FrameRecord& r) {
+    if (r.map != index) return false;
+    --summary_.tracked;
+    CountUnplaced(r.index, &SlamSummary::lost);
+    return true;
+  });
   ModuleLogger("slam")->warn(
       "map {} discarded: its path does not fit the telemetry's ({} frames, {} keyframes)", index,
       frames, maps_.back()->Counters().keyframes);
   EmptyCurrentMap();
-  tracker_.Reset();
+  tracker_.ForgetMap();
   scale_total_ = 1;
   current_map_misshapen_ = false;  // the flag was the discarded map's
-  std::lock_guard lock(summary_mutex_);
   ++summary_.young_maps_discarded;
+}
+
+void Slam::CountUnplaced(int64_t frame_index, int64_t SlamSummary::*count) {
+  ++(summary_.*count);
+  counted_in_[frame_index] = count;
+  // Well past the frames the tracker holds: they will not be placed.
+  constexpr int64_t kCountsKeptFrames = 600;
+  if (counted_in_.size() > static_cast<size_t>(kCountsKeptFrames)) {
+    std::erase_if(counted_in_,
+                  [&](const auto& entry) { return entry.first < frame_index - kCountsKeptFrames; });
+  }
 }
 
 void Slam::StartNewMap() {
@@ -222,13 +237,18 @@ TrackResult Slam::Track(const Frame& frame) {
   }
   const TrackingState before = tracker_.state();
   TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
-  size_t untrusted_frames = 0;
   if (outcome.contradicted_since_s) {
     // What this map tracked since then was placed at a wrong scale: not kept, and a new map.
     const size_t map_index = maps_.size() - 1;
-    untrusted_frames = std::erase_if(frames_, [&](const FrameRecord& r) {
-      return r.map == map_index && r.t_s >= *outcome.contradicted_since_s;
-    });
+    {
+      std::lock_guard lock(summary_mutex_);
+      std::erase_if(frames_, [&](const FrameRecord& r) {
+        if (r.map != map_index || r.t_s < *outcome.contradicted_since_s) return false;
+        --summary_.tracked;
+        CountUnplaced(r.index, &SlamSummary::lost);
+        return true;
+      });
+    }
     {
       std::lock_guard lock(maps_.back()->mutex);
       maps_.back()->scale_contradicted = true;
@@ -273,8 +293,13 @@ TrackResult Slam::Track(const Frame& frame) {
 
   std::lock_guard lock(summary_mutex_);
   ++summary_.frames;
-  summary_.tracked += static_cast<int64_t>(result.earlier.size());
-  summary_.before_initialisation -= static_cast<int64_t>(result.earlier.size());
+  for (const TrackResult& earlier : result.earlier) {
+    const auto counted = counted_in_.find(earlier.frame_index);
+    if (counted == counted_in_.end()) continue;  // counted long ago: it stays so
+    --(summary_.*counted->second);
+    ++summary_.tracked;
+    counted_in_.erase(counted);
+  }
   summary_.tracking_ms.push_back(result.tracking_ms);
   if (outcome.relocalised) ++summary_.relocalisations;
   summary_.relocalisations_refused = tracker_.relocalisations_refused();
@@ -282,17 +307,13 @@ TrackResult Slam::Track(const Frame& frame) {
     summary_.initialised_frame = frame.index;
     summary_.initialised_t_s = result.t_s;
   }
-  if (outcome.contradicted_since_s) {
-    ++summary_.scale_contradictions;
-    summary_.tracked -= static_cast<int64_t>(untrusted_frames);
-    summary_.lost += static_cast<int64_t>(untrusted_frames);
-  }
+  if (outcome.contradicted_since_s) ++summary_.scale_contradictions;
   if (outcome.state == TrackingState::kOk)
     ++summary_.tracked;
   else if (outcome.state == TrackingState::kLost || before != TrackingState::kNotInitialised)
-    ++summary_.lost;
+    CountUnplaced(frame.index, &SlamSummary::lost);
   else
-    ++summary_.before_initialisation;
+    CountUnplaced(frame.index, &SlamSummary::before_initialisation);
   return result;
 }
 
@@ -312,7 +333,7 @@ void Slam::Record(const Map& map, TrackingFrame& tracking, KeyFrame* reference,
     result.points.push_back({p->id, p->position_world, Eigen::Vector2d(px.x, px.y)});
   }
   if (reference != nullptr)
-    frames_.push_back({result.t_s, maps_.size() - 1, reference,
+    frames_.push_back({result.frame_index, result.t_s, maps_.size() - 1, reference,
                        tracking.cam_from_world * reference->CamFromWorld().inverse(),
                        map.generation()});
 }

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "core/camera_profile.h"
@@ -145,6 +146,7 @@ class Slam {
   Eigen::Vector2d velocity_bias_m_s_ = Eigen::Vector2d::Zero();
 
   struct FrameRecord {
+    int64_t index;
     double t_s;
     size_t map;
     KeyFrame* reference;
@@ -158,6 +160,11 @@ class Slam {
   std::vector<FrameRecord> frames_;
   mutable std::mutex summary_mutex_;
   SlamSummary summary_;
+  // The frames not counted as tracked that the tracker may still place (it holds the last few
+  // seconds'), by index: the count each is in.
+  std::unordered_map<int64_t, int64_t SlamSummary::*> counted_in_;
+  // A frame that no map holds, counted in `count`; counted again as tracked once it is placed.
+  void CountUnplaced(int64_t frame_index, int64_t SlamSummary::*count);
   std::atomic<double> scale_total_{1};  // written by the mapping thread
 };
 

@@ -13,7 +13,9 @@ namespace {
 
 constexpr double kMotionSearchRadiusPx = 15;  // ORB-SLAM's monocular window
 constexpr double kInitWindowPx = 100;
-constexpr size_t kMaxWaitingFrames = 150;  // 5 s at 30 fps: about 15 MB of features
+// Frames kept to track once a map exists: 5 s at 30 fps each way, about 15 MB of features.
+constexpr size_t kMaxWaitingFrames = 150;
+constexpr double kMaxFrameGapS = 1.0;  // the constant-velocity model knows nothing across it
 
 MapPoint* Current(MapPoint* point) {
   while (point != nullptr && point->bad && point->replaced_by != nullptr)
@@ -48,8 +50,11 @@ Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbE
 
 void Tracker::Reset() {
   state_ = TrackingState::kNotInitialised;
+  if (init_reference_) Unplace(std::move(*init_reference_));
+  for (TrackingFrame& frame : waiting_) Unplace(std::move(frame));
   init_reference_.reset();
   waiting_.clear();
+  placed_.clear();
   velocity_.reset();
   reference_ = last_keyframe_ = nullptr;
   local_keyframes_.clear();
@@ -69,7 +74,6 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
   for (auto& p : last_.points) p = Current(p);
   if (reference_ != nullptr && reference_->bad) reference_ = reference_->parent;
   // After a gap in the video the constant-velocity model knows nothing of the motion since.
-  constexpr double kMaxFrameGapS = 1.0;
   if (state_ == TrackingState::kOk && frame.t_s - last_.t_s > kMaxFrameGapS) {
     state_ = TrackingState::kLost;
     lost_since_s_ = frame.t_s;
@@ -96,6 +100,13 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     if (from && to && scale_watch_.Contradicted(*to - *from)) {
       outcome.contradicted_since_s = scale_watch_.window_start_s();
       ok = false;
+      // Its frames since then are not kept (a new map is due): they can be tracked again.
+      const auto since = std::find_if(placed_.begin(), placed_.end(), [&](const TrackingFrame& f) {
+        return f.t_s >= *outcome.contradicted_since_s;
+      });
+      unplaced_.insert(unplaced_.begin(), std::make_move_iterator(since),
+                       std::make_move_iterator(placed_.end()));
+      placed_.erase(since, placed_.end());
     }
   }
   if (!ok) {
@@ -105,6 +116,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     velocity_.reset();
     outcome.state = state_;
     frame.ResetMatches();
+    Unplace(frame);
     return outcome;
   }
   state_ = TrackingState::kOk;
@@ -117,7 +129,26 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
   }
   outcome.state = state_;
   last_ = frame;
+  unplaced_.clear();
+  placed_.push_back(frame);
+  // What a refutation may take back: a young map's frames (it may be discarded), a metric one's
+  // since its scale window began.
+  const double refutable_from_s = map.metric ? scale_watch_.window_start_s() : 0;
+  while (placed_.size() > kMaxWaitingFrames || placed_.front().t_s < refutable_from_s)
+    placed_.pop_front();
   return outcome;
+}
+
+void Tracker::ForgetMap() {
+  unplaced_.insert(unplaced_.begin(), std::make_move_iterator(placed_.begin()),
+                   std::make_move_iterator(placed_.end()));
+  placed_.clear();
+  Reset();
+}
+
+void Tracker::Unplace(TrackingFrame frame) {
+  unplaced_.push_back(std::move(frame));
+  if (unplaced_.size() > kMaxWaitingFrames) unplaced_.pop_front();
 }
 
 void Tracker::FollowMapTransforms(Map& map) {
@@ -193,6 +224,9 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   frame.ResetMatches();
   for (size_t i = 0; i < second->points.size(); ++i) frame.points[i] = second->points[i];
   last_ = frame;
+  placed_.assign(outcome.tracked_before.begin(), outcome.tracked_before.end());
+  placed_.push_back(frame);
+  while (placed_.size() > kMaxWaitingFrames) placed_.pop_front();
   reference_ = last_keyframe_ = second;
   last_keyframe_t_s_ = frame.t_s;
   local_keyframes_ = {first, second};
@@ -206,33 +240,54 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
 }
 
 void Tracker::RestartInitialisation(const TrackingFrame& reference) {
+  if (init_reference_) Unplace(std::move(*init_reference_));
+  for (TrackingFrame& frame : waiting_) Unplace(std::move(frame));
   init_reference_ = reference;
   init_predicted_px_ = reference.features.points_px;
   waiting_.clear();
 }
 
 std::vector<TrackingFrame> Tracker::TrackWaitingFrames(const Map& map, const KeyFrame& first) {
-  std::vector<TrackingFrame> tracked;
   std::vector<std::tuple<MapPoint*, int, int>> counts;
   for (MapPoint* p : map.Points()) counts.emplace_back(p, p->visible, p->found);
+  std::vector<TrackingFrame*> frames;
+  for (TrackingFrame& frame : waiting_) frames.push_back(&frame);
+  std::vector<TrackingFrame> forward = TrackInTurn(first, frames);
+  frames.clear();
+  for (auto it = unplaced_.rbegin(); it != unplaced_.rend(); ++it) frames.push_back(&*it);
+  std::vector<TrackingFrame> tracked = TrackInTurn(first, frames);
+  std::reverse(tracked.begin(), tracked.end());
+  TrackingFrame& own = tracked.emplace_back(*init_reference_);  // the first keyframe's frame
+  own.points = first.points;
+  own.outlier.assign(own.points.size(), 0);
+  own.cam_from_world = first.cam_from_world;
+  std::move(forward.begin(), forward.end(), std::back_inserter(tracked));
+  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
+  init_reference_.reset();
+  waiting_.clear();
+  unplaced_.clear();
+  velocity_.reset();
+  return tracked;
+}
+
+std::vector<TrackingFrame> Tracker::TrackInTurn(const KeyFrame& first,
+                                                const std::vector<TrackingFrame*>& frames) {
   last_ = *init_reference_;
   last_.points = first.points;
   last_.outlier.assign(last_.points.size(), 0);
   last_.cam_from_world = first.cam_from_world;
-  tracked.push_back(last_);                   // the first keyframe's own frame
   velocity_ = Eigen::Isometry3d::Identity();  // it hovered or crept: too little parallax
   centre_prior_.reset();
-  for (TrackingFrame& frame : waiting_) {
-    frame.ResetMatches();
-    if (!TrackWithMotionModel(frame) || !TrackLocalMap(frame)) break;
-    DiscardOutliers(frame);
-    velocity_ = frame.cam_from_world * last_.cam_from_world.inverse();
-    last_ = frame;
-    tracked.push_back(std::move(frame));
+  std::vector<TrackingFrame> tracked;
+  for (TrackingFrame* frame : frames) {
+    if (std::abs(frame->t_s - last_.t_s) > kMaxFrameGapS) break;
+    frame->ResetMatches();
+    if (!TrackWithMotionModel(*frame) || !TrackLocalMap(*frame)) break;
+    DiscardOutliers(*frame);
+    velocity_ = frame->cam_from_world * last_.cam_from_world.inverse();
+    last_ = *frame;
+    tracked.push_back(std::move(*frame));
   }
-  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
-  waiting_.clear();
-  velocity_.reset();
   return tracked;
 }
 

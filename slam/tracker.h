@@ -3,6 +3,7 @@
 // initialisation; relocalisation after loss.
 #pragma once
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -29,8 +30,10 @@ struct TrackingOutcome {
   // trusted, and a new map is due.
   std::optional<double> contradicted_since_s;
   int inliers = 0;
-  // At initialisation: the first view's frame and the frames after it, which waited for
-  // parallax, tracked now from the first keyframe on (oldest first, up to one that fails).
+  // At initialisation: the frames before it that no map holds, tracked now from the first
+  // keyframe on, forward (the first view's frame and those after it, which waited for
+  // parallax) and back (those before the first view: a failed start's, lost ones, a refuted
+  // map's), each way up to one that fails; oldest first.
   std::vector<TrackingFrame> tracked_before;
 };
 
@@ -50,7 +53,9 @@ class Tracker {
 
   // Tracks one frame against `map`; frame.cam_from_world and frame.points hold the result.
   TrackingOutcome Track(Map& map, TrackingFrame& frame);
-  void Reset();  // back to initialisation (a new map)
+  void Reset();  // back to initialisation (a new map; the frames the old one holds stay its own)
+  // Back to initialisation, the map's frames given back: its path was refuted and it is gone.
+  void ForgetMap();
 
   TrackingState state() const { return state_; }
   KeyFrame* last_keyframe() const { return last_keyframe_; }  // the newest this map made
@@ -69,9 +74,14 @@ class Tracker {
   void FollowMapTransforms(Map& map);
   TrackingOutcome Initialise(Map& map, TrackingFrame& frame);
   void RestartInitialisation(const TrackingFrame& reference);
-  // The waiting frames, from the first keyframe on with the constant-velocity model; the map's
-  // points are left as they were (their found / visible counts, which cull them).
+  // The waiting frames and those before the first view, from the first keyframe on with the
+  // constant-velocity model; the map's points are left as they were (their found / visible
+  // counts, which cull them).
   std::vector<TrackingFrame> TrackWaitingFrames(const Map& map, const KeyFrame& first);
+  // Frames one after another from the first view's, up to one that fails: those tracked.
+  std::vector<TrackingFrame> TrackInTurn(const KeyFrame& first,
+                                         const std::vector<TrackingFrame*>& frames);
+  void Unplace(TrackingFrame frame);
   bool TrackWithMotionModel(TrackingFrame& frame);
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(TrackingFrame& frame);
@@ -98,6 +108,9 @@ class Tracker {
   std::optional<TrackingFrame> init_reference_;
   std::vector<Eigen::Vector2d> init_predicted_px_;
   std::vector<TrackingFrame> waiting_;  // since init_reference_, not initialised
+  // Before init_reference_ (or the frame now tracked): frames no kept map holds, oldest first,
+  // none placed since; and the current map's newest frames, unplaced if it is refuted.
+  std::deque<TrackingFrame> unplaced_, placed_;
   std::string last_init_failure_;
   TrackingFrame last_;
   std::optional<Eigen::Isometry3d> velocity_;  // cam_now_from_cam_last

@@ -38,12 +38,18 @@ CameraProfile TelloCamera() {
 }
 
 // The first duration_s of the lab room's Tello flight, rendered into dir.
-void RenderLabFlight(uint64_t seed, double duration_s, const fs::path& dir) {
-  const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/lab_room.yaml");
+void RenderFlight(const std::string& scene_name, uint64_t seed, double duration_s,
+                  const fs::path& dir) {
+  const Scene scene =
+      LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (scene_name + ".yaml"));
   SurveyRenderOptions options;
   options.seed = seed;
   options.duration_s = duration_s;
   RenderSurvey(scene, TelloCamera(), options, dir);
+}
+
+void RenderLabFlight(uint64_t seed, double duration_s, const fs::path& dir) {
+  RenderFlight("lab_room", seed, duration_s, dir);
 }
 
 TEST(SlamOnKitti, InitialisesEarlyTracksEveryFrameAndStaysAccurate) {
@@ -162,6 +168,39 @@ TEST(SlamOnSimulatedFlight, PlacesTheFramesThatWaitedForParallaxOnceItHasAMap) {
         << "t " << estimate.t_s;
   }
   EXPECT_EQ(before, static_cast<int>(earlier.size()));
+  fs::remove_all(dir);
+}
+
+TEST(SlamOnSimulatedFlight, TracksARefutedMapsFramesAgainFromTheNextMapsStart) {
+  // The corridor's seed 3 starts a map from the hover's sway that the telemetry refutes a few
+  // seconds on; that map's frames, and those before it, are placed by the next map, tracked
+  // back from its first keyframe.
+  const fs::path dir = TempDir("refuted");
+  RenderFlight("office_corridor", 3, 10, dir);
+  int64_t discarded_frame = -1, initialised_frame = -1;
+  std::vector<int64_t> earlier;
+  SlamRunOptions options;
+  options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
+    if (result.map_discarded && discarded_frame < 0) discarded_frame = frame.index;
+    if (!result.initialised || discarded_frame < 0 || initialised_frame >= 0) return;
+    initialised_frame = frame.index;
+    for (const slam::TrackResult& e : result.earlier) earlier.push_back(e.frame_index);
+  };
+  const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), options);
+  ASSERT_EQ(run.summary.young_maps_discarded, 1);
+  ASSERT_GT(initialised_frame, discarded_frame);
+  ASSERT_FALSE(earlier.empty());
+  for (size_t i = 1; i < earlier.size(); ++i) EXPECT_EQ(earlier[i], earlier[i - 1] + 1);
+  EXPECT_EQ(earlier.back(), initialised_frame - 1);
+  EXPECT_LT(earlier.front(), discarded_frame - 90);  // 3 s of the refuted map's
+  EXPECT_EQ(run.summary.tracked + run.summary.lost + run.summary.before_initialisation,
+            run.summary.frames);
+  EXPECT_EQ(run.summary.before_initialisation, earlier.front());
+  // Placed as well as the frames after them.
+  const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+  const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
+  ASSERT_EQ(sim3.pairs, run.frames.size());
+  EXPECT_LT(sim3.ate_m.max, 0.05);
   fs::remove_all(dir);
 }
 
