@@ -274,16 +274,22 @@ TrackResult Slam::Track(const Frame& frame) {
   result.map_index = static_cast<int>(maps_.size()) - 1;
   if (outcome.state == TrackingState::kOk) {
     std::lock_guard lock(map.mutex);
-    if (!outcome.tracked_before.empty()) {
-      KeyFrame* first = map.KeyFrames().front();
-      for (TrackingFrame& waited : outcome.tracked_before) {
-        TrackResult& earlier = result.earlier.emplace_back();
-        earlier.frame_index = waited.index;
-        earlier.t_s = waited.t_s;
-        earlier.state = TrackingState::kOk;
-        earlier.map_index = result.map_index;
-        Record(map, waited, first, earlier);
-      }
+    // The frames before this one it placed now (from the first keyframe on), and the start's
+    // frames matched again (their entries replaced, their views given again).
+    const auto place_earlier = [&](TrackingFrame& placed) {
+      TrackResult& earlier = result.earlier.emplace_back();
+      earlier.frame_index = placed.index;
+      earlier.t_s = placed.t_s;
+      earlier.state = TrackingState::kOk;
+      earlier.map_index = result.map_index;
+      Record(map, placed, map.KeyFrames().front(), earlier);
+    };
+    for (TrackingFrame& waited : outcome.tracked_before) place_earlier(waited);
+    for (TrackingFrame& again : outcome.rematched) {
+      const auto old = std::find_if(frames_.rbegin(), frames_.rend(),
+                                    [&](const FrameRecord& r) { return r.index == again.index; });
+      if (old != frames_.rend()) frames_.erase(std::next(old).base());
+      place_earlier(again);
     }
     // The trajectory entry follows the newest keyframe, its neighbour in time: the tracker's
     // reference, the keyframe sharing the most points, may come from an earlier pass over the

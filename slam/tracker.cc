@@ -16,6 +16,7 @@ constexpr double kInitWindowPx = 100;
 // Frames kept to track once a map exists: 5 s at 30 fps each way, about 15 MB of features.
 constexpr size_t kMaxWaitingFrames = 150;
 constexpr double kMaxFrameGapS = 1.0;  // the constant-velocity model knows nothing across it
+constexpr size_t kRematchKeyFrames = 8;  // the map the start's frames are matched against again
 
 MapPoint* Current(MapPoint* point) {
   while (point != nullptr && point->bad && point->replaced_by != nullptr)
@@ -55,6 +56,7 @@ void Tracker::Reset() {
   init_reference_.reset();
   waiting_.clear();
   placed_.clear();
+  early_.clear();
   velocity_.reset();
   reference_ = last_keyframe_ = nullptr;
   local_keyframes_.clear();
@@ -127,6 +129,8 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     CreateKeyFrame(map, frame);
     outcome.keyframe = true;
   }
+  if (!early_.empty() && map.Counters().keyframes >= kRematchKeyFrames)
+    outcome.rematched = RematchEarlyFrames(map);
   outcome.state = state_;
   last_ = frame;
   unplaced_.clear();
@@ -225,6 +229,8 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   for (size_t i = 0; i < second->points.size(); ++i) frame.points[i] = second->points[i];
   last_ = frame;
   placed_.assign(outcome.tracked_before.begin(), outcome.tracked_before.end());
+  early_ = outcome.tracked_before;
+  early_generation_ = seen_generation_;
   placed_.push_back(frame);
   while (placed_.size() > kMaxWaitingFrames) placed_.pop_front();
   reference_ = last_keyframe_ = second;
@@ -237,6 +243,33 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   outcome.keyframe = true;
   outcome.inliers = second->TrackedPoints(1);
   return outcome;
+}
+
+std::vector<TrackingFrame> Tracker::RematchEarlyFrames(Map& map) {
+  // The map is still small: all its points are the local map. (The frames' own matches may
+  // have been freed since.)
+  std::vector<MapPoint*> candidates;
+  std::vector<std::tuple<MapPoint*, int, int>> counts;
+  for (MapPoint* p : map.Points()) {
+    counts.emplace_back(p, p->visible, p->found);
+    if (!p->bad) candidates.push_back(p);
+  }
+  const MatchContext context{camera_, orb_};
+  std::vector<TrackingFrame> rematched;
+  for (TrackingFrame& frame : early_) {
+    for (uint64_t g = early_generation_; g < map.generation(); ++g) {
+      frame.cam_from_world =
+          TransformCamFromWorld(frame.cam_from_world, map.transforms()[static_cast<size_t>(g)]);
+    }
+    const int matched = frame.Matched();
+    frame.ResetMatches();
+    SearchByProjection(context, frame, candidates, 1.0);
+    OptimizePose(camera_, orb_, frame);
+    if (DiscardOutliers(frame) > matched) rematched.push_back(std::move(frame));
+  }
+  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
+  early_.clear();
+  return rematched;
 }
 
 void Tracker::RestartInitialisation(const TrackingFrame& reference) {

@@ -35,6 +35,9 @@ struct TrackingOutcome {
   // parallax) and back (those before the first view: a failed start's, lost ones, a refuted
   // map's), each way up to one that fails; oldest first.
   std::vector<TrackingFrame> tracked_before;
+  // Those frames again once the map has grown past its first views, matched against it (where
+  // that matched more of its points).
+  std::vector<TrackingFrame> rematched;
 };
 
 class Tracker {
@@ -82,6 +85,8 @@ class Tracker {
   std::vector<TrackingFrame> TrackInTurn(const KeyFrame& first,
                                          const std::vector<TrackingFrame*>& frames);
   void Unplace(TrackingFrame frame);
+  // The frames placed at the start, matched against the local map again (their poses refined).
+  std::vector<TrackingFrame> RematchEarlyFrames(Map& map);
   bool TrackWithMotionModel(TrackingFrame& frame);
   bool TrackReferenceKeyFrame(TrackingFrame& frame);
   bool TrackLocalMap(TrackingFrame& frame);
@@ -111,6 +116,10 @@ class Tracker {
   // Before init_reference_ (or the frame now tracked): frames no kept map holds, oldest first,
   // none placed since; and the current map's newest frames, unplaced if it is refuted.
   std::deque<TrackingFrame> unplaced_, placed_;
+  // The frames placed at the start, in the map generation early_generation_: the map they were
+  // matched against held the first two views' points only.
+  std::vector<TrackingFrame> early_;
+  uint64_t early_generation_ = 0;
   std::string last_init_failure_;
   TrackingFrame last_;
   std::optional<Eigen::Isometry3d> velocity_;  // cam_now_from_cam_last

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include "core/telemetry_csv.h"
 #include "core/tum_trajectory.h"
@@ -133,12 +134,22 @@ TEST(SlamOnSimulatedFlight, PlacesTheFramesThatWaitedForParallaxOnceItHasAMap) {
   RenderLabFlight(1, 8, dir);  // it hovers 2 s, then moves
   int64_t initialised_frame = -1;
   std::vector<int64_t> earlier;
+  std::map<int64_t, size_t> points_at_start;  // of each frame placed at the start
+  size_t rematched = 0, with_more_points = 0;
   SlamRunOptions options;
   options.on_frame = [&](const Frame& frame, const slam::TrackResult& result, const slam::Slam&) {
-    if (!result.initialised) return;
+    if (!result.initialised) {
+      // Matched again once the map has grown: more of its points each.
+      for (const slam::TrackResult& e : result.earlier) {
+        ++rematched;
+        with_more_points += e.points.size() > points_at_start[e.frame_index] ? 1 : 0;
+      }
+      return;
+    }
     initialised_frame = frame.index;
     for (const slam::TrackResult& e : result.earlier) {
       earlier.push_back(e.frame_index);
+      points_at_start[e.frame_index] = e.points.size();
       EXPECT_TRUE(e.has_pose);
       EXPECT_GE(e.points.size(), 50u) << "frame " << e.frame_index;
     }
@@ -167,7 +178,9 @@ TEST(SlamOnSimulatedFlight, PlacesTheFramesThatWaitedForParallaxOnceItHasAMap) {
     EXPECT_LT((placed - nearest->world_from_cam.translation()).norm(), 0.03)
         << "t " << estimate.t_s;
   }
-  EXPECT_EQ(before, static_cast<int>(earlier.size()));
+  EXPECT_EQ(before, static_cast<int>(earlier.size()));  // each once
+  EXPECT_GT(rematched, earlier.size() / 2);
+  EXPECT_EQ(with_more_points, rematched);
   fs::remove_all(dir);
 }
 
