@@ -1,6 +1,7 @@
 #include "slam/tracker.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -17,6 +18,23 @@ constexpr double kInitWindowPx = 100;
 constexpr size_t kMaxWaitingFrames = 150;
 constexpr double kMaxFrameGapS = 1.0;  // the constant-velocity model knows nothing across it
 constexpr size_t kRematchKeyFrames = 8;  // the map the start's frames are matched against again
+
+// The map points' found / visible counts (which cull them), put back as they were when it goes:
+// tracking frames again, out of turn, leaves the map as it was.
+class KeptCounts {
+ public:
+  explicit KeptCounts(const Map& map) {
+    for (MapPoint* p : map.Points()) counts_.emplace_back(p, p->visible, p->found);
+  }
+  ~KeptCounts() {
+    for (auto& [p, visible, found] : counts_) p->visible = visible, p->found = found;
+  }
+  KeptCounts(const KeptCounts&) = delete;
+  KeptCounts& operator=(const KeptCounts&) = delete;
+
+ private:
+  std::vector<std::tuple<MapPoint*, int, int>> counts_;
+};
 
 MapPoint* Current(MapPoint* point) {
   while (point != nullptr && point->bad && point->replaced_by != nullptr)
@@ -51,10 +69,8 @@ Tracker::Tracker(const SlamSettings& settings, const Pinhole& camera, const OrbE
 
 void Tracker::Reset() {
   state_ = TrackingState::kNotInitialised;
-  if (init_reference_) Unplace(std::move(*init_reference_));
-  for (TrackingFrame& frame : waiting_) Unplace(std::move(frame));
+  UnplaceStart();
   init_reference_.reset();
-  waiting_.clear();
   placed_.clear();
   early_.clear();
   velocity_.reset();
@@ -102,13 +118,7 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     if (from && to && scale_watch_.Contradicted(*to - *from)) {
       outcome.contradicted_since_s = scale_watch_.window_start_s();
       ok = false;
-      // Its frames since then are not kept (a new map is due): they can be tracked again.
-      const auto since = std::find_if(placed_.begin(), placed_.end(), [&](const TrackingFrame& f) {
-        return f.t_s >= *outcome.contradicted_since_s;
-      });
-      unplaced_.insert(unplaced_.begin(), std::make_move_iterator(since),
-                       std::make_move_iterator(placed_.end()));
-      placed_.erase(since, placed_.end());
+      UnplaceSince(*outcome.contradicted_since_s);  // not kept: a new map is due
     }
   }
   if (!ok) {
@@ -133,26 +143,41 @@ TrackingOutcome Tracker::Track(Map& map, TrackingFrame& frame) {
     outcome.rematched = RematchEarlyFrames(map);
   outcome.state = state_;
   last_ = frame;
-  unplaced_.clear();
-  placed_.push_back(frame);
   // What a refutation may take back: a young map's frames (it may be discarded), a metric one's
   // since its scale window began.
-  const double refutable_from_s = map.metric ? scale_watch_.window_start_s() : 0;
-  while (placed_.size() > kMaxWaitingFrames || placed_.front().t_s < refutable_from_s)
-    placed_.pop_front();
+  Place(frame, map.metric ? scale_watch_.window_start_s() : 0);
   return outcome;
 }
 
 void Tracker::ForgetMap() {
-  unplaced_.insert(unplaced_.begin(), std::make_move_iterator(placed_.begin()),
-                   std::make_move_iterator(placed_.end()));
-  placed_.clear();
+  UnplaceSince(-std::numeric_limits<double>::infinity());
   Reset();
+}
+
+void Tracker::Place(const TrackingFrame& frame, double refutable_from_s) {
+  unplaced_.clear();
+  placed_.push_back(frame);
+  while (placed_.size() > kMaxWaitingFrames || placed_.front().t_s < refutable_from_s)
+    placed_.pop_front();
 }
 
 void Tracker::Unplace(TrackingFrame frame) {
   unplaced_.push_back(std::move(frame));
   if (unplaced_.size() > kMaxWaitingFrames) unplaced_.pop_front();
+}
+
+void Tracker::UnplaceSince(double t_s) {
+  const auto since = std::find_if(placed_.begin(), placed_.end(),
+                                  [&](const TrackingFrame& f) { return f.t_s >= t_s; });
+  unplaced_.insert(unplaced_.begin(), std::make_move_iterator(since),
+                   std::make_move_iterator(placed_.end()));
+  placed_.erase(since, placed_.end());
+}
+
+void Tracker::UnplaceStart() {
+  if (init_reference_) Unplace(std::move(*init_reference_));
+  for (TrackingFrame& frame : waiting_) Unplace(std::move(frame));
+  waiting_.clear();
 }
 
 void Tracker::FollowMapTransforms(Map& map) {
@@ -228,11 +253,10 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
   frame.ResetMatches();
   for (size_t i = 0; i < second->points.size(); ++i) frame.points[i] = second->points[i];
   last_ = frame;
-  placed_.assign(outcome.tracked_before.begin(), outcome.tracked_before.end());
+  for (const TrackingFrame& placed : outcome.tracked_before) Place(placed, 0);
+  Place(frame, 0);
   early_ = outcome.tracked_before;
   early_generation_ = seen_generation_;
-  placed_.push_back(frame);
-  while (placed_.size() > kMaxWaitingFrames) placed_.pop_front();
   reference_ = last_keyframe_ = second;
   last_keyframe_t_s_ = frame.t_s;
   local_keyframes_ = {first, second};
@@ -246,14 +270,12 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
 }
 
 std::vector<TrackingFrame> Tracker::RematchEarlyFrames(Map& map) {
+  const KeptCounts counts(map);
   // The map is still small: all its points are the local map. (The frames' own matches may
   // have been freed since.)
   std::vector<MapPoint*> candidates;
-  std::vector<std::tuple<MapPoint*, int, int>> counts;
-  for (MapPoint* p : map.Points()) {
-    counts.emplace_back(p, p->visible, p->found);
+  for (MapPoint* p : map.Points())
     if (!p->bad) candidates.push_back(p);
-  }
   const MatchContext context{camera_, orb_};
   std::vector<TrackingFrame> rematched;
   for (TrackingFrame& frame : early_) {
@@ -267,22 +289,18 @@ std::vector<TrackingFrame> Tracker::RematchEarlyFrames(Map& map) {
     OptimizePose(camera_, orb_, frame);
     if (DiscardOutliers(frame) > matched) rematched.push_back(std::move(frame));
   }
-  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
   early_.clear();
   return rematched;
 }
 
 void Tracker::RestartInitialisation(const TrackingFrame& reference) {
-  if (init_reference_) Unplace(std::move(*init_reference_));
-  for (TrackingFrame& frame : waiting_) Unplace(std::move(frame));
+  UnplaceStart();
   init_reference_ = reference;
   init_predicted_px_ = reference.features.points_px;
-  waiting_.clear();
 }
 
 std::vector<TrackingFrame> Tracker::TrackWaitingFrames(const Map& map, const KeyFrame& first) {
-  std::vector<std::tuple<MapPoint*, int, int>> counts;
-  for (MapPoint* p : map.Points()) counts.emplace_back(p, p->visible, p->found);
+  const KeptCounts counts(map);
   std::vector<TrackingFrame*> frames;
   for (TrackingFrame& frame : waiting_) frames.push_back(&frame);
   std::vector<TrackingFrame> forward = TrackInTurn(first, frames);
@@ -295,7 +313,6 @@ std::vector<TrackingFrame> Tracker::TrackWaitingFrames(const Map& map, const Key
   own.outlier.assign(own.points.size(), 0);
   own.cam_from_world = first.cam_from_world;
   std::move(forward.begin(), forward.end(), std::back_inserter(tracked));
-  for (auto& [p, visible, found] : counts) p->visible = visible, p->found = found;
   init_reference_.reset();
   waiting_.clear();
   unplaced_.clear();

@@ -84,7 +84,12 @@ class Tracker {
   // Frames one after another from the first view's, up to one that fails: those tracked.
   std::vector<TrackingFrame> TrackInTurn(const KeyFrame& first,
                                          const std::vector<TrackingFrame*>& frames);
+  // The frames the current map holds (those a refutation cannot take back let go), or that none
+  // does: the start's, a refuted map's since a time.
+  void Place(const TrackingFrame& frame, double refutable_from_s);
   void Unplace(TrackingFrame frame);
+  void UnplaceSince(double t_s);
+  void UnplaceStart();
   // The frames placed at the start, matched against the local map again (their poses refined).
   std::vector<TrackingFrame> RematchEarlyFrames(Map& map);
   bool TrackWithMotionModel(TrackingFrame& frame);
