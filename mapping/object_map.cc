@@ -18,6 +18,7 @@ constexpr double kGridCellM = 0.5;
 constexpr double kSearchMarginM = 0.3;
 constexpr double kStrongIoU = 0.5;      // merges across classes
 constexpr double kClassShareMin = 0.25;  // of an object's votes, for its class to be one of its own
+constexpr double kPartsShareMin = 1.0 / 3;  // of two parts' votes, for the class of their whole
 constexpr double kDepthMarginM = 0.25;  // a point this far behind the far side is seen through
 constexpr int kSeenThroughMin = 8;
 constexpr double kGoodViewMaxM = 5.0;
@@ -295,8 +296,9 @@ std::optional<std::string> ObjectMap::PartsClass(const Tracked& a, const Tracked
   if (FitsClassFootprint(*both, a_object.class_name, settings_) &&
       FitsClassFootprint(*both, b_object.class_name, settings_))
     return std::nullopt;
-  // The class their views voted for most that the whole keeps to, if it holds a class's share of
-  // their votes (not the class of a few confused views beside a well-seen object).
+  // The class their views voted for most that the whole keeps to, if it holds a third of their
+  // votes (not the class of a few confused views beside a well-seen object: two chairs' views
+  // that named both together a table).
   std::map<std::string, double> votes = a.class_votes;
   for (const auto& [class_name, vote] : b.class_votes) votes[class_name] += vote;
   const std::pair<const std::string, double>* best = nullptr;
@@ -304,7 +306,7 @@ std::optional<std::string> ObjectMap::PartsClass(const Tracked& a, const Tracked
     if (FitsClassFootprint(*both, vote.first, settings_) && (!best || vote.second > best->second))
       best = &vote;
   }
-  if (!best || VoteShare(votes, best->first) < kClassShareMin) return std::nullopt;
+  if (!best || VoteShare(votes, best->first) < kPartsShareMin) return std::nullopt;
   // Their tops level; less so where one is a thin face in line (an end seen end-on from afar).
   const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
   const auto depth_along = [&](const OrientedBox& box) {
