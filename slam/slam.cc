@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include "core/logging.h"
 #include "slam/loop_closer.h"
@@ -161,13 +162,7 @@ void Slam::EmptyCurrentMap() {
 void Slam::DiscardCurrentMap() {
   mapper_.WaitIdle();
   const size_t index = maps_.size() - 1;
-  std::lock_guard lock(summary_mutex_);
-  const size_t frames = std::erase_if(frames_, [&](const FrameRecord& r) {
-    if (r.map != index) return false;
-    --summary_.tracked;
-    CountUnplaced(r.index, &SlamSummary::lost);
-    return true;
-  });
+  const size_t frames = DropFrames(index, -std::numeric_limits<double>::infinity());
   ModuleLogger("slam")->warn(
       "map {} discarded: its path does not fit the telemetry's ({} frames, {} keyframes)", index,
       frames, maps_.back()->Counters().keyframes);
@@ -175,7 +170,18 @@ void Slam::DiscardCurrentMap() {
   tracker_.ForgetMap();
   scale_total_ = 1;
   current_map_misshapen_ = false;  // the flag was the discarded map's
+  std::lock_guard lock(summary_mutex_);
   ++summary_.young_maps_discarded;
+}
+
+size_t Slam::DropFrames(size_t map_index, double since_t_s) {
+  std::lock_guard lock(summary_mutex_);
+  return std::erase_if(frames_, [&](const FrameRecord& r) {
+    if (r.map != map_index || r.t_s < since_t_s) return false;
+    --summary_.tracked;
+    CountUnplaced(r.index, &SlamSummary::lost);
+    return true;
+  });
 }
 
 void Slam::CountUnplaced(int64_t frame_index, int64_t SlamSummary::*count) {
@@ -239,16 +245,7 @@ TrackResult Slam::Track(const Frame& frame) {
   TrackingOutcome outcome = tracker_.Track(*maps_.back(), tracking);
   if (outcome.contradicted_since_s) {
     // What this map tracked since then was placed at a wrong scale: not kept, and a new map.
-    const size_t map_index = maps_.size() - 1;
-    {
-      std::lock_guard lock(summary_mutex_);
-      std::erase_if(frames_, [&](const FrameRecord& r) {
-        if (r.map != map_index || r.t_s < *outcome.contradicted_since_s) return false;
-        --summary_.tracked;
-        CountUnplaced(r.index, &SlamSummary::lost);
-        return true;
-      });
-    }
+    DropFrames(maps_.size() - 1, *outcome.contradicted_since_s);
     {
       std::lock_guard lock(maps_.back()->mutex);
       maps_.back()->scale_contradicted = true;

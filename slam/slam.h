@@ -165,6 +165,8 @@ class Slam {
   std::unordered_map<int64_t, int64_t SlamSummary::*> counted_in_;
   // A frame that no map holds, counted in `count`; counted again as tracked once it is placed.
   void CountUnplaced(int64_t frame_index, int64_t SlamSummary::*count);
+  // Takes a map's frames since a time out of the trajectory (counted lost until placed again).
+  size_t DropFrames(size_t map_index, double since_t_s);
   std::atomic<double> scale_total_{1};  // written by the mapping thread
 };
 
