@@ -13,17 +13,17 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// A file named after the running test: CTest runs tests in parallel.
 std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
-  auto path = std::filesystem::temp_directory_path() / name;
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  auto path = std::filesystem::temp_directory_path() / ("amaius_" + test + "_" + name);
   std::ofstream(path) << text;
   return path;
 }
 
 // The message of the ConfigError that loading text raises.
 std::string ErrorOf(const std::string& text, const std::vector<std::string>& overrides = {}) {
-  // One file per test: CTest runs tests in parallel.
-  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const auto path = WriteTemp("amaius_settings_" + test + ".yaml", text);
+  const auto path = WriteTemp("settings.yaml", text);
   try {
     LoadSettings(path, overrides);
   } catch (const ConfigError& e) {
@@ -41,7 +41,7 @@ TEST(Settings, EmptyFileGivesDefaults) { EXPECT_EQ(ErrorOf(""), "no error"); }
 
 TEST(Settings, UnknownKeyNamesFileLineAndKey) {
   const std::string error = ErrorOf("detector:\n  model: x\n  confidance_threshold: 0.3\n");
-  EXPECT_THAT(error, HasSubstr("amaius_settings_UnknownKeyNamesFileLineAndKey.yaml:3"));
+  EXPECT_THAT(error, HasSubstr("amaius_UnknownKeyNamesFileLineAndKey_settings.yaml:3"));
   EXPECT_THAT(error, HasSubstr("unknown key 'detector.confidance_threshold'"));
   EXPECT_THAT(error, HasSubstr("confidence_threshold"));  // lists what is known
 }
@@ -90,7 +90,7 @@ TEST(Settings, MissingFileIsAnError) {
 }
 
 TEST(Settings, CommandLineOverridesTheFile) {
-  const auto path = WriteTemp("amaius_override.yaml", "detector:\n  workers: 3\n");
+  const auto path = WriteTemp("override.yaml", "detector:\n  workers: 3\n");
   const Settings settings =
       LoadSettings(path, {"detector.workers=2", "log.level=debug", "detector.obstacle_classes=[chair]"});
   EXPECT_EQ(settings.detector.workers, 2);
@@ -130,11 +130,10 @@ TEST(CameraProfile, ShippedProfilesLoad) {
 TEST(CameraProfile, RejectsADetectorInputNotInMultiplesOf32) {
   const std::string camera = "width_px: 10\nheight_px: 10\nfx: 1\nfy: 1\ncx: 1\ncy: 1\n";
   for (const char* input : {"[448, 250]", "[448, 0]", "[-32, 32]", "[448.5, 256]", "[448]"}) {
-    const auto path =
-        WriteTemp("amaius_bad_camera.yaml", camera + "detector_input_px: " + input + "\n");
+    const auto path = WriteTemp("camera.yaml", camera + "detector_input_px: " + input + "\n");
     EXPECT_THROW(LoadCameraProfile(path), ConfigError) << input;
   }
-  const auto path = WriteTemp("amaius_bad_camera.yaml", camera + "detector_input_px: [448, 250]\n");
+  const auto path = WriteTemp("camera.yaml", camera + "detector_input_px: [448, 250]\n");
   try {
     LoadCameraProfile(path);
     FAIL() << "no error";
@@ -144,7 +143,7 @@ TEST(CameraProfile, RejectsADetectorInputNotInMultiplesOf32) {
 }
 
 TEST(CameraProfile, RejectsARotationThatIsNotOne) {
-  const auto path = WriteTemp("amaius_bad_camera.yaml",
+  const auto path = WriteTemp("camera.yaml",
                               "width_px: 10\nheight_px: 10\nfx: 1\nfy: 1\ncx: 1\ncy: 1\n"
                               "body_from_cam:\n  rotation: [1, 0, 0, 0, 2, 0, 0, 0, 1]\n");
   try {
