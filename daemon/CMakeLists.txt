@@ -12,4 +12,4 @@ add_executable(amaiusd amaiusd_main.cc)
 target_link_libraries(amaiusd PRIVATE amaius_cli)
 target_compile_options(amaiusd PRIVATE ${AMAIUS_WARNINGS})
 
-amaius_test(cli_test SOURCES command_line_test.cc map_server_test.cc sd_notify_test.cc survey_journal_test.cc telemetry_sender_test.cc DEPS amaius_cli)
+amaius_test(cli_test SOURCES command_line_test.cc map_server_test.cc sd_notify_test.cc survey_journal_test.cc telemetry_sender_test.cc tracked_views_test.cc DEPS amaius_cli)

@@ -47,10 +47,6 @@ ViewMapping MapTrackedViews(const ViewList& views,
       if (const auto p = position.find(id); p != position.end())
         observation.points.push_back({id, to_world * p->second, pixel.cast<double>()});
     }
-    if (observation.points.size() * 2 < view.points.size()) {  // a frame of another map
-      ++result.views_skipped;
-      continue;
-    }
     if (const auto d = detections.find(view.index); d != detections.end())
       observation.detections = d->second;
     mapper.Add(observation);
