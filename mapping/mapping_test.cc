@@ -692,9 +692,7 @@ TEST(OccupancyGrid, WildPointsDoNotStretchTheGrid) {
     input.points_world.emplace_back(0.004 * i, (i % 2) * 4.0, 0.5);  // two 8 m walls, 4 m apart
   input.points_world.emplace_back(3e3, -5e4, 1.0);
   input.points_world.emplace_back(-1e9, 1e12, 1.0);
-  MapObservation view;
-  view.world_from_cam.translation() = Eigen::Vector3d(4, 2, 1.2);
-  input.views.push_back(view);
+  input.views.push_back({Eigen::Vector2d(4, 2), {}});
   const OccupancyGrid grid = BuildOccupancyGrid(input, MappingSettings{});
   EXPECT_LT(grid.width() * grid.cell_m, 10.0);
   EXPECT_LT(grid.height() * grid.cell_m, 6.0);
@@ -746,7 +744,8 @@ struct Corridor {
   GridInput Input() const {
     GridInput input;
     input.points_world = points;
-    input.views = views;
+    for (const MapObservation& view : views)
+      input.views.push_back(FloorViewOf(view, view.points.size()));
     input.floor = FitFloor(points);
     return input;
   }

@@ -73,10 +73,10 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> GridBounds(const GridInput& input) {
     }
   }
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  for (const MapObservation& view : input.views) {
-    low = low.cwiseMin(view.world_from_cam.translation().head<2>());
-    high = high.cwiseMax(view.world_from_cam.translation().head<2>());
-    centre += view.world_from_cam.translation().head<2>() / static_cast<double>(input.views.size());
+  for (const FloorView& view : input.views) {
+    low = low.cwiseMin(view.camera_m);
+    high = high.cwiseMax(view.camera_m);
+    centre += view.camera_m / static_cast<double>(input.views.size());
   }
   if (low.x() > high.x()) return {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   if (input.views.empty()) centre = (low + high) / 2;
@@ -93,6 +93,17 @@ Eigen::Vector2i OccupancyGrid::CellOf(const Eigen::Vector2d& xy_m) const {
 
 Eigen::Vector2d OccupancyGrid::CentreOf(int x, int y) const {
   return origin_m + Eigen::Vector2d(x + 0.5, y + 0.5) * cell_m;
+}
+
+FloorView FloorViewOf(const MapObservation& observation, size_t max_points) {
+  FloorView view;
+  view.camera_m = observation.world_from_cam.translation().head<2>();
+  const size_t step =
+      std::max<size_t>(1, observation.points.size() / std::max<size_t>(1, max_points));
+  view.seen_m.reserve(observation.points.size() / step + 1);
+  for (size_t i = 0; i < observation.points.size(); i += step)
+    view.seen_m.push_back(observation.points[i].position_world.head<2>().cast<float>());
+  return view;
 }
 
 OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& settings) {
@@ -114,12 +125,12 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
   }
   // Free space: the floor plan the cameras saw across.
   cv::Mat1b seen = cv::Mat1b::zeros(height, width);
-  for (const MapObservation& view : input.views) {
-    if (!grid.Covers(view.world_from_cam.translation().head<2>())) continue;
-    const cv::Point from = ToPoint(grid.CellOf(view.world_from_cam.translation().head<2>()));
-    const size_t step = std::max<size_t>(1, view.points.size() / kRaysPerView);
-    for (size_t i = 0; i < view.points.size(); i += step) {
-      const Eigen::Vector2d to = view.points[i].position_world.head<2>();
+  for (const FloorView& view : input.views) {
+    if (!grid.Covers(view.camera_m)) continue;
+    const cv::Point from = ToPoint(grid.CellOf(view.camera_m));
+    const size_t step = std::max<size_t>(1, view.seen_m.size() / kRaysPerView);
+    for (size_t i = 0; i < view.seen_m.size(); i += step) {
+      const Eigen::Vector2d to = view.seen_m[i].cast<double>();
       if (grid.Covers(to)) cv::line(seen, from, ToPoint(grid.CellOf(to)), 1);
     }
   }

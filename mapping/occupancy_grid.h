@@ -52,10 +52,20 @@ struct OccupancyGrid {
   }
 };
 
+// Where a camera stood and where the points it saw lie on the floor plan: the free space it saw
+// across.
+struct FloorView {
+  Eigen::Vector2d camera_m = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2f> seen_m;
+};
+
+// A view of at most max_points of the observation's points, evenly spread.
+FloorView FloorViewOf(const MapObservation& observation, size_t max_points);
+
 struct GridInput {
   std::vector<Eigen::Vector3d> points_world;  // the final map points
   std::vector<uint64_t> point_ids;            // same order (empty: points belong by position)
-  std::vector<MapObservation> views;          // cameras and what they saw, for free space
+  std::vector<FloorView> views;
   std::vector<ObjectVolume> objects;
   FloorPlane floor;
 };

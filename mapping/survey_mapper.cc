@@ -29,15 +29,9 @@ void SurveyMapper::Add(const MapObservation& observation) {
   object_map_.Observe(observation);
   raw_.insert(raw_.end(), frame_volumes_.begin(), frame_volumes_.end());
   for (const ObservedPoint& p : observation.points) seen_.insert(p.id);
-  if (!views_.empty() && !MovedOn(views_.back().world_from_cam, observation.world_from_cam)) return;
-  MapObservation view;
-  view.frame_index = observation.frame_index;
-  view.t_s = observation.t_s;
-  view.world_from_cam = observation.world_from_cam;
-  const size_t step = std::max<size_t>(1, observation.points.size() / kPointsPerView);
-  for (size_t i = 0; i < observation.points.size(); i += step)
-    view.points.push_back(observation.points[i]);
-  views_.push_back(std::move(view));
+  if (frames_ > 1 && !MovedOn(last_view_world_from_cam_, observation.world_from_cam)) return;
+  last_view_world_from_cam_ = observation.world_from_cam;
+  views_.push_back(FloorViewOf(observation, kPointsPerView));
 }
 
 SurveyMap SurveyMapper::Finish(const std::vector<Eigen::Vector3d>& points_world,

@@ -48,7 +48,8 @@ class SurveyMapper {
   VolumeBuilder builder_;
   ObjectMap object_map_;
   std::vector<ObjectVolume> raw_;
-  std::vector<MapObservation> views_;  // thinned in space and in points, for free space
+  std::vector<FloorView> views_;  // thinned in space and in points, for free space
+  Eigen::Isometry3d last_view_world_from_cam_ = Eigen::Isometry3d::Identity();
   std::unordered_set<uint64_t> seen_;
   int64_t frames_ = 0;
   double first_t_s_ = 0, last_t_s_ = 0;
