@@ -1,5 +1,6 @@
 #include "daemon/tracked_views.h"
 
+#include <limits>
 #include <unordered_map>
 
 namespace amaius {
@@ -8,8 +9,10 @@ std::optional<TrackedView> ViewOf(const slam::TrackResult& result) {
   if (!result.has_pose || result.state != slam::TrackingState::kOk) return std::nullopt;
   TrackedView view{result.frame_index, result.t_s, {}};
   view.points.reserve(result.points.size());
-  for (const slam::VisiblePoint& p : result.points)
-    view.points.emplace_back(p.id, p.pixel.cast<float>());
+  for (const slam::VisiblePoint& p : result.points) {
+    if (p.id <= std::numeric_limits<uint32_t>::max())  // any flight's (journal::ViewRecord)
+      view.points.emplace_back(static_cast<uint32_t>(p.id), p.pixel.cast<float>());
+  }
   return view;
 }
 

@@ -23,7 +23,7 @@ namespace amaius {
 struct TrackedView {
   int64_t index = 0;
   double t_s = 0;
-  std::vector<std::pair<uint64_t, Eigen::Vector2f>> points;  // map point id, pixel
+  std::vector<std::pair<uint32_t, Eigen::Vector2f>> points;  // as journal::ViewRecord's
 };
 
 // Shared, so that a live rebuild takes the views so far without copying them.

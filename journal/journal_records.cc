@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <limits>
+
 #include "journal/byte_codec.h"
 
 namespace amaius::journal {
@@ -113,7 +115,7 @@ void Put(ByteWriter& w, const ViewRecord& v) {
   PutPose(w, v.world_from_cam);
   w.Put(static_cast<uint32_t>(v.points.size()));
   for (const auto& [id, pixel] : v.points) {
-    w.Put(id);
+    w.Put(static_cast<uint64_t>(id));
     w.Put(pixel.x());
     w.Put(pixel.y());
   }
@@ -125,7 +127,11 @@ ViewRecord GetView(ByteReader& r) {
   v.world_from_cam = GetPose(r);
   v.points.resize(r.GetCount(16));
   for (auto& [id, pixel] : v.points) {
-    id = r.Get<uint64_t>();
+    const uint64_t id_on_disk = r.Get<uint64_t>();
+    if (id_on_disk > std::numeric_limits<uint32_t>::max())
+      throw JournalFormatError("a map point id of " + std::to_string(id_on_disk) +
+                               " is beyond any flight's");
+    id = static_cast<uint32_t>(id_on_disk);
     pixel.x() = r.Get<float>();
     pixel.y() = r.Get<float>();
   }

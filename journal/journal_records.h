@@ -49,7 +49,9 @@ struct ViewRecord {
   int64_t frame_index = 0;
   double t_s = 0;  // the frame's time, as the SLAM's trajectory has it
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();  // as tracked
-  std::vector<std::pair<uint64_t, Eigen::Vector2f>> points;  // map point id, pixel
+  // Map point id, pixel. The SLAM numbers its points from 0 in each run: 32 bits hold any
+  // flight's (about 25 000 a minute); on disk they take 64.
+  std::vector<std::pair<uint32_t, Eigen::Vector2f>> points;
 };
 
 struct DetectionsRecord {

@@ -241,6 +241,24 @@ TEST(Journal, CountsLargerThanTheRecordAreRefused) {
   EXPECT_TRUE(c.views.empty());
 }
 
+TEST(Journal, AMapPointIdBeyondAnyFlightsIsRefused) {
+  std::string payload;
+  ByteWriter w(payload);
+  w.Put(int64_t{1});
+  w.Put(1.0);
+  for (int i = 0; i < 7; ++i) w.Put(0.5f);
+  w.Put(uint32_t{1});  // points
+  w.Put(uint64_t{1} << 32);
+  w.Put(10.f);
+  w.Put(20.f);
+  std::string file(kFileMagic);
+  AppendRecord(file, static_cast<uint8_t>(RecordType::kView), payload);
+  const JournalContents c =
+      ReplayJournal(std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size()));
+  EXPECT_EQ(c.undecodable_records, 1);
+  EXPECT_TRUE(c.views.empty());
+}
+
 std::filesystem::path TempJournal(const std::string& name) {
   const auto path =
       std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()) + ".amj");
