@@ -535,7 +535,7 @@ TEST(ObjectMap, ATablesEndsNamedAChairAndASuitcaseAreTheTable) {
   // A table 1.3 m long seen end-on from the west (a face half the views name a chair, half a
   // table) and, for a few views with little confidence, from the east (named a suitcase, too
   // few to be reported on its own). Together they are the table their views also voted for;
-  // without those votes, or with the ends' tops apart, they stay what they were.
+  // without those votes, or with the ends' tops over 8 cm apart, they stay what they were.
   MappingSettings settings;
   const auto objects = [&](int table_every, double east_top_m) {
     ObjectMap map(kCamera, settings);
@@ -556,6 +556,7 @@ TEST(ObjectMap, ATablesEndsNamedAChairAndASuitcaseAreTheTable) {
     return found;
   };
   EXPECT_EQ(objects(2, 0.87), "dining table whole;");
+  EXPECT_EQ(objects(2, 0.94), "dining table whole;");  // the near face's top seen 7 cm higher
   EXPECT_EQ(objects(4, 0.87), "chair;");  // a table in a quarter of the views: a chair's
   EXPECT_EQ(objects(0, 0.87), "chair;");
   EXPECT_EQ(objects(2, 1.0), "chair;");

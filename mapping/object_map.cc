@@ -29,7 +29,7 @@ constexpr double kCarveQuantile = 0.5;     // share of the views that agree on a
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
-constexpr double kSameTopM = 0.05;  // the tops of two boxes that may be one object's parts
+constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
 constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
 // direction toward the cameras points this far out along the line from the other box.
