@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <functional>
 #include <iterator>
 
 #include "journal/byte_codec.h"
@@ -226,35 +227,32 @@ TEST(Journal, AFileThatIsNoJournalIsRefused) {
   EXPECT_THROW(ReplayJournal({}), JournalFormatError);
 }
 
-TEST(Journal, CountsLargerThanTheRecordAreRefused) {
+// A journal of one view record, its points' part written by `points`.
+JournalContents ReplayOneView(const std::function<void(ByteWriter&)>& points) {
   std::string payload;
   ByteWriter w(payload);
   w.Put(int64_t{1});
   w.Put(1.0);
   for (int i = 0; i < 7; ++i) w.Put(0.5f);
-  w.Put(uint32_t{0xFFFFFFFF});  // points
+  points(w);
   std::string file(kFileMagic);
   AppendRecord(file, static_cast<uint8_t>(RecordType::kView), payload);
-  const JournalContents c =
-      ReplayJournal(std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size()));
+  return ReplayJournal(std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size()));
+}
+
+TEST(Journal, CountsLargerThanTheRecordAreRefused) {
+  const JournalContents c = ReplayOneView([](ByteWriter& w) { w.Put(uint32_t{0xFFFFFFFF}); });
   EXPECT_EQ(c.undecodable_records, 1);
   EXPECT_TRUE(c.views.empty());
 }
 
 TEST(Journal, AMapPointIdBeyondAnyFlightsIsRefused) {
-  std::string payload;
-  ByteWriter w(payload);
-  w.Put(int64_t{1});
-  w.Put(1.0);
-  for (int i = 0; i < 7; ++i) w.Put(0.5f);
-  w.Put(uint32_t{1});  // points
-  w.Put(uint64_t{1} << 32);
-  w.Put(10.f);
-  w.Put(20.f);
-  std::string file(kFileMagic);
-  AppendRecord(file, static_cast<uint8_t>(RecordType::kView), payload);
-  const JournalContents c =
-      ReplayJournal(std::span(reinterpret_cast<const uint8_t*>(file.data()), file.size()));
+  const JournalContents c = ReplayOneView([](ByteWriter& w) {
+    w.Put(uint32_t{1});
+    w.Put(uint64_t{1} << 32);
+    w.Put(10.f);
+    w.Put(20.f);
+  });
   EXPECT_EQ(c.undecodable_records, 1);
   EXPECT_TRUE(c.views.empty());
 }
