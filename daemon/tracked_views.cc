@@ -10,7 +10,7 @@ std::optional<TrackedView> ViewOf(const slam::TrackResult& result) {
   TrackedView view{result.frame_index, result.t_s, {}};
   view.points.reserve(result.points.size());
   for (const slam::VisiblePoint& p : result.points) {
-    if (p.id <= std::numeric_limits<uint32_t>::max())  // any flight's (journal::ViewRecord)
+    if (p.id <= std::numeric_limits<uint32_t>::max())  // any flight's (journal::ViewPoints)
       view.points.emplace_back(static_cast<uint32_t>(p.id), p.pixel.cast<float>());
   }
   return view;

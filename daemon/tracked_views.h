@@ -14,6 +14,7 @@
 #include "core/detection.h"
 #include "core/settings.h"
 #include "core/stamped_pose.h"
+#include "journal/journal_records.h"
 #include "mapping/accessibility.h"
 #include "mapping/survey_mapper.h"
 #include "slam/slam.h"
@@ -23,7 +24,7 @@ namespace amaius {
 struct TrackedView {
   int64_t index = 0;
   double t_s = 0;
-  std::vector<std::pair<uint32_t, Eigen::Vector2f>> points;  // as journal::ViewRecord's
+  journal::ViewPoints points;
 };
 
 // Shared, so that a live rebuild takes the views so far without copying them.

@@ -45,13 +45,15 @@ struct SurveyRecord {
   bool operator==(const SurveyRecord&) const = default;
 };
 
+// The map points a tracked frame saw: id, pixel. The SLAM numbers its points from 0 in each run:
+// 32 bits hold any flight's (about 25 000 a minute); on disk they take 64.
+using ViewPoints = std::vector<std::pair<uint32_t, Eigen::Vector2f>>;
+
 struct ViewRecord {
   int64_t frame_index = 0;
   double t_s = 0;  // the frame's time, as the SLAM's trajectory has it
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();  // as tracked
-  // Map point id, pixel. The SLAM numbers its points from 0 in each run: 32 bits hold any
-  // flight's (about 25 000 a minute); on disk they take 64.
-  std::vector<std::pair<uint32_t, Eigen::Vector2f>> points;
+  ViewPoints points;
 };
 
 struct DetectionsRecord {
