@@ -1,4 +1,5 @@
 // Mapping's pieces on synthetic input with known answers.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -529,6 +530,62 @@ TEST(ObjectMap, ABenchsEndSeenEndOnFromAfarIsTheBenchThoughItsTopIsLower) {
   };
   EXPECT_EQ(classes(0.1), "bench;");
   EXPECT_EQ(classes(0.3), "chair;bench;");
+}
+
+TEST(ObjectMap, ABenchsEndSeenOnlyFlyingTowardItIsTheBenchWhateverItsLength) {
+  // Flying east along a passage, a bench's west end ahead is named a chair (0.3 m of it); flying
+  // back, the rest of it (1.25 m) a bench. Together 1.6 m: too long for a chair. A chair that
+  // the views also saw from the east, as a chair, stays a chair beside the bench.
+  MappingSettings settings;
+  const auto classes = [&](bool chair_seen_from_both_sides) {
+    ObjectMap map(kCamera, settings);
+    const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
+      v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;  // a raw volume faces its camera
+      return v;
+    };
+    for (int i = 0; i < 40; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      const double chair_heading_deg = chair_seen_from_both_sides && i % 2 ? 180 : 0;
+      map.Add(
+          seen_from(Volume("chair", {3.83 + j, 0.28, 0.37}, {0.55, 0.3, 0.74}), chair_heading_deg));
+      if (i < 30)
+        map.Add(seen_from(Volume("bench", {4.67 + j, 0.28, 0.4}, {0.7, 1.25, 0.79}), 180));
+    }
+    std::string names;
+    for (const ObjectVolume& o : map.Objects({}).objects) {
+      names += o.class_name;
+      if (o.class_name == "bench") names += fmt::format(" {:.1f} m", o.box.size_m.maxCoeff());
+      names += ";";
+    }
+    return names;
+  };
+  EXPECT_EQ(classes(false), "bench 1.6 m;");
+  EXPECT_EQ(classes(true), "chair;bench 1.2 m;");
+}
+
+TEST(ObjectMap, TwoPiecesOfAThingEachSeenTooLittleTogetherAreIt) {
+  // A bench along a wall: 6 views made a box of it seen side on, 8 one of its end seen end-on,
+  // each too few (with this confidence) to be reported, nor are they one box as they came
+  // (their overlap is small). Together they are one bench; one piece alone, or two pieces of
+  // other classes, are nothing.
+  MappingSettings settings;
+  const auto names = [&](int side_views, const std::string& end_class) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 8; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      ObjectVolume side = Volume("bench", {0.54 + j, 2.5, 0.32}, {0.2, 1.6, 0.64});
+      ObjectVolume end = Volume(end_class, {0.43 + j, 2.09, 0.38}, {1.0, 0.45, 0.77});
+      side.confidence = end.confidence = 0.37;  // 0.37 (1 - exp(-8 / 5)) = 0.29
+      if (i < side_views) map.Add(side);
+      map.Add(end);
+    }
+    std::string found;
+    for (const ObjectVolume& o : map.Objects({}).objects) found += o.class_name + ";";
+    return found;
+  };
+  EXPECT_EQ(names(6, "bench"), "bench;");
+  EXPECT_EQ(names(0, "bench"), "");
+  EXPECT_EQ(names(6, "chair"), "");
 }
 
 TEST(ObjectMap, ATablesEndsNamedAChairAndASuitcaseAreTheTable) {

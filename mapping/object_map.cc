@@ -29,6 +29,7 @@ constexpr double kCarveQuantile = 0.5;     // share of the views that agree on a
 constexpr double kFootprintReachM = 2.0;  // from an object's first view: room for a bed
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
+constexpr double kTouchingGapM = 0.2;  // between two that touch, given the views' spread
 constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
 constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
@@ -97,9 +98,9 @@ bool WasReported(const ObjectVolume& object, const std::vector<ReportedObject>& 
 }
 
 // Two boxes as the two ends of one object: the box around both, turned as the first, when they
-// lie within kEndsGapM of each other and each spans at most max_share of it along its length.
+// lie within max_gap_m of each other and each spans at most max_share of it along its length.
 std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b,
-                                     double max_share = 0.5) {
+                                     double max_share = 0.5, double max_gap_m = kEndsGapM) {
   std::array<Eigen::Vector3d, 16> corners;
   const auto a_corners = a.Corners(), b_corners = b.Corners();
   std::copy(a_corners.begin(), a_corners.end(), corners.begin());
@@ -109,7 +110,7 @@ std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b,
       BoundingBox(b_corners.data(), b_corners.size(), a.yaw_rad).size_m;
   const Eigen::Vector2d gap_m = both.size_m.head<2>() - a.size_m.head<2>() - b_size_m.head<2>();
   const int along = both.size_m.x() >= both.size_m.y() ? 0 : 1;
-  if (gap_m.maxCoeff() > kEndsGapM || a.size_m(along) > max_share * both.size_m(along) ||
+  if (gap_m.maxCoeff() > max_gap_m || a.size_m(along) > max_share * both.size_m(along) ||
       b_size_m(along) > max_share * both.size_m(along))
     return std::nullopt;
   return both;
@@ -286,27 +287,38 @@ void ObjectMap::Observe(const MapObservation& observation) {
   }
 }
 
-std::optional<std::string> ObjectMap::PartsClass(const Tracked& a, const Tracked& b) const {
+std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tracked& b) const {
   const ObjectVolume& a_object = a.estimate;
   const ObjectVolume& b_object = b.estimate;
   if (a_object.class_name == b_object.class_name) return std::nullopt;
-  const std::optional<OrientedBox> both = EndsOfOne(a_object.box, b_object.box);
+  std::optional<OrientedBox> both = EndsOfOne(a_object.box, b_object.box);
+  // Or ends of any length that touch, each seen only from beyond it (flying toward the object and
+  // back: a bench's end ahead taken for a chair, the rest named a bench on the way back).
+  const bool own_ends =
+      !both && SeenFromTheirOwnEnds(a_object, a.toward_cameras, b_object, b.toward_cameras);
+  if (own_ends) both = EndsOfOne(a_object.box, b_object.box, 1.0, kTouchingGapM);
   if (!both) return std::nullopt;
   // Two things each of its own class side by side, not one.
-  if (FitsClassFootprint(*both, a_object.class_name, settings_) &&
-      FitsClassFootprint(*both, b_object.class_name, settings_))
-    return std::nullopt;
-  // The class their views voted for most that the whole keeps to, if it holds a third of their
-  // votes (not the class of a few confused views beside a well-seen object: two chairs' views
-  // that named both together a table).
-  std::map<std::string, double> votes = a.class_votes;
-  for (const auto& [class_name, vote] : b.class_votes) votes[class_name] += vote;
-  const std::pair<const std::string, double>* best = nullptr;
-  for (const auto& vote : votes) {
-    if (FitsClassFootprint(*both, vote.first, settings_) && (!best || vote.second > best->second))
-      best = &vote;
+  const bool a_fits = FitsClassFootprint(*both, a_object.class_name, settings_);
+  const bool b_fits = FitsClassFootprint(*both, b_object.class_name, settings_);
+  if (a_fits == b_fits && (a_fits || own_ends)) return std::nullopt;
+  std::string class_name;
+  if (own_ends) {
+    class_name = a_fits ? a_object.class_name : b_object.class_name;  // each end well seen
+  } else {
+    // The class their views voted for most that the whole keeps to, if it holds a third of
+    // their votes (not the class of a few confused views beside a well-seen object: two chairs'
+    // views that named both together a table).
+    std::map<std::string, double> votes = a.class_votes;
+    for (const auto& [name, vote] : b.class_votes) votes[name] += vote;
+    const std::pair<const std::string, double>* best = nullptr;
+    for (const auto& vote : votes) {
+      if (FitsClassFootprint(*both, vote.first, settings_) && (!best || vote.second > best->second))
+        best = &vote;
+    }
+    if (!best || VoteShare(votes, best->first) < kPartsShareMin) return std::nullopt;
+    class_name = best->first;
   }
-  if (!best || VoteShare(votes, best->first) < kPartsShareMin) return std::nullopt;
   // Their tops level; less so where one is a thin face in line (an end seen end-on from afar).
   const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
   const auto depth_along = [&](const OrientedBox& box) {
@@ -317,7 +329,7 @@ std::optional<std::string> ObjectMap::PartsClass(const Tracked& a, const Tracked
       std::min(depth_along(a_object.box), depth_along(b_object.box)) <= kEndOnDepthM;
   if (std::abs(a_object.box.Top() - b_object.box.Top()) > (end_on ? kEndOnTopM : kSameTopM))
     return std::nullopt;
-  return best->first;
+  return Parts{class_name, *both};
 }
 
 void ObjectMap::TrimToFaces(Tracked& object,
@@ -407,12 +419,12 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
                                                 part_object.toward_cameras)) {
     ends = EndsOfOne(a, b, 1.0);
   }
-  const std::optional<std::string> parts_class = PartsClass(whole_object, part_object);
+  const std::optional<Parts> parts = PartsOfOne(whole_object, part_object);
   if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
     whole.box = *ends;
-  } else if (parts_class) {
-    whole.box = *EndsOfOne(a, b);
-    whole.class_name = *parts_class;
+  } else if (parts) {
+    whole.box = parts->box;
+    whole.class_name = parts->class_name;
   } else if (!inside) {
     const bool touching = overlap_m3 > 0;
     if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
@@ -421,6 +433,15 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
     if (!same_class && !outvoted) return false;
   }
   whole.appearances += part.appearances;
+  whole_object.observations.insert(whole_object.observations.end(),
+                                   part_object.observations.begin(),
+                                   part_object.observations.end());
+  whole_object.confidence_sum += part_object.confidence_sum;
+  whole_object.contradictions += part_object.contradictions;
+  whole.confidence = Confidence(whole_object);
+  whole_object.min_confidence = std::min(whole_object.min_confidence, part_object.min_confidence);
+  whole_object.confident =
+      whole_object.confident || whole.confidence >= whole_object.min_confidence;
   for (const auto& [class_name, vote] : part_object.class_votes)
     whole_object.class_votes[class_name] += vote;
   whole_object.toward_cameras += part_object.toward_cameras;
@@ -448,9 +469,9 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
         !FitsClassFootprint(copy.estimate.box, copy.estimate.class_name, settings_))
       continue;
     // One seen with too little confidence is not reported, but may be part of one that is.
-    const double min_confidence =
+    copy.min_confidence =
         WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
-    copy.confident = copy.estimate.confidence >= min_confidence;
+    copy.confident = copy.estimate.confidence >= copy.min_confidence;
     if (map.positions) TrimToFaces(copy, *map.positions);
     kept.push_back(std::move(copy));
   }
@@ -463,9 +484,15 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
   for (bool merged = true; merged;) {
     merged = false;
     for (size_t i = 0; i < kept.size(); ++i) {
-      if (absorbed[i] || !kept[i].confident) continue;
+      if (absorbed[i]) continue;
       for (size_t j = i + 1; j < kept.size(); ++j) {
-        if (absorbed[j] || !Absorbs(kept[i], kept[j])) continue;
+        // One seen too little to be reported takes in only another such of its class: the two
+        // halves of a thing seen from two sides, its views shared between them.
+        if (absorbed[j] ||
+            (!kept[i].confident &&
+             (kept[j].confident || kept[j].estimate.class_name != kept[i].estimate.class_name)))
+          continue;
+        if (!Absorbs(kept[i], kept[j])) continue;
         absorbed[j] = 1;
         merged = true;
       }

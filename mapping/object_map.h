@@ -78,6 +78,7 @@ class ObjectMap {
     int stale = 0;                  // observations added since the estimate was last recomputed
     Eigen::Vector2d low_m, high_m;  // as filed in the grid
     bool confident = true;          // enough to be reported; else at most part of another
+    double min_confidence = 0;      // to be reported
   };
   void Absorb(Tracked& object, const ObjectVolume& volume);
   void Recompute(Tracked& object, std::optional<double> room_yaw_rad = std::nullopt) const;
@@ -91,9 +92,14 @@ class ObjectMap {
   void TrimToFaces(Tracked& object,
                    const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
   // Two boxes of other classes in line, their tops level, that together are an object of a class
-  // their views voted for and too long for at least one's class: that class (a bench's end seen
-  // end-on and taken for a chair; a table's two ends, one taken for a chair, one for a suitcase).
-  std::optional<std::string> PartsClass(const Tracked& a, const Tracked& b) const;
+  // their views voted for and too long for at least one's class: that class and the box around
+  // both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken for a
+  // chair, one for a suitcase).
+  struct Parts {
+    std::string class_name;
+    OrientedBox box;
+  };
+  std::optional<Parts> PartsOfOne(const Tracked& a, const Tracked& b) const;
   // At the final merge: whether the better-seen whole takes in part (a duplicate, a confused
   // detection of it, its other end), growing or renaming it to do so.
   bool Absorbs(Tracked& whole, const Tracked& part) const;
