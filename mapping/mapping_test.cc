@@ -563,6 +563,36 @@ TEST(ObjectMap, ABenchsEndSeenOnlyFlyingTowardItIsTheBenchWhateverItsLength) {
   EXPECT_EQ(classes(true), "chair;bench 1.2 m;");
 }
 
+TEST(ObjectMap, ATablesFacesSeenEachFromBeyondItAreTheTableThoughOneIsDeep) {
+  // Flying east, a table's west face (half the views a chair, half a table); flying back, its
+  // east side, 0.75 m deep (more than half the whole), a few views naming it a suitcase. Neither
+  // class keeps to the 1.2 m whole; the table their views voted for does. Seen from one side,
+  // the two stay apart.
+  MappingSettings settings;
+  const auto names = [&](double east_heading_deg) {
+    ObjectMap map(kCamera, settings);
+    const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
+      v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
+      return v;
+    };
+    for (int i = 0; i < 40; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      map.Add(seen_from(
+          Volume(i % 2 ? "dining table" : "chair", {5.45 + j, 1.78, 0.4}, {0.75, 0.3, 0.8}), 0));
+    }
+    for (int i = 0; i < 12; ++i) {
+      ObjectVolume east = Volume("suitcase", {6.15, 1.78, 0.4}, {0.75, 0.75, 0.8});
+      east.confidence = 0.3;
+      map.Add(seen_from(east, east_heading_deg));
+    }
+    std::string found;
+    for (const ObjectVolume& o : map.Objects({}).objects) found += o.class_name + ";";
+    return found;
+  };
+  EXPECT_EQ(names(180), "dining table;");
+  EXPECT_EQ(names(0), "chair;");
+}
+
 TEST(ObjectMap, TwoPiecesOfAThingEachSeenTooLittleTogetherAreIt) {
   // A bench along a wall: 6 views made a box of it seen side on, 8 one of its end seen end-on,
   // each too few (with this confidence) to be reported, nor are they one box as they came

@@ -301,9 +301,9 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
   // Two things each of its own class side by side, not one.
   const bool a_fits = FitsClassFootprint(*both, a_object.class_name, settings_);
   const bool b_fits = FitsClassFootprint(*both, b_object.class_name, settings_);
-  if (a_fits == b_fits && (a_fits || own_ends)) return std::nullopt;
+  if (a_fits && b_fits) return std::nullopt;
   std::string class_name;
-  if (own_ends) {
+  if (own_ends && a_fits != b_fits) {
     class_name = a_fits ? a_object.class_name : b_object.class_name;  // each end well seen
   } else {
     // The class their views voted for most that the whole keeps to, if it holds a third of
