@@ -563,6 +563,25 @@ TEST(ObjectMap, ABenchsEndSeenOnlyFlyingTowardItIsTheBenchWhateverItsLength) {
   EXPECT_EQ(classes(true), "chair;bench 1.2 m;");
 }
 
+TEST(ObjectMap, TwoChairsSideBySideOneTakenForATableStayTwoSeenEachFromBeyondIt) {
+  // Flying east, the west chair (its box 0.7 m along the wall); flying back, the east one, named
+  // a table (0.65 m). Together 1.3 m would keep to a table, but neither is a short end of it.
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
+    v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
+    return v;
+  };
+  for (int i = 0; i < 40; ++i) {
+    const double j = 0.01 * (i % 3 - 1);
+    map.Add(seen_from(Volume("chair", {3.03 + j, 0.39, 0.5}, {0.6, 0.7, 1.0}), 0));
+    map.Add(seen_from(Volume("dining table", {3.65 + j, 0.4, 0.5}, {0.47, 0.65, 1.0}), 180));
+  }
+  std::string names;
+  for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
+  EXPECT_EQ(names, "chair;dining table;");
+}
+
 TEST(ObjectMap, ATablesFacesSeenEachFromBeyondItAreTheTableThoughOneIsDeep) {
   // Flying east, a table's west face (half the views a chair, half a table); flying back, its
   // east side, 0.75 m deep (more than half the whole), a few views naming it a suitcase. Neither

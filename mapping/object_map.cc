@@ -30,6 +30,7 @@ constexpr double kFootprintReachM = 2.0;  // from an object's first view: room f
 constexpr double kFootprintCellM = 0.05;
 constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's ends
 constexpr double kTouchingGapM = 0.2;  // between two that touch, given the views' spread
+constexpr double kShortEndShare = 1.0 / 3;  // of a whole's length, for one of its ends
 constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
 constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
@@ -292,12 +293,20 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
   const ObjectVolume& b_object = b.estimate;
   if (a_object.class_name == b_object.class_name) return std::nullopt;
   std::optional<OrientedBox> both = EndsOfOne(a_object.box, b_object.box);
-  // Or ends of any length that touch, each seen only from beyond it (flying toward the object and
-  // back: a bench's end ahead taken for a chair, the rest named a bench on the way back).
+  // Or a short end (a third of the whole at most) and the rest, touching, each seen only from
+  // beyond it (flying toward the object and back: a bench's end ahead taken for a chair, the
+  // rest named a bench on the way back; not two chairs side by side, one taken for a table).
   const bool own_ends =
       !both && SeenFromTheirOwnEnds(a_object, a.toward_cameras, b_object, b.toward_cameras);
   if (own_ends) both = EndsOfOne(a_object.box, b_object.box, 1.0, kTouchingGapM);
   if (!both) return std::nullopt;
+  const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
+  const auto depth_along = [&](const OrientedBox& box) {
+    const auto corners = box.Corners();
+    return BoundingBox(corners.data(), corners.size(), both->yaw_rad).size_m(along);
+  };
+  const double shorter_m = std::min(depth_along(a_object.box), depth_along(b_object.box));
+  if (own_ends && shorter_m > kShortEndShare * both->size_m(along)) return std::nullopt;
   // Two things each of its own class side by side, not one.
   const bool a_fits = FitsClassFootprint(*both, a_object.class_name, settings_);
   const bool b_fits = FitsClassFootprint(*both, b_object.class_name, settings_);
@@ -320,13 +329,7 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
     class_name = best->first;
   }
   // Their tops level; less so where one is a thin face in line (an end seen end-on from afar).
-  const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
-  const auto depth_along = [&](const OrientedBox& box) {
-    const auto corners = box.Corners();
-    return BoundingBox(corners.data(), corners.size(), both->yaw_rad).size_m(along);
-  };
-  const bool end_on =
-      std::min(depth_along(a_object.box), depth_along(b_object.box)) <= kEndOnDepthM;
+  const bool end_on = shorter_m <= kEndOnDepthM;
   if (std::abs(a_object.box.Top() - b_object.box.Top()) > (end_on ? kEndOnTopM : kSameTopM))
     return std::nullopt;
   return Parts{class_name, *both};
