@@ -57,6 +57,20 @@ ObjectVolume Volume(const std::string& name, const Eigen::Vector3d& centre,
   return v;
 }
 
+// A raw volume as its camera, heading camera_heading_deg, saw it: it faces the camera (its yaw is
+// the heading less 90 deg).
+ObjectVolume SeenFrom(ObjectVolume volume, double camera_heading_deg) {
+  volume.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
+  return volume;
+}
+
+// The classes of the objects the map reports, each followed by ';'.
+std::string ReportedClasses(const ObjectMap& map) {
+  std::string names;
+  for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
+  return names;
+}
+
 // The volumes a fresh builder makes of one frame, and its counts.
 std::vector<ObjectVolume> BuildVolumes(const MapObservation& observation,
                                        const MappingSettings& settings,
@@ -353,9 +367,7 @@ TEST(ObjectMap, AFewViewsOfAnotherClassTouchingAWellSeenObjectAreOfIt) {
     for (int i = 0; i < 30; ++i) map.Add(Volume("chair", {2, 1, 0.45}, {0.5, 0.5, 0.9}));
     for (int i = 0; i < table_views; ++i)
       map.Add(Volume("dining table", {table_x_m, 1, 0.45}, {0.4, 0.3, 0.9}));
-    std::string names;
-    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
-    return names;
+    return ReportedClasses(map);
   };
   EXPECT_EQ(classes(7, 2.3), "chair;");                // a quarter of its views
   EXPECT_EQ(classes(10, 2.3), "chair;dining table;");  // a third: a table beside it
@@ -370,9 +382,7 @@ TEST(ObjectMap, AFewViewsOfAnotherClassAtAWellSeenTablesCornerAreOfIt) {
     ObjectMap map(kCamera, settings);
     for (int i = 0; i < 40; ++i) map.Add(Volume("dining table", {6.0, 1.8, 0.45}, {1.3, 0.7, 0.9}));
     for (int i = 0; i < 8; ++i) map.Add(Volume("chair", {5.6, chair_y_m, 0.45}, {0.5, 0.2, 0.9}));
-    std::string names;
-    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
-    return names;
+    return ReportedClasses(map);
   };
   EXPECT_EQ(classes(1.38), "dining table;");
   EXPECT_EQ(classes(1.3), "dining table;chair;");  // 5 cm from it: another thing
@@ -460,16 +470,12 @@ TEST(ObjectMap, AChairsTwoSidesSeenFlyingOutAndBackAreOneChairTwoChairsSeenFromO
   // chair too. A raw volume's yaw is its camera's heading less 90 deg.
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
-  const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
-    v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
-    return v;
-  };
   for (int i = 0; i < 12; ++i) {
     const double j = 0.01 * (i % 3 - 1);
-    map.Add(seen_from(Volume("chair", {2.78 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
-    map.Add(seen_from(Volume("chair", {5.0 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
-    map.Add(seen_from(Volume("chair", {5.7 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
-    if (i < 6) map.Add(seen_from(Volume("chair", {3.2 + j, 0.4, 0.45}, {0.45, 0.4, 0.9}), 180));
+    map.Add(SeenFrom(Volume("chair", {2.78 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    map.Add(SeenFrom(Volume("chair", {5.0 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    map.Add(SeenFrom(Volume("chair", {5.7 + j, 0.35, 0.45}, {0.5, 0.1, 0.9}), 0));
+    if (i < 6) map.Add(SeenFrom(Volume("chair", {3.2 + j, 0.4, 0.45}, {0.45, 0.4, 0.9}), 180));
   }
   const Refinement r = map.Objects({});
   ASSERT_EQ(r.objects.size(), 3u);
@@ -524,9 +530,7 @@ TEST(ObjectMap, ABenchsEndSeenEndOnFromAfarIsTheBenchThoughItsTopIsLower) {
       map.Add(Volume("chair", {3.76 + j, 0.28, 0.36}, {end_depth_m, 0.48, 0.72}));
       map.Add(Volume("bench", {4.95 + j, 0.22, 0.4}, {0.6, 0.47, 0.8}));
     }
-    std::string names;
-    for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
-    return names;
+    return ReportedClasses(map);
   };
   EXPECT_EQ(classes(0.1), "bench;");
   EXPECT_EQ(classes(0.3), "chair;bench;");
@@ -539,17 +543,12 @@ TEST(ObjectMap, ABenchsEndSeenOnlyFlyingTowardItIsTheBenchWhateverItsLength) {
   MappingSettings settings;
   const auto classes = [&](bool chair_seen_from_both_sides) {
     ObjectMap map(kCamera, settings);
-    const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
-      v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;  // a raw volume faces its camera
-      return v;
-    };
     for (int i = 0; i < 40; ++i) {
       const double j = 0.01 * (i % 3 - 1);
       const double chair_heading_deg = chair_seen_from_both_sides && i % 2 ? 180 : 0;
       map.Add(
-          seen_from(Volume("chair", {3.83 + j, 0.28, 0.37}, {0.55, 0.3, 0.74}), chair_heading_deg));
-      if (i < 30)
-        map.Add(seen_from(Volume("bench", {4.67 + j, 0.28, 0.4}, {0.7, 1.25, 0.79}), 180));
+          SeenFrom(Volume("chair", {3.83 + j, 0.28, 0.37}, {0.55, 0.3, 0.74}), chair_heading_deg));
+      if (i < 30) map.Add(SeenFrom(Volume("bench", {4.67 + j, 0.28, 0.4}, {0.7, 1.25, 0.79}), 180));
     }
     std::string names;
     for (const ObjectVolume& o : map.Objects({}).objects) {
@@ -568,18 +567,12 @@ TEST(ObjectMap, TwoChairsSideBySideOneTakenForATableStayTwoSeenEachFromBeyondIt)
   // a table (0.65 m). Together 1.3 m would keep to a table, but neither is a short end of it.
   MappingSettings settings;
   ObjectMap map(kCamera, settings);
-  const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
-    v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
-    return v;
-  };
   for (int i = 0; i < 40; ++i) {
     const double j = 0.01 * (i % 3 - 1);
-    map.Add(seen_from(Volume("chair", {3.03 + j, 0.39, 0.5}, {0.6, 0.7, 1.0}), 0));
-    map.Add(seen_from(Volume("dining table", {3.65 + j, 0.4, 0.5}, {0.47, 0.65, 1.0}), 180));
+    map.Add(SeenFrom(Volume("chair", {3.03 + j, 0.39, 0.5}, {0.6, 0.7, 1.0}), 0));
+    map.Add(SeenFrom(Volume("dining table", {3.65 + j, 0.4, 0.5}, {0.47, 0.65, 1.0}), 180));
   }
-  std::string names;
-  for (const ObjectVolume& o : map.Objects({}).objects) names += o.class_name + ";";
-  EXPECT_EQ(names, "chair;dining table;");
+  EXPECT_EQ(ReportedClasses(map), "chair;dining table;");
 }
 
 TEST(ObjectMap, ATablesFacesSeenEachFromBeyondItAreTheTableThoughOneIsDeep) {
@@ -590,23 +583,17 @@ TEST(ObjectMap, ATablesFacesSeenEachFromBeyondItAreTheTableThoughOneIsDeep) {
   MappingSettings settings;
   const auto names = [&](double east_heading_deg) {
     ObjectMap map(kCamera, settings);
-    const auto seen_from = [](ObjectVolume v, double camera_heading_deg) {
-      v.box.yaw_rad = (camera_heading_deg - 90) * M_PI / 180;
-      return v;
-    };
     for (int i = 0; i < 40; ++i) {
       const double j = 0.01 * (i % 3 - 1);
-      map.Add(seen_from(
+      map.Add(SeenFrom(
           Volume(i % 2 ? "dining table" : "chair", {5.45 + j, 1.78, 0.4}, {0.75, 0.3, 0.8}), 0));
     }
     for (int i = 0; i < 12; ++i) {
       ObjectVolume east = Volume("suitcase", {6.15, 1.78, 0.4}, {0.75, 0.75, 0.8});
       east.confidence = 0.3;
-      map.Add(seen_from(east, east_heading_deg));
+      map.Add(SeenFrom(east, east_heading_deg));
     }
-    std::string found;
-    for (const ObjectVolume& o : map.Objects({}).objects) found += o.class_name + ";";
-    return found;
+    return ReportedClasses(map);
   };
   EXPECT_EQ(names(180), "dining table;");
   EXPECT_EQ(names(0), "chair;");
@@ -628,9 +615,7 @@ TEST(ObjectMap, TwoPiecesOfAThingEachSeenTooLittleTogetherAreIt) {
       if (i < side_views) map.Add(side);
       map.Add(end);
     }
-    std::string found;
-    for (const ObjectVolume& o : map.Objects({}).objects) found += o.class_name + ";";
-    return found;
+    return ReportedClasses(map);
   };
   EXPECT_EQ(names(6, "bench"), "bench;");
   EXPECT_EQ(names(0, "bench"), "");
