@@ -119,6 +119,7 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   telemetry_bias_sigma_m_s: 0.01 # the velocity sensor's bias (it turns with the drone), estimated with this prior (0: none)
   loop_closure: true          # once the flight is mapped: loops closed (pose graph, fusion, global BA with the telemetry)
   final_adjustment_iterations: 20 # and a metric map with no loop adjusted whole with the telemetry's displacements and heights (0: off)
+  scale_drift_correction: true # before both, a metric map whose scale crept (a Sim(3) pose graph fitted to the telemetry) corrected
   telemetry_in_bundle_adjustment: false # experimental: once metric, local BA also fits keyframe displacements to the telemetry's (broke the narrow passage's scale)
 
 mapping:

@@ -145,6 +145,7 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("telemetry_bias_sigma_m_s", slam.telemetry_bias_sigma_m_s, 0.0, 1.0);
   reader.Read("loop_closure", slam.loop_closure);
   reader.Read("final_adjustment_iterations", slam.final_adjustment_iterations, 0, 1000);
+  reader.Read("scale_drift_correction", slam.scale_drift_correction);
 }
 
 void Bind(ConfigReader& reader, MappingSettings& m) {

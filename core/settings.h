@@ -155,6 +155,7 @@ struct SlamSettings {
   double telemetry_bias_sigma_m_s = 0.01;  // prior on the velocity sensor's bias in the heading frame (0: none)
   bool loop_closure = true;        // at the end, keyframes that see again what older ones saw are tied to them
   int final_adjustment_iterations = 20;  // at the end, metric maps adjusted whole with the telemetry (0: off)
+  bool scale_drift_correction = true;    // at the end first, a metric map's crept scale undone
   bool operator==(const SlamSettings&) const = default;
 };
 

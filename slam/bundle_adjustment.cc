@@ -49,27 +49,6 @@ struct ReprojectionError {
   double fx, fy, cx, cy, u, v, inverse_sigma;
 };
 
-// Camera centres of two poses against a measured displacement, over its sigma.
-struct DisplacementError {
-  DisplacementError(const MeasuredDisplacement& m)
-      : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
-
-  template <typename T>
-  bool operator()(const T* q1_xyzw, const T* t1, const T* q2_xyzw, const T* t2, T* residual) const {
-    const Eigen::Matrix<T, 3, 1> c1 = CentreOf(q1_xyzw, t1), c2 = CentreOf(q2_xyzw, t2);
-    for (int k = 0; k < 3; ++k)
-      residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
-    return true;
-  }
-
-  static ceres::CostFunction* Create(const MeasuredDisplacement& m) {
-    return new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 3, 4, 3>(
-        new DisplacementError(m));
-  }
-
-  Eigen::Vector3d measured, inverse_sigma;
-};
-
 double Chi2(const Pinhole& camera, const Eigen::Isometry3d& cam_from_world,
             const Eigen::Vector3d& p_world, const Eigen::Vector2d& px, double sigma2,
             bool* behind = nullptr) {

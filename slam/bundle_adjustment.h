@@ -40,6 +40,10 @@ struct LocalBaSettings {
 struct MeasuredDisplacement {
   Eigen::Vector3d displacement_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();
+  // The velocity bias (heading frame) taken out of it, and how a different one would move it:
+  // by -heading_integral_s * (bias - bias_m_s) horizontally.
+  Eigen::Vector2d bias_m_s = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d heading_integral_s = Eigen::Matrix2d::Zero();
 };
 using DisplacementSource =
     std::function<std::optional<MeasuredDisplacement>(double from_t_s, double to_t_s)>;

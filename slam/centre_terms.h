@@ -1,5 +1,6 @@
-// Ceres terms on a camera centre, shared by bundle adjustment and the loop closer's pose
-// graph. Poses are cam_from_world as a quaternion (x y z w) and a translation.
+// Ceres terms on a camera centre, shared by bundle adjustment and the pose graphs (the loop
+// closer's, the scale graph's). Poses are cam_from_world as a quaternion (x y z w) and a
+// translation.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -33,6 +34,27 @@ struct HeightError {
   }
 
   double measured, inverse_sigma;
+};
+
+// Camera centres of two poses against a measured displacement, over its sigma.
+struct DisplacementError {
+  DisplacementError(const MeasuredDisplacement& m)
+      : measured(m.displacement_m), inverse_sigma(m.sigma_m.cwiseInverse()) {}
+
+  template <typename T>
+  bool operator()(const T* q1_xyzw, const T* t1, const T* q2_xyzw, const T* t2, T* residual) const {
+    const Eigen::Matrix<T, 3, 1> c1 = CentreOf(q1_xyzw, t1), c2 = CentreOf(q2_xyzw, t2);
+    for (int k = 0; k < 3; ++k)
+      residual[k] = (c2[k] - c1[k] - T(measured[k])) * T(inverse_sigma[k]);
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const MeasuredDisplacement& m) {
+    return new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 3, 4, 3>(
+        new DisplacementError(m));
+  }
+
+  Eigen::Vector3d measured, inverse_sigma;
 };
 
 // The bearing of a pose's optical axis (R^T z, the third row of R) in the world's xy plane.

@@ -294,6 +294,11 @@ std::vector<KeyFrame*> Map::KeyFrames() const {
   return out;
 }
 
+void Map::ForEachCulledKeyFrame(const std::function<void(KeyFrame&)>& visit) {
+  for (auto& [id, keyframe] : keyframes_)
+    if (keyframe->bad) visit(*keyframe);
+}
+
 std::vector<MapPoint*> Map::Points() const {
   std::vector<MapPoint*> out;
   for (auto& [id, point] : points_)

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -64,6 +65,9 @@ struct KeyFrame {
   KeyFrame* parent = nullptr;                   // the keyframe before it (for culled ones' poses)
   bool bad = false;
   Eigen::Isometry3d cam_from_parent = Eigen::Isometry3d::Identity();  // set when culled
+  // The scale the map around it was corrected by since it was made (the scale graph's); the
+  // frames placed from it scale their offsets with it.
+  double scale_correction = 1;
   // The tracker's: the last local-map search that counted its points shared with the frame.
   uint64_t local_search = 0;
   int shared_with_frame = 0;
@@ -118,6 +122,7 @@ class Map {
   const std::vector<Similarity3>& transforms() const { return transforms_; }
 
   std::vector<KeyFrame*> KeyFrames() const;  // good ones, by id: in time order
+  void ForEachCulledKeyFrame(const std::function<void(KeyFrame&)>& visit);
   std::vector<MapPoint*> Points() const;     // good ones, by id
   MapCounters Counters() const;
   uint64_t next_point_id() const { return next_point_id_; }

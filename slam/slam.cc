@@ -6,6 +6,7 @@
 
 #include "core/logging.h"
 #include "slam/loop_closer.h"
+#include "slam/scale_graph.h"
 
 namespace amaius::slam {
 namespace {
@@ -79,8 +80,24 @@ void Slam::Finish() {
     const auto start = std::chrono::steady_clock::now();
     LoopClosureReport report;
     BaReport adjustment;
+    ScaleGraphReport scale;
+    double scale_ms = 0;
     {
       std::lock_guard lock(map.mutex);
+      if (map.metric && settings_.scale_drift_correction) {
+        ScaleGraphSettings graph;
+        graph.bias_sigma_m_s = settings_.telemetry_bias_sigma_m_s;
+        const auto graph_start = std::chrono::steady_clock::now();
+        scale = CorrectScaleDrift(map, telemetry, graph);
+        scale_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                             graph_start)
+                       .count();
+        // The bias the live alignment held had taken up part of the drift.
+        if (scale.applied) {
+          std::lock_guard telemetry_lock(telemetry_mutex_);
+          velocity_bias_m_s_ = scale.bias_m_s;
+        }
+      }
       if (settings_.loop_closure)
         report = CloseLoops(map, camera_, orb_, map.metric ? telemetry : TelemetryTerms{}, {});
       // Without a loop's adjustment, a metric map still gets one with the telemetry.
@@ -89,10 +106,16 @@ void Slam::Finish() {
                                             settings_.final_adjustment_iterations, telemetry);
     }
     // The corrected map, aligned with the telemetry once more.
-    if (report.loops > 0 || adjustment.applied) AlignWithTelemetry(map);
+    if (report.loops > 0 || adjustment.applied || scale.applied) AlignWithTelemetry(map);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const BaReport& whole = report.loops > 0 ? report.bundle_adjustment : adjustment;
+    if (scale.keyframes > 0)
+      ModuleLogger("slam")->info(
+          "map {}: keyframe scales against the telemetry x{:.3f} to x{:.3f} over {} keyframes, "
+          "{}; {:.0f} ms",
+          index, scale.min_scale, scale.max_scale, scale.keyframes,
+          scale.applied ? "scale drift corrected" : "left as they were", scale_ms);
     ModuleLogger("slam")->info(
         "map {}: {} loops closed, {} points fused, keyframes moved up to {:.3f} m; {} keyframes "
         "adjusted with {} telemetry displacements; {:.0f} ms",
@@ -338,7 +361,7 @@ void Slam::Record(const Map& map, TrackingFrame& tracking, KeyFrame* reference,
   if (reference != nullptr)
     frames_.push_back({result.frame_index, result.t_s, maps_.size() - 1, reference,
                        tracking.cam_from_world * reference->CamFromWorld().inverse(),
-                       map.generation()});
+                       map.generation(), reference->scale_correction});
 }
 
 TelemetryTerms Slam::Telemetry() const {
@@ -356,7 +379,9 @@ std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double fro
   std::lock_guard lock(telemetry_mutex_);
   const auto from = telemetry_.PositionAt(from_t_s, velocity_bias_m_s_),
              to = telemetry_.PositionAt(to_t_s, velocity_bias_m_s_);
-  if (!from || !to) return std::nullopt;
+  const auto heading_from = telemetry_.HeadingIntegralAt(from_t_s),
+             heading_to = telemetry_.HeadingIntegralAt(to_t_s);
+  if (!from || !to || !heading_from || !heading_to) return std::nullopt;
   // The dead reckoning wanders as a random walk (kDeadReckoningWalkM, 2 cm over a second), over
   // the fraction of a second its errors hold for at least. The images' drift is not the
   // independent noise their reprojection terms claim, so they would outweigh it: the terms
@@ -367,6 +392,8 @@ std::optional<MeasuredDisplacement> Slam::MeasuredDisplacementBetween(double fro
   MeasuredDisplacement measured;
   measured.displacement_m = *to - *from;
   measured.sigma_m = Eigen::Vector3d(sigma_xy_m, sigma_xy_m, 0.015);
+  measured.bias_m_s = velocity_bias_m_s_;
+  measured.heading_integral_s = *heading_to - *heading_from;
   return measured;
 }
 
@@ -528,6 +555,7 @@ Trajectory Slam::FrameTrajectory() const {
       Eigen::Isometry3d cam_from_reference = r.cam_from_reference;
       for (uint64_t g = r.map_generation; g < map.generation(); ++g)
         cam_from_reference.translation() *= map.transforms()[static_cast<size_t>(g)].scale;
+      cam_from_reference.translation() *= r.reference->scale_correction / r.reference_scale;
       out.push_back({r.t_s, (cam_from_reference * r.reference->CamFromWorld()).inverse()});
     }
   }

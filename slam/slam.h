@@ -152,6 +152,7 @@ class Slam {
     KeyFrame* reference;
     Eigen::Isometry3d cam_from_reference;
     uint64_t map_generation;  // later map transforms scale cam_from_reference's translation
+    double reference_scale;   // and so does the reference's scale_correction, from this
   };
   // The maps whose poses the exports hold: the metric ones (they share the telemetry's
   // frame), or the current one while none is metric.

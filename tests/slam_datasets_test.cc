@@ -298,6 +298,33 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
   fs::remove_all(dir);
 }
 
+TEST(SlamOnSimulatedFlight, PutsRightTheScaleThatCreptThroughATurnWithFewPoints) {
+  const fs::path dir = TempDir("creep");
+  // The narrow passage with a plainer photo on the plant by the wall where the drone turns
+  // round: through the turn (27-31 s) tracking holds on about 40 points a frame, and the map's
+  // way back came out 1.7 times the way out, each leg true in itself. To 40 s, without the
+  // correction: Sim(3) ATE 61 cm, SE(3) 115 cm, scale off 64 %; with it 7.4 cm, 9.1 cm, 2.1 %.
+  Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/narrow_passage.yaml");
+  const auto plant =
+      std::find_if(scene.objects.begin(), scene.objects.end(),
+                   [](const SceneObject& o) { return o.class_name == "potted plant"; });
+  ASSERT_NE(plant, scene.objects.end());
+  plant->photo_of = "2007_000187.jpg";
+  SurveyRenderOptions options;
+  options.seed = 3;
+  options.duration_s = 40;
+  RenderSurvey(scene, TelloCamera(), options, dir);
+  const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), {});
+  EXPECT_EQ(run.summary.maps, 1);
+  const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+  const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
+  const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
+  EXPECT_LT(sim3.ate_m.rmse, 0.10);
+  EXPECT_LT(se3.ate_m.rmse, 0.12);
+  EXPECT_LT(std::abs(sim3.ground_truth_from_estimate.scale - 1), 0.05);
+  fs::remove_all(dir);
+}
+
 // Rewrites the recording's telemetry, each sample by edit(seconds since the first, sample);
 // returns the first sample's time.
 double RewriteTelemetry(const fs::path& dir,
