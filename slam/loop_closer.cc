@@ -9,6 +9,7 @@
 #include "slam/centre_terms.h"
 #include "slam/matcher.h"
 #include "slam/pose_fit.h"
+#include "slam/pose_graph.h"
 
 namespace amaius::slam {
 namespace {
@@ -118,86 +119,36 @@ struct RelativePoseError {
   double inverse_rotation_sigma, inverse_translation_sigma;
 };
 
-struct PoseParameters {
-  Eigen::Quaterniond q;
-  Eigen::Vector3d t;
-};
-
 // Spreads the loops' corrections over the keyframes: relative poses between consecutive and
 // strongly covisible keyframes as they are, the loops' as measured, the heights (if any) as
 // measured. Consecutive keyframes that share no points are two maps joined across a loss:
 // their relative pose is the dead reckoning's, held as loosely as it is known, so that a loop
-// corrects the join rather than bends the maps. Returns the new cam_from_world per keyframe.
-std::unordered_map<KeyFrame*, Eigen::Isometry3d> OptimisePoseGraph(
-    const std::vector<KeyFrame*>& keyframes, KeyFrame* origin, const std::vector<Loop>& loops,
-    const TelemetryTerms& telemetry) {
-  std::unordered_map<KeyFrame*, PoseParameters> parameters;
-  for (KeyFrame* kf : keyframes)
-    parameters[kf] = {Eigen::Quaterniond(kf->cam_from_world.linear()).normalized(),
-                      kf->cam_from_world.translation()};
+// corrects the join rather than bends the maps. Returns the new pose of each keyframe.
+KeyFramePoses OptimisePoseGraph(const std::vector<KeyFrame*>& keyframes, KeyFrame* origin,
+                                const std::vector<Loop>& loops, const TelemetryTerms& telemetry) {
+  KeyFramePoses parameters = PosesOf(keyframes);
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  ceres::EigenQuaternionManifold quaternion_manifold;
   auto add_edge = [&](KeyFrame* i, KeyFrame* j, const Eigen::Isometry3d& j_from_i,
                       double translation_sigma_m = RelativePoseError::kTranslationSigmaM) {
     PoseParameters &pi = parameters[i], &pj = parameters[j];
     problem.AddResidualBlock(RelativePoseError::Create(j_from_i, translation_sigma_m), nullptr,
                              pi.q.coeffs().data(), pi.t.data(), pj.q.coeffs().data(), pj.t.data());
   };
-  auto consecutive_sigma_m = [&](KeyFrame* earlier, const KeyFrame& later) {
-    if (later.covisibility.count(earlier) || !telemetry.displacements)
-      return RelativePoseError::kTranslationSigmaM;
-    const auto measured = telemetry.displacements(earlier->t_s, later.t_s);
-    return measured ? std::max(RelativePoseError::kTranslationSigmaM, measured->sigma_m.maxCoeff())
-                    : RelativePoseError::kTranslationSigmaM;
-  };
-  constexpr int kStrongCovisibility = 100;
-  for (size_t k = 0; k < keyframes.size(); ++k) {
-    KeyFrame* kf = keyframes[k];
-    if (k > 0)
-      add_edge(keyframes[k - 1], kf,
-               kf->cam_from_world * keyframes[k - 1]->cam_from_world.inverse(),
-               consecutive_sigma_m(keyframes[k - 1], *kf));
-    for (auto& [other, weight] : kf->covisibility)
-      if (other->id < kf->id && weight >= kStrongCovisibility && !other->bad &&
-          (k == 0 || other != keyframes[k - 1]))
-        add_edge(other, kf, kf->cam_from_world * other->cam_from_world.inverse());
-  }
+  // Consecutive keyframes sharing no points are held as loosely as the dead reckoning knows
+  // their displacement.
+  ForEachPoseGraphEdge(keyframes, [&](KeyFrame* older, KeyFrame* newer, int shared) {
+    double sigma_m = RelativePoseError::kTranslationSigmaM;
+    if (shared == 0 && telemetry.displacements)
+      if (const auto measured = telemetry.displacements(older->t_s, newer->t_s))
+        sigma_m = std::max(sigma_m, measured->sigma_m.maxCoeff());
+    add_edge(older, newer, newer->cam_from_world * older->cam_from_world.inverse(), sigma_m);
+  });
   for (const Loop& loop : loops) add_edge(loop.old, loop.current, loop.current_from_old);
-  if (telemetry.heights) {
-    for (KeyFrame* kf : keyframes) {
-      if (kf == origin) continue;
-      const auto measured = telemetry.heights(kf->t_s);
-      if (!measured) continue;
-      PoseParameters& p = parameters[kf];
-      // Huber at 3 sigma, as in local BA.
-      problem.AddResidualBlock(HeightError::Create(*measured), new ceres::HuberLoss(3.0),
-                               p.q.coeffs().data(), p.t.data());
-    }
-  }
-  for (auto& [kf, p] : parameters) {
-    if (!problem.HasParameterBlock(p.q.coeffs().data())) continue;
-    problem.SetManifold(p.q.coeffs().data(), &quaternion_manifold);
-    if (kf == origin) {
-      problem.SetParameterBlockConstant(p.q.coeffs().data());
-      problem.SetParameterBlockConstant(p.t.data());
-    }
-  }
-  ceres::Solver::Options options;
-  options.max_num_iterations = 20;
-  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  std::unordered_map<KeyFrame*, Eigen::Isometry3d> out;
-  for (auto& [kf, p] : parameters) {
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = p.q.normalized().toRotationMatrix();
-    pose.translation() = p.t;
-    out[kf] = pose;
-  }
-  return out;
+  AddHeightTerms(problem, keyframes, parameters, origin, telemetry.heights);
+  SolvePoseGraph(problem, parameters, origin, 20);
+  return parameters;
 }
 
 }  // namespace
@@ -218,18 +169,12 @@ LoopClosureReport CloseLoops(Map& map, const Pinhole& camera, const OrbExtractor
   if (loops.empty()) return report;
 
   const auto corrected = OptimisePoseGraph(keyframes, map.keyframe_origin(), loops, telemetry);
-  // Each point moves with the keyframe that made it (or its first one left).
-  for (MapPoint* point : map.Points()) {
-    KeyFrame* reference = point->reference;
-    if ((reference == nullptr || !corrected.count(reference)) && !point->observations.empty())
-      reference = point->observations.begin()->first;
-    const auto it = corrected.find(reference);
-    if (it == corrected.end()) continue;
-    point->position_world =
-        it->second.inverse() * (reference->cam_from_world * point->position_world);
-  }
+  for (MapPoint* point : map.Points())
+    if (KeyFrame* anchor = AnchorOf(*point, corrected))
+      point->position_world = corrected.at(anchor).CamFromWorld().inverse() *
+                              (anchor->cam_from_world * point->position_world);
   for (KeyFrame* kf : keyframes) {
-    const Eigen::Isometry3d& pose = corrected.at(kf);
+    const Eigen::Isometry3d pose = corrected.at(kf).CamFromWorld();
     report.max_correction_m = std::max(report.max_correction_m,
                                        (pose.inverse().translation() - kf->CentreWorld()).norm());
     kf->cam_from_world = pose;

@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "slam/centre_terms.h"
+#include "slam/pose_graph.h"
 
 namespace amaius::slam {
 namespace {
@@ -17,7 +18,6 @@ constexpr double kScaleSigmaRootPoints = 0.3;
 // Consecutive keyframes sharing no point (maps joined across a loss): their scales are tied
 // only this loosely, their poses as loosely as the dead reckoning knows them.
 constexpr double kUnsharedScaleSigma = 1.0;
-constexpr int kStrongCovisibility = 100;
 
 // Keyframe j's pose seen from keyframe i (Sim(3): cam_from_world (q, t) and a log scale s
 // each) against the map's as it was: the relative rotation, j's centre in i's camera (the
@@ -99,53 +99,38 @@ struct BiasPriorError {
   double sigma_m_s;
 };
 
-struct Sim3Parameters {
-  Eigen::Quaterniond q;
-  Eigen::Vector3d t;
-  double log_scale = 0;
-};
-
 double Median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
 }
 
-// Moves the map to the graph's solution: each keyframe to its pose, each point with the
-// keyframe that made it (or its first one left), scaled about it; a culled keyframe's offset
-// from its parent and the frames placed from it scale with its nearest good ancestor.
-void Apply(Map& map, const std::vector<KeyFrame*>& keyframes,
-           const std::unordered_map<KeyFrame*, Sim3Parameters>& solution) {
-  std::unordered_map<KeyFrame*, Eigen::Isometry3d> old_pose;
-  for (KeyFrame* kf : keyframes) old_pose[kf] = kf->cam_from_world;
-  auto scale_of = [&](KeyFrame* kf) { return std::exp(solution.at(kf).log_scale); };
+// Moves the map to the graph's solution: each keyframe to its pose, each point with its
+// anchor keyframe, scaled about it; a culled keyframe's offset from its parent and the frames
+// placed from it scale with its nearest good ancestor.
+void Apply(Map& map, const std::vector<KeyFrame*>& keyframes, const KeyFramePoses& poses,
+           const std::unordered_map<KeyFrame*, double>& log_scales) {
+  auto scale_of = [&](KeyFrame* kf) { return std::exp(log_scales.at(kf)); };
   for (MapPoint* point : map.Points()) {
-    KeyFrame* reference = point->reference;
-    if ((reference == nullptr || !solution.count(reference)) && !point->observations.empty())
-      reference = point->observations.begin()->first;
-    const auto it = solution.find(reference);
-    if (it == solution.end()) continue;
-    const double scale = scale_of(reference);
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = it->second.q.normalized().toRotationMatrix();
-    pose.translation() = it->second.t;
-    const Eigen::Isometry3d& before = old_pose.at(reference);
-    point->position_world = pose.inverse() * (scale * (before * point->position_world));
-    point->normal = pose.linear().transpose() * (before.linear() * point->normal);
+    KeyFrame* anchor = AnchorOf(*point, poses);
+    if (anchor == nullptr) continue;
+    const double scale = scale_of(anchor);
+    const Eigen::Isometry3d after = poses.at(anchor).CamFromWorld();
+    const Eigen::Isometry3d& before = anchor->cam_from_world;
+    point->position_world = after.inverse() * (scale * (before * point->position_world));
+    point->normal = after.linear().transpose() * (before.linear() * point->normal);
     point->min_distance_m *= scale;
     point->max_distance_m *= scale;
   }
   map.ForEachCulledKeyFrame([&](KeyFrame& culled) {
     KeyFrame* ancestor = culled.parent;
     while (ancestor != nullptr && ancestor->bad) ancestor = ancestor->parent;
-    if (ancestor == nullptr || !solution.count(ancestor)) return;
+    if (ancestor == nullptr || !poses.count(ancestor)) return;
     const double scale = scale_of(ancestor);
     culled.cam_from_parent.translation() *= scale;
     culled.scale_correction *= scale;
   });
   for (KeyFrame* kf : keyframes) {
-    const Sim3Parameters& p = solution.at(kf);
-    kf->cam_from_world.linear() = p.q.normalized().toRotationMatrix();
-    kf->cam_from_world.translation() = p.t;
+    kf->cam_from_world = poses.at(kf).CamFromWorld();
     kf->scale_correction *= scale_of(kf);
   }
 }
@@ -157,46 +142,35 @@ ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
   ScaleGraphReport report;
   const std::vector<KeyFrame*> keyframes = map.KeyFrames();
   if (!telemetry.displacements || keyframes.size() < 3) return report;
-  std::unordered_map<KeyFrame*, Sim3Parameters> parameters;
-  for (KeyFrame* kf : keyframes)
-    parameters[kf] = {Eigen::Quaterniond(kf->cam_from_world.linear()).normalized(),
-                      kf->cam_from_world.translation()};
+  KeyFramePoses poses = PosesOf(keyframes);
+  std::unordered_map<KeyFrame*, double> log_scales;
+  for (KeyFrame* kf : keyframes) log_scales[kf] = 0;
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  ceres::EigenQuaternionManifold quaternion_manifold;
   auto add_edge = [&](KeyFrame* i, KeyFrame* j, double translation_sigma_m, double scale_sigma) {
-    Sim3Parameters &pi = parameters[i], &pj = parameters[j];
+    PoseParameters &pi = poses.at(i), &pj = poses.at(j);
     problem.AddResidualBlock(RelativeSim3Error::Create(*i, *j, translation_sigma_m, scale_sigma),
-                             nullptr, pi.q.coeffs().data(), pi.t.data(), &pi.log_scale,
-                             pj.q.coeffs().data(), pj.t.data(), &pj.log_scale);
+                             nullptr, pi.q.coeffs().data(), pi.t.data(), &log_scales.at(i),
+                             pj.q.coeffs().data(), pj.t.data(), &log_scales.at(j));
   };
-  for (size_t k = 0; k < keyframes.size(); ++k) {
-    KeyFrame* kf = keyframes[k];
-    if (k > 0) {
-      KeyFrame* before = keyframes[k - 1];
-      const auto shared = kf->covisibility.find(before);
-      if (shared != kf->covisibility.end()) {
-        add_edge(before, kf, kTranslationSigmaM, kScaleSigmaRootPoints / std::sqrt(shared->second));
-      } else {
-        const auto measured = telemetry.displacements(before->t_s, kf->t_s);
-        add_edge(before, kf,
-                 measured ? std::max(kTranslationSigmaM, measured->sigma_m.maxCoeff())
-                          : kTranslationSigmaM,
-                 kUnsharedScaleSigma);
-      }
+  ForEachPoseGraphEdge(keyframes, [&](KeyFrame* older, KeyFrame* newer, int shared) {
+    if (shared > 0) {
+      add_edge(older, newer, kTranslationSigmaM, kScaleSigmaRootPoints / std::sqrt(shared));
+      return;
     }
-    for (auto& [other, weight] : kf->covisibility)
-      if (other->id < kf->id && weight >= kStrongCovisibility && !other->bad &&
-          (k == 0 || other != keyframes[k - 1]))
-        add_edge(other, kf, kTranslationSigmaM, kScaleSigmaRootPoints / std::sqrt(weight));
-  }
+    const auto measured = telemetry.displacements(older->t_s, newer->t_s);
+    add_edge(
+        older, newer,
+        measured ? std::max(kTranslationSigmaM, measured->sigma_m.maxCoeff()) : kTranslationSigmaM,
+        kUnsharedScaleSigma);
+  });
   Eigen::Vector2d bias_m_s = Eigen::Vector2d::Zero();
   for (size_t k = 0; k + 1 < keyframes.size(); ++k) {
     const auto measured = telemetry.displacements(keyframes[k]->t_s, keyframes[k + 1]->t_s);
     if (!measured) continue;
     if (report.displacements++ == 0) bias_m_s = measured->bias_m_s;
-    Sim3Parameters &a = parameters[keyframes[k]], &b = parameters[keyframes[k + 1]];
+    PoseParameters &a = poses.at(keyframes[k]), &b = poses.at(keyframes[k + 1]);
     // Huber at 3 sigma, as in bundle adjustment.
     problem.AddResidualBlock(BiasedDisplacementError::Create(*measured), new ceres::HuberLoss(3.0),
                              a.q.coeffs().data(), a.t.data(), b.q.coeffs().data(), b.t.data(),
@@ -206,40 +180,21 @@ ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<BiasPriorError, 2, 2>(
                                  new BiasPriorError{settings.bias_sigma_m_s}),
                              nullptr, bias_m_s.data());
-  if (telemetry.heights)
-    for (KeyFrame* kf : keyframes)
-      if (const auto measured = telemetry.heights(kf->t_s)) {
-        Sim3Parameters& p = parameters[kf];
-        problem.AddResidualBlock(HeightError::Create(*measured), new ceres::HuberLoss(3.0),
-                                 p.q.coeffs().data(), p.t.data());
-      }
   KeyFrame* origin = map.keyframe_origin();
-  for (auto& [kf, p] : parameters) {
-    if (!problem.HasParameterBlock(p.q.coeffs().data())) continue;
-    problem.SetManifold(p.q.coeffs().data(), &quaternion_manifold);
-    if (kf == origin) {
-      problem.SetParameterBlockConstant(p.q.coeffs().data());
-      problem.SetParameterBlockConstant(p.t.data());
-    }
-  }
-  ceres::Solver::Options options;
-  options.max_num_iterations = settings.iterations;
-  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  AddHeightTerms(problem, keyframes, poses, origin, telemetry.heights);
+  SolvePoseGraph(problem, poses, origin, settings.iterations);
 
-  std::vector<double> log_scales;
-  for (KeyFrame* kf : keyframes) log_scales.push_back(parameters[kf].log_scale);
-  const double median = Median(log_scales);
-  const auto [lowest, highest] = std::minmax_element(log_scales.begin(), log_scales.end());
+  std::vector<double> solved;
+  for (KeyFrame* kf : keyframes) solved.push_back(log_scales.at(kf));
+  const double median = Median(solved);
+  const auto [lowest, highest] = std::minmax_element(solved.begin(), solved.end());
   report.keyframes = static_cast<int>(keyframes.size());
   report.bias_m_s = bias_m_s;
   report.min_scale = std::exp(*lowest - median);
   report.max_scale = std::exp(*highest - median);
   report.applied = report.max_scale > 1 + settings.min_correction ||
                    report.min_scale < 1 / (1 + settings.min_correction);
-  if (report.applied) Apply(map, keyframes, parameters);
+  if (report.applied) Apply(map, keyframes, poses, log_scales);
   return report;
 }
 
