@@ -110,8 +110,10 @@ void Slam::Finish() {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const BaReport& whole = report.loops > 0 ? report.bundle_adjustment : adjustment;
+    // A corrected map is worth a warning: its shape changed at the end of the flight.
     if (scale.keyframes > 0)
-      ModuleLogger("slam")->info(
+      ModuleLogger("slam")->log(
+          scale.applied ? spdlog::level::warn : spdlog::level::info,
           "map {}: keyframe scales against the telemetry x{:.3f} to x{:.3f} over {} keyframes, "
           "{}; {:.0f} ms",
           index, scale.min_scale, scale.max_scale, scale.keyframes,
