@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <unordered_map>
 
@@ -139,6 +140,7 @@ void Apply(Map& map, const std::vector<KeyFrame*>& keyframes, const KeyFramePose
 
 ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
                                    const ScaleGraphSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
   ScaleGraphReport report;
   const std::vector<KeyFrame*> keyframes = map.KeyFrames();
   if (!telemetry.displacements || keyframes.size() < 3) return report;
@@ -195,6 +197,8 @@ ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
   report.applied = report.max_scale > 1 + settings.min_correction ||
                    report.min_scale < 1 / (1 + settings.min_correction);
   if (report.applied) Apply(map, keyframes, poses, log_scales);
+  report.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
 

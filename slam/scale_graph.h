@@ -28,6 +28,7 @@ struct ScaleGraphReport {
   double min_scale = 1, max_scale = 1;  // the graph's keyframe scales over their median
   Eigen::Vector2d bias_m_s = Eigen::Vector2d::Zero();  // the velocity bias it estimated
   bool applied = false;
+  double ms = 0;  // building and solving the graph, and applying it
 };
 
 // The caller holds the map's mutex. Needs the telemetry's displacements; without them the map

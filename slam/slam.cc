@@ -81,17 +81,12 @@ void Slam::Finish() {
     LoopClosureReport report;
     BaReport adjustment;
     ScaleGraphReport scale;
-    double scale_ms = 0;
     {
       std::lock_guard lock(map.mutex);
       if (map.metric && settings_.scale_drift_correction) {
         ScaleGraphSettings graph;
         graph.bias_sigma_m_s = settings_.telemetry_bias_sigma_m_s;
-        const auto graph_start = std::chrono::steady_clock::now();
         scale = CorrectScaleDrift(map, telemetry, graph);
-        scale_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                             graph_start)
-                       .count();
         // The bias the live alignment held had taken up part of the drift.
         if (scale.applied) {
           std::lock_guard telemetry_lock(telemetry_mutex_);
@@ -117,7 +112,7 @@ void Slam::Finish() {
           "map {}: keyframe scales against the telemetry x{:.3f} to x{:.3f} over {} keyframes, "
           "{}; {:.0f} ms",
           index, scale.min_scale, scale.max_scale, scale.keyframes,
-          scale.applied ? "scale drift corrected" : "left as they were", scale_ms);
+          scale.applied ? "scale drift corrected" : "left as they were", scale.ms);
     ModuleLogger("slam")->info(
         "map {}: {} loops closed, {} points fused, keyframes moved up to {:.3f} m; {} keyframes "
         "adjusted with {} telemetry displacements; {:.0f} ms",
