@@ -197,7 +197,7 @@ struct MappingSettings {
   std::vector<ObjectSizeLimit> size_limits = {{"chair", 0.02, 1.5, 1.0},
                                               {"couch", 0.2, 6.0},
                                               {"bench", 0.05, 4.0},
-                                              {"dining table", 0.1, 5.0, 2.5},
+                                              {"dining table", 0.1, 5.0, 2.5, 0.4},
                                               {"bed", 0.5, 8.0, 0, 0.85},
                                               {"potted plant", 0.005, 2.0},
                                               {"tv", 0.005, 1.0},

@@ -360,18 +360,36 @@ TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
 
 TEST(ObjectMap, AFewViewsOfAnotherClassTouchingAWellSeenObjectAreOfIt) {
   // A few views naming a chair and the gap beside it a table: a box that touches the chair's,
-  // its centre outside it (IoU 0.14, too weak to join as they come).
+  // its centre outside it (IoU 0.17, too weak to join as they come).
   MappingSettings settings;
   const auto classes = [&](int table_views, double table_x_m) {
     ObjectMap map(kCamera, settings);
     for (int i = 0; i < 30; ++i) map.Add(Volume("chair", {2, 1, 0.45}, {0.5, 0.5, 0.9}));
     for (int i = 0; i < table_views; ++i)
-      map.Add(Volume("dining table", {table_x_m, 1, 0.45}, {0.4, 0.3, 0.9}));
+      map.Add(Volume("dining table", {table_x_m, 1, 0.45}, {0.4, 0.4, 0.9}));
     return ReportedClasses(map);
   };
   EXPECT_EQ(classes(7, 2.3), "chair;");                // a quarter of its views
   EXPECT_EQ(classes(10, 2.3), "chair;dining table;");  // a third: a table beside it
   EXPECT_EQ(classes(7, 2.47), "chair;dining table;");  // not touching it: another thing
+}
+
+TEST(ObjectMap, APieceOfAChairNamedATableNarrowerThanATableIsNoTable) {
+  // A chair's box split along the corridor: the chair piece well seen, and touching it a piece
+  // 0.26 m wide named a table in a third as many views (a live Tello minute's corridor). Their
+  // union would be a chair or a small table, so they stay two; the table piece, narrower than
+  // any table, is no object. As wide as a table, it is one.
+  MappingSettings settings;
+  const auto classes = [&](double table_width_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 150; ++i) map.Add(Volume("chair", {3.78, 0.4, 0.48}, {0.3, 0.48, 0.96}));
+    for (int i = 0; i < 48; ++i)
+      map.Add(Volume("dining table", {3.78 - 0.15 - table_width_m / 2, 0.42, 0.5},
+                     {table_width_m, 0.44, 1.0}));
+    return ReportedClasses(map);
+  };
+  EXPECT_EQ(classes(0.26), "chair;");
+  EXPECT_EQ(classes(0.42), "chair;dining table;");
 }
 
 TEST(ObjectMap, AFewViewsOfAnotherClassAtAWellSeenTablesCornerAreOfIt) {

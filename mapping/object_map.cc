@@ -468,8 +468,9 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     if (copy.contradictions > static_cast<int>(copy.observations.size())) continue;  // seen empty
     if (FloatsAboveTheFloor(copy.estimate)) continue;
     // Not of its class's size (a wall's picture taken for a vase): not an object of the map.
+    // Narrower than its class may still be a piece of one (a table's face) until the merge.
     if (!ValidObject(copy.estimate, settings_) ||
-        !FitsClassFootprint(copy.estimate.box, copy.estimate.class_name, settings_))
+        !FitsClassLength(copy.estimate.box, copy.estimate.class_name, settings_))
       continue;
     // One seen with too little confidence is not reported, but may be part of one that is.
     copy.min_confidence =
@@ -503,6 +504,9 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
   }
   for (size_t i = 0; i < kept.size(); ++i) {
     if (absorbed[i] || !kept[i].confident) continue;
+    // Merged and still narrower than its class: a piece of something else (the half of a chair
+    // named a table), not an object of the map.
+    if (!FitsClassFootprint(kept[i].estimate.box, kept[i].estimate.class_name, settings_)) continue;
     ObjectVolume object = kept[i].estimate;
     object.id = static_cast<int>(result.objects.size());
     object.point_ids.clear();

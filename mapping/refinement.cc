@@ -52,14 +52,18 @@ bool ValidObject(const ObjectVolume& volume, const MappingSettings& settings) {
   return v >= low && v <= high;
 }
 
+bool FitsClassLength(const OrientedBox& box, const std::string& class_name,
+                     const MappingSettings& settings) {
+  const ObjectSizeLimit* limit = settings.SizeLimitOf(class_name);
+  return !limit || limit->max_length_m <= 0 ||
+         box.size_m.head<2>().maxCoeff() <= limit->max_length_m;
+}
+
 bool FitsClassFootprint(const OrientedBox& box, const std::string& class_name,
                         const MappingSettings& settings) {
   const ObjectSizeLimit* limit = settings.SizeLimitOf(class_name);
-  if (!limit) return true;
-  const double length_m = box.size_m.head<2>().maxCoeff(),
-               width_m = box.size_m.head<2>().minCoeff();
-  return (limit->max_length_m <= 0 || length_m <= limit->max_length_m) &&
-         width_m >= limit->min_width_m;
+  return FitsClassLength(box, class_name, settings) &&
+         (!limit || box.size_m.head<2>().minCoeff() >= limit->min_width_m);
 }
 
 Refinement RefinePaper(const std::vector<ObjectVolume>& volumes, const MappingSettings& settings) {

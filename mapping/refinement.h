@@ -26,6 +26,9 @@ bool ValidObject(const ObjectVolume& volume, const MappingSettings& settings);
 // The box's footprint keeps to the class's max_length_m and min_width_m.
 bool FitsClassFootprint(const OrientedBox& box, const std::string& class_name,
                         const MappingSettings& settings);
+// Its length alone (a piece of a thing may be narrower than the whole, never longer).
+bool FitsClassLength(const OrientedBox& box, const std::string& class_name,
+                     const MappingSettings& settings);
 
 // Algorithm 1. Read as: each valid volume in turn absorbs every later-or-earlier volume still
 // unmerged that it contains or that contains it (same class, within the margin, volume ratio
