@@ -139,10 +139,9 @@ KeyFramePoses OptimisePoseGraph(const std::vector<KeyFrame*>& keyframes, KeyFram
   // Consecutive keyframes sharing no points are held as loosely as the dead reckoning knows
   // their displacement.
   ForEachPoseGraphEdge(keyframes, [&](KeyFrame* older, KeyFrame* newer, int shared) {
-    double sigma_m = RelativePoseError::kTranslationSigmaM;
-    if (shared == 0 && telemetry.displacements)
-      if (const auto measured = telemetry.displacements(older->t_s, newer->t_s))
-        sigma_m = std::max(sigma_m, measured->sigma_m.maxCoeff());
+    const double sigma_m = shared > 0 ? RelativePoseError::kTranslationSigmaM
+                                      : UnsharedSigmaM(telemetry, *older, *newer,
+                                                       RelativePoseError::kTranslationSigmaM);
     add_edge(older, newer, newer->cam_from_world * older->cam_from_world.inverse(), sigma_m);
   });
   for (const Loop& loop : loops) add_edge(loop.old, loop.current, loop.current_from_old);

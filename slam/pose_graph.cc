@@ -1,5 +1,7 @@
 #include "slam/pose_graph.h"
 
+#include <algorithm>
+
 #include "slam/centre_terms.h"
 
 namespace amaius::slam {
@@ -32,6 +34,13 @@ void ForEachPoseGraphEdge(const std::vector<KeyFrame*>& keyframes, const PoseGra
       if (other->id < kf->id && weight >= kStrongCovisibility && !other->bad && other != before)
         visit(other, kf, weight);
   }
+}
+
+double UnsharedSigmaM(const TelemetryTerms& telemetry, const KeyFrame& older, const KeyFrame& newer,
+                      double sigma_m) {
+  if (!telemetry.displacements) return sigma_m;
+  const auto measured = telemetry.displacements(older.t_s, newer.t_s);
+  return measured ? std::max(sigma_m, measured->sigma_m.maxCoeff()) : sigma_m;
 }
 
 void AddHeightTerms(ceres::Problem& problem, const std::vector<KeyFrame*>& keyframes,

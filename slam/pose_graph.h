@@ -30,6 +30,11 @@ KeyFramePoses PosesOf(const std::vector<KeyFrame*>& keyframes);
 using PoseGraphEdge = std::function<void(KeyFrame* older, KeyFrame* newer, int shared)>;
 void ForEachPoseGraphEdge(const std::vector<KeyFrame*>& keyframes, const PoseGraphEdge& visit);
 
+// How loosely two keyframes sharing no points are tied: as the dead reckoning knows their
+// displacement, and no tighter than sigma_m.
+double UnsharedSigmaM(const TelemetryTerms& telemetry, const KeyFrame& older, const KeyFrame& newer,
+                      double sigma_m);
+
 // Holds each keyframe but the origin to its measured height (Huber at 3 sigma, as in BA), in
 // the keyframes' order (the solution depends on it in its last bits).
 void AddHeightTerms(ceres::Problem& problem, const std::vector<KeyFrame*>& keyframes,

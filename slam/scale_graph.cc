@@ -161,11 +161,8 @@ ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
       add_edge(older, newer, kTranslationSigmaM, kScaleSigmaRootPoints / std::sqrt(shared));
       return;
     }
-    const auto measured = telemetry.displacements(older->t_s, newer->t_s);
-    add_edge(
-        older, newer,
-        measured ? std::max(kTranslationSigmaM, measured->sigma_m.maxCoeff()) : kTranslationSigmaM,
-        kUnsharedScaleSigma);
+    add_edge(older, newer, UnsharedSigmaM(telemetry, *older, *newer, kTranslationSigmaM),
+             kUnsharedScaleSigma);
   });
   Eigen::Vector2d bias_m_s = Eigen::Vector2d::Zero();
   for (size_t k = 0; k + 1 < keyframes.size(); ++k) {
