@@ -191,8 +191,7 @@ ScaleGraphReport CorrectScaleDrift(Map& map, const TelemetryTerms& telemetry,
   report.bias_m_s = bias_m_s;
   report.min_scale = std::exp(*lowest - median);
   report.max_scale = std::exp(*highest - median);
-  report.applied = report.max_scale > 1 + settings.min_correction ||
-                   report.min_scale < 1 / (1 + settings.min_correction);
+  report.applied = report.max_scale / report.min_scale > 1 + settings.min_span;
   if (report.applied) Apply(map, keyframes, poses, log_scales);
   report.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

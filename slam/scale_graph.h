@@ -16,9 +16,10 @@
 namespace amaius::slam {
 
 struct ScaleGraphSettings {
-  // The map is corrected only when some keyframe's scale moves further than this share from
-  // the map's median one: telemetry noise on a sound map moves them a few per cent.
-  double min_correction = 0.15;
+  // The map is corrected only when its keyframes' scales span more than this share, the
+  // largest over the smallest: on a sound map telemetry noise spreads them a few per cent (at
+  // most 5.3 % on the built-in flights), a turn that lost most of its points 10 % and more.
+  double min_span = 0.08;
   int iterations = 50;
   double bias_sigma_m_s = 0.01;  // the velocity bias's prior, estimated alongside (0: none)
 };

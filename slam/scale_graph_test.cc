@@ -104,6 +104,17 @@ TEST(ScaleGraph, ALegWhoseScaleCreptIsPutBackWhereTheTelemetrySaysItWent) {
   EXPECT_LT(std::abs(report.bias_m_s.norm()), 0.01);
 }
 
+// The passage's turn beside its plant shrank the way back by a tenth (Sim(3) ATE 22 cm).
+TEST(ScaleGraph, AScaleThatCreptByATenthIsPutBackToo) {
+  DriftedLeg leg(0.9);
+  const ScaleGraphReport report = CorrectScaleDrift(leg.map, TrueTelemetry());
+  EXPECT_TRUE(report.applied);
+  for (int k = 0; k < kKeyFrames; ++k) {
+    EXPECT_LT((leg.keyframes[k]->CentreWorld() - TrueCentre(k)).norm(), 0.01 + 0.02 * kStepM * k)
+        << "keyframe " << k;
+  }
+}
+
 TEST(ScaleGraph, AVelocityBiasTheLiveAlignmentGotWrongIsEstimatedAgain) {
   // A forward bias of 3 cm/s taken out of displacements of 10 cm/s: taken at its word, the
   // flight would be 30 % shorter.
