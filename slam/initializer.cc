@@ -149,7 +149,8 @@ InitialisationOutcome Choose(std::vector<Hypothesis> hypotheses, int inliers,
 InitialisationOutcome ReconstructTwoViews(const Pinhole& camera,
                                           const std::vector<Eigen::Vector2d>& px1,
                                           const std::vector<Eigen::Vector2d>& px2,
-                                          const InitialiserSettings& settings) {
+                                          const InitialiserSettings& settings,
+                                          const std::optional<RotationPrior>& rotation) {
   InitialisationOutcome outcome;
   if (static_cast<int>(px1.size()) < settings.min_matches) {
     outcome.reason = "too few matches";
@@ -216,6 +217,18 @@ InitialisationOutcome ReconstructTwoViews(const Pinhole& camera,
     for (const cv::Mat& R : {R1, R2})
       for (double sign : {1.0, -1.0})
         hypotheses.push_back(CheckMotion(camera, ToEigen(R), sign * te, px1, px2, model.inlier));
+  }
+  if (rotation) {
+    const auto disagrees = [&](const Hypothesis& h) {
+      const Eigen::AngleAxisd difference(h.cam2_from_cam1.linear() *
+                                         rotation->cam2_from_cam1.transpose());
+      return difference.angle() * 180 / M_PI > rotation->tolerance_deg;
+    };
+    if (std::erase_if(hypotheses, disagrees) > 0 && hypotheses.empty()) {
+      outcome.reason = std::string(use_homography ? "homography: " : "fundamental: ") +
+                       "no motion agrees with the attitude";
+      return outcome;
+    }
   }
   InitialisationOutcome chosen = Choose(std::move(hypotheses), inliers, settings, use_homography);
   chosen.homography_score_ratio = outcome.homography_score_ratio;

@@ -2,7 +2,9 @@
 // homography and an essential matrix (scored as the fundamental matrix) estimated in
 // parallel with RANSAC, the model chosen by
 // the ratio of their scores, motion recovered from it and accepted only with a clear winner
-// among the motion hypotheses, enough parallax and enough triangulated points.
+// among the motion hypotheses, enough parallax and enough triangulated points. Where the
+// drone's attitude gives the rotation between the views, only the motions that agree with it
+// compete: a plane seen from two views has two motions that explain it equally well.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -38,10 +40,19 @@ struct InitialisationOutcome {
   double homography_score_ratio = 0;
 };
 
+// The rotation cam2_from_cam1 the attitude measured, and how far a motion's may differ: the
+// Tello reports whole degrees, and live the newest sample may be a telemetry period old while
+// the drone turns.
+struct RotationPrior {
+  Eigen::Matrix3d cam2_from_cam1 = Eigen::Matrix3d::Identity();
+  double tolerance_deg = 5;
+};
+
 // px1[i] and px2[i] are undistorted pixels of one match.
 InitialisationOutcome ReconstructTwoViews(const Pinhole& camera,
                                           const std::vector<Eigen::Vector2d>& px1,
                                           const std::vector<Eigen::Vector2d>& px2,
-                                          const InitialiserSettings& settings);
+                                          const InitialiserSettings& settings,
+                                          const std::optional<RotationPrior>& rotation = {});
 
 }  // namespace amaius::slam

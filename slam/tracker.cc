@@ -214,7 +214,13 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
     px2.push_back(frame.features.points_px[static_cast<size_t>(matches[i])]);
     pairs.emplace_back(static_cast<int>(i), matches[i]);
   }
-  const InitialisationOutcome attempt = ReconstructTwoViews(camera_, px1, px2, init_settings_);
+  std::optional<RotationPrior> rotation;
+  if (rotation_source_) {
+    const auto then = rotation_source_(init_reference_->t_s), now = rotation_source_(frame.t_s);
+    if (then && now) rotation = RotationPrior{now->transpose() * *then};
+  }
+  const InitialisationOutcome attempt =
+      ReconstructTwoViews(camera_, px1, px2, init_settings_, rotation);
   if (!attempt.reconstruction) {
     last_init_failure_ = attempt.reason;
     if (waiting_.size() < kMaxWaitingFrames) waiting_.push_back(frame);

@@ -97,6 +97,34 @@ TEST(Initialiser, ChoosesTheHomographyForAPlaneAndNeverAWrongMotion) {
   }
 }
 
+// The attitude's rotation between the views picks the true one of a plane's two motions,
+// and a rotation no motion agrees with gets none.
+TEST(Initialiser, TheAttitudeTellsAPlanesTwoMotionsApart) {
+  int refused_without = 0;
+  for (const Eigen::Isometry3d& truth :
+       {Pose(0.05, {-0.5, 0.0, 0.1}), Pose(-0.1, {0.6, 0.1, -0.2}), Pose(0.02, {0.1, -0.5, 0.1})}) {
+    const Scene scene = MakeScene(truth, 0.5, true);
+    refused_without +=
+        ReconstructTwoViews(kCamera, scene.px1, scene.px2, {}).reconstruction ? 0 : 1;
+    const InitialisationOutcome outcome =
+        ReconstructTwoViews(kCamera, scene.px1, scene.px2, {}, RotationPrior{truth.linear()});
+    ASSERT_TRUE(outcome.reconstruction) << outcome.reason;
+    EXPECT_LT(Eigen::AngleAxisd(outcome.reconstruction->cam2_from_cam1.linear() *
+                                truth.linear().transpose())
+                  .angle(),
+              0.01);
+    EXPECT_GT(outcome.reconstruction->cam2_from_cam1.translation().normalized().dot(
+                  truth.translation().normalized()),
+              0.98);
+    const InitialisationOutcome turned = ReconstructTwoViews(
+        kCamera, scene.px1, scene.px2, {},
+        RotationPrior{Pose(0.3, Eigen::Vector3d::Zero()).linear() * truth.linear()});
+    EXPECT_FALSE(turned.reconstruction);
+    EXPECT_EQ(turned.reason, "homography: no motion agrees with the attitude");
+  }
+  EXPECT_GT(refused_without, 0);  // what the attitude adds
+}
+
 TEST(Initialiser, RefusesACameraThatDoesNotMove) {
   const Scene scene = MakeScene(Eigen::Isometry3d::Identity(), 0.5, false);
   const InitialisationOutcome outcome = ReconstructTwoViews(kCamera, scene.px1, scene.px2, {});
