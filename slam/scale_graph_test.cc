@@ -104,7 +104,8 @@ TEST(ScaleGraph, ALegWhoseScaleCreptIsPutBackWhereTheTelemetrySaysItWent) {
   EXPECT_LT(std::abs(report.bias_m_s.norm()), 0.01);
 }
 
-// The passage's turn beside its plant shrank the way back by a tenth (Sim(3) ATE 22 cm).
+// The passage's turn beside a plainer plant left its two legs' scales a tenth apart (Sim(3)
+// ATE 22 cm).
 TEST(ScaleGraph, AScaleThatCreptByATenthIsPutBackToo) {
   DriftedLeg leg(0.9);
   const ScaleGraphReport report = CorrectScaleDrift(leg.map, TrueTelemetry());
