@@ -302,8 +302,11 @@ TEST(SlamOnSimulatedFlight, PutsRightTheScaleThatCreptThroughATurnWithFewPoints)
   const fs::path dir = TempDir("creep");
   // The narrow passage with a plainer photo on the plant by the wall where the drone turns
   // round: through the turn (27-31 s) tracking holds on about 40 points a frame, and the map's
-  // way back came out 1.7 times the way out, each leg true in itself. To 40 s, without the
-  // correction: Sim(3) ATE 61 cm, SE(3) 115 cm, scale off 64 %; with it 7.4 cm, 9.1 cm, 2.1 %.
+  // way back came out 1.7 times the way out, each leg true in itself. To 40 s, with neither
+  // the scale watch nor the scale graph: Sim(3) ATE 61 cm, SE(3) 115 cm, scale off 64 %. Which
+  // of the two puts it right hangs on a lost frame at the turn, and that on the last bits of
+  // the attitude's rotation: the graph alone at the end (one map) 7.4 cm, 9.1 cm, 2.1 %; the
+  // watch starting a new map at the turn 3.7 cm, 4.3 cm, 0.9 %.
   Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/narrow_passage.yaml");
   const auto plant =
       std::find_if(scene.objects.begin(), scene.objects.end(),
@@ -315,8 +318,9 @@ TEST(SlamOnSimulatedFlight, PutsRightTheScaleThatCreptThroughATurnWithFewPoints)
   options.duration_s = 40;
   RenderSurvey(scene, TelloCamera(), options, dir);
   const SlamRun run = RunSlamOnRecording(dir, Defaults(), TelloCamera(), {});
-  EXPECT_EQ(run.summary.maps, 1);
+  EXPECT_LE(run.summary.maps, 2);
   const Trajectory truth = ReadTumTrajectory(dir / "groundtruth.txt");
+  EXPECT_GE(run.frames.size(), 0.98 * truth.size()) << "the frames at the turn were lost";
   const auto sim3 = EvaluateTrajectory(truth, run.frames, Alignment::kSim3, 0.02, 0, {});
   const auto se3 = EvaluateTrajectory(truth, run.frames, Alignment::kSe3, 0.02, 0, {});
   EXPECT_LT(sim3.ate_m.rmse, 0.10);
