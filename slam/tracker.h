@@ -99,8 +99,6 @@ class Tracker {
   // Matches the map points of the keyframes around a predicted pose by projection.
   bool RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
                               const Eigen::Isometry3d& predicted_cam_from_world);
-  // The rotation cam(to)_from_cam(from) between two frames' times, from the attitude.
-  std::optional<Eigen::Matrix3d> AttitudeTurn(double from_t_s, double to_t_s) const;
   // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
   std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
   // cam_from_world from the attitude and the dead-reckoned displacement (metric maps only).
