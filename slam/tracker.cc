@@ -215,10 +215,8 @@ TrackingOutcome Tracker::Initialise(Map& map, TrackingFrame& frame) {
     pairs.emplace_back(static_cast<int>(i), matches[i]);
   }
   std::optional<RotationPrior> rotation;
-  if (rotation_source_) {
-    const auto then = rotation_source_(init_reference_->t_s), now = rotation_source_(frame.t_s);
-    if (then && now) rotation = RotationPrior{now->transpose() * *then};
-  }
+  if (const auto attitude = AttitudesAt(init_reference_->t_s, frame.t_s))
+    rotation = RotationPrior{attitude->to.transpose() * attitude->from};
   const InitialisationOutcome attempt =
       ReconstructTwoViews(camera_, px1, px2, init_settings_, rotation);
   if (!attempt.reconstruction) {
@@ -441,12 +439,19 @@ bool Tracker::TrackLocalMap(TrackingFrame& frame) {
   return inliers >= needed;
 }
 
-std::optional<Eigen::Matrix3d> Tracker::PredictedRotation(double t_s) const {
+std::optional<Tracker::Attitudes> Tracker::AttitudesAt(double from_t_s, double to_t_s) const {
   if (!rotation_source_) return std::nullopt;
-  const auto then = rotation_source_(last_.t_s), now = rotation_source_(t_s);
-  if (!then || !now) return std::nullopt;
+  const auto from = rotation_source_(from_t_s), to = rotation_source_(to_t_s);
+  if (!from || !to) return std::nullopt;
+  return Attitudes{*from, *to};
+}
+
+std::optional<Eigen::Matrix3d> Tracker::PredictedRotation(double t_s) const {
+  const auto attitude = AttitudesAt(last_.t_s, t_s);
+  if (!attitude) return std::nullopt;
   // R_world_cam(now) = R_world_cam(then) * R_cam(then)_cam(now), the latter from the attitude.
-  return Eigen::Matrix3d(last_.cam_from_world.linear().transpose() * then->transpose() * *now);
+  return Eigen::Matrix3d(last_.cam_from_world.linear().transpose() * attitude->from.transpose() *
+                         attitude->to);
 }
 
 std::optional<CentrePrior> Tracker::CentrePriorAt(const Map& map, double t_s) const {

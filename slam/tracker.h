@@ -99,6 +99,11 @@ class Tracker {
   // Matches the map points of the keyframes around a predicted pose by projection.
   bool RelocaliseAtPrediction(Map& map, TrackingFrame& frame,
                               const Eigen::Isometry3d& predicted_cam_from_world);
+  // The attitude's world_from_cam rotations at two times, where the telemetry has both.
+  struct Attitudes {
+    Eigen::Matrix3d from, to;
+  };
+  std::optional<Attitudes> AttitudesAt(double from_t_s, double to_t_s) const;
   // The rotation world_from_cam the attitude predicts for the frame since the last tracked one.
   std::optional<Eigen::Matrix3d> PredictedRotation(double t_s) const;
   // cam_from_world from the attitude and the dead-reckoned displacement (metric maps only).
