@@ -877,6 +877,21 @@ TEST(OccupancyGrid, ARayStopsAtAFaceNotAtAStrayBeforeItButAtAThinThing) {
   EXPECT_NEAR(CastRay(grid, {3.0, 0.6}, {0, -1}, 3).distance_m, 0.6, 0.005);
 }
 
+TEST(OccupancyGrid, ARayMeetsANoisyFaceAtItsMiddleNotAtItsNearestPoints) {
+  GridInput input = Corridor().Input();
+  // The wall at y = 1.2 as a SLAM maps it: its points scatter 4 cm either side.
+  constexpr std::array<double, 5> kScatterM = {-0.04, 0.02, 0.0, -0.02, 0.04};
+  size_t k = 0;
+  for (Eigen::Vector3d& p : input.points_world) {
+    if (p.y() == 1.2) p.y() += kScatterM[k++ % kScatterM.size()];
+  }
+  MappingSettings settings;
+  settings.min_points_per_cell = 1;
+  const OccupancyGrid grid = BuildOccupancyGrid(input, settings);
+  for (const double x : {2.0, 3.0, 4.0})  // the nearest points are 4 cm before the face
+    EXPECT_NEAR(CastRay(grid, {x, 0.6}, {0, 1}, 3).distance_m, 0.6, 0.01) << x;
+}
+
 TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   GridInput input = Corridor().Input();
   // A bench against the wall, seen (points on its front and top), and a case the map has a

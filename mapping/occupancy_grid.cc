@@ -13,7 +13,7 @@ constexpr double kBorderM = 0.5;
 constexpr size_t kRaysPerView = 400;
 constexpr double kBelongsMarginM = 0.05;  // a point this close to an object box is its
 constexpr int kPointsToMeasureBy = 10;    // an object with fewer is measured by its footprint
-constexpr size_t kSurfacePoints = 3;      // a ray meets a surface at its third point ...
+constexpr size_t kSurfacePoints = 3;      // a ray meets a surface of this many points ...
 constexpr double kSurfaceDepthM = 0.1;    // ... within this of the first
 
 cv::Point ToPoint(const Eigen::Vector2i& c) { return {c.x(), c.y()}; }
@@ -205,9 +205,9 @@ OccupancyGrid WithoutObject(const OccupancyGrid& grid, int object) {
 
 RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
                const Eigen::Vector2d& direction, double max_m) {
-  // March along the ray, taking the obstacle points within half a cell of it; a surface stops it
-  // at the kSurfacePoints-th point from the first within kSurfaceDepthM (one stray point before
-  // a noisy face is not the face), a thin thing of fewer points at its first.
+  // March along the ray, taking the obstacle points within half a cell of it; kSurfacePoints or
+  // more within kSurfaceDepthM of the first are a surface, which stops it at their median (a
+  // stray point before a noisy face is not the face); a thin thing of fewer points at its first.
   const double tolerance = grid.cell_m / 2;
   std::vector<std::pair<double, int>> met;  // along the ray, point index
   double first_m = max_m;
@@ -233,9 +233,12 @@ RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
   met.erase(std::unique(met.begin(), met.end()), met.end());  // cells are visited more than once
   RayHit hit{max_m, -1};
   if (!met.empty()) {
-    const bool surface =
-        met.size() >= kSurfacePoints && met[kSurfacePoints - 1].first <= first_m + kSurfaceDepthM;
-    const auto& [along, i] = met[surface ? kSurfacePoints - 1 : 0];
+    const auto band_end =
+        std::upper_bound(met.begin(), met.end(),
+                         std::make_pair(first_m + kSurfaceDepthM, std::numeric_limits<int>::max()));
+    const auto in_band = static_cast<size_t>(band_end - met.begin());
+    const bool surface = in_band >= kSurfacePoints;
+    const auto& [along, i] = met[surface ? in_band / 2 : 0];
     hit = {along, grid.obstacle_points[static_cast<size_t>(i)].object};
   }
   for (const ObjectVolume& object : grid.measured_by_footprint) {
