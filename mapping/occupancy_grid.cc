@@ -233,9 +233,8 @@ RayHit CastRay(const OccupancyGrid& grid, const Eigen::Vector2d& origin_m,
   met.erase(std::unique(met.begin(), met.end()), met.end());  // cells are visited more than once
   RayHit hit{max_m, -1};
   if (!met.empty()) {
-    const auto band_end =
-        std::upper_bound(met.begin(), met.end(),
-                         std::make_pair(first_m + kSurfaceDepthM, std::numeric_limits<int>::max()));
+    const auto band_end = std::partition_point(
+        met.begin(), met.end(), [&](const auto& m) { return m.first <= first_m + kSurfaceDepthM; });
     const auto in_band = static_cast<size_t>(band_end - met.begin());
     const bool surface = in_band >= kSurfacePoints;
     const auto& [along, i] = met[surface ? in_band / 2 : 0];
