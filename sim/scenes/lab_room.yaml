@@ -32,6 +32,8 @@ passages:
 # A lap of an ellipse round the room facing its centre, so that the camera looks across the room
 # at the furniture along the far walls, then the same lap the other way round: the drone moves
 # sideways one way and then the other, which tells the telemetry's velocity bias from the scale.
+# Last, it turns toward the west wall and the table's west end: from the laps the furniture there
+# is seen only across the room, 4.5 m off, and the chair at the table's end behind the table.
 flight:
   - {position_m: [3.50, 1.60, 1.10], yaw_deg: -270, hover_s: 2}
   - {position_m: [4.77, 1.86, 1.00], yaw_deg: -225, speed_m_s: 0.35}
@@ -50,3 +52,6 @@ flight:
   - {position_m: [5.30, 2.50, 1.10], yaw_deg: -180, speed_m_s: 0.35}
   - {position_m: [4.77, 1.86, 1.00], yaw_deg: -225, speed_m_s: 0.35}
   - {position_m: [3.50, 1.60, 1.10], yaw_deg: -270, speed_m_s: 0.35}
+  - {position_m: [2.80, 2.20, 1.10], yaw_deg: 150, speed_m_s: 0.3}
+  - {position_m: [2.00, 2.40, 1.10], yaw_deg: 200, speed_m_s: 0.3}
+  - {position_m: [2.20, 1.90, 1.10], yaw_deg: 240, speed_m_s: 0.25, hover_s: 1}
