@@ -8,8 +8,9 @@
 namespace amaius {
 namespace {
 
-constexpr double kFlatM =
-    0.03;  // a flat thing's points' spread across its plane, and the plane's thickness
+// A flat thing's points' spread across its plane, and the plane's thickness: a wall's points lie
+// up to 5 cm off it where the map's scale drifted.
+constexpr double kFlatM = 0.06;
 // Where past each end the plane is looked for: not just past it, where the object's own face
 // may go on a little beyond the points it holds.
 constexpr double kPastEndFromM = 0.2, kPastEndToM = 1.0;

@@ -15,13 +15,14 @@ struct Cloud {
     return positions;
   }
 
-  // A vertical face at y = y_m, points every 5 cm; the ids of those within [hold_from_m,
-  // hold_to_m] along x go to `held` (the points an object holds).
+  // A vertical face at y = y_m, points every 5 cm, off the plane by up to 2 noise steps; the ids
+  // of those within [hold_from_m, hold_to_m] along x go to `held` (the points an object holds).
   void Face(double y_m, double from_m, double to_m, double bottom_m, double top_m,
-            double hold_from_m, double hold_to_m, std::vector<uint64_t>& held) {
+            double hold_from_m, double hold_to_m, std::vector<uint64_t>& held,
+            double noise_step_m = 0.004) {
     for (double x = from_m; x <= to_m + 1e-9; x += 0.05) {
       for (double z = bottom_m; z <= top_m + 1e-9; z += 0.05) {
-        const double noise_m = 0.004 * ((ids.size() % 5) - 2.0);  // off the plane by a few mm
+        const double noise_m = noise_step_m * ((ids.size() % 5) - 2.0);
         points_world.emplace_back(x, y_m + noise_m, z);
         ids.push_back(ids.size());
         if (x >= hold_from_m && x <= hold_to_m) held.push_back(ids.back());
@@ -78,6 +79,16 @@ TEST(WallPieces, APictureOnAWallIsPartOfItAFlatFaceOrASolidBeforeItIsNot) {
   });
   std::vector<ObjectVolume> one = {Holding("tv", held)};
   EXPECT_EQ(RemoveWallPieces(one, corner.points_world, corner.Positions()), 0);
+}
+
+TEST(WallPieces, APictureOnAWallMappedSomeCentimetresThickIsStillPartOfIt) {
+  // Where the map's scale drifted, a wall's points lie up to 5 cm off its plane (3.5 cm rms).
+  Cloud cloud;
+  std::vector<uint64_t> picture;
+  cloud.Face(0.0, 0, 9, 0.1, 2.4, 4.5, 5.0, picture, 0.025);
+  std::erase_if(picture, [&](uint64_t id) { return cloud.points_world[id].z() < 0.7; });
+  std::vector<ObjectVolume> objects = {Holding("umbrella", picture)};
+  EXPECT_EQ(RemoveWallPieces(objects, cloud.points_world, cloud.Positions()), 1);
 }
 
 }  // namespace

@@ -39,16 +39,16 @@ class ViewFixture : public ::testing::Test {
 
 TEST_F(ViewFixture, AnObjectAheadIsVisibleInsideItsProjection) {
   const auto views = View(1.0, 0.0);
-  const ObjectView& bench = views[0];
-  EXPECT_GT(bench.visible_fraction, 0.9);
-  EXPECT_NEAR(bench.distance_m, (pose_.translation() - Eigen::Vector3d(4.5, 0.225, 0.25)).norm(), 1e-9);
-  // The bench's near top corner on the wall side projects inside the box.
-  const Eigen::Vector3d corner = pose_.inverse() * Eigen::Vector3d(3.75, 0.45, 0.5);
+  const ObjectView& chair = views[0];
+  EXPECT_GT(chair.visible_fraction, 0.6);  // its legs below the image
+  EXPECT_NEAR(chair.distance_m, (pose_.translation() - Eigen::Vector3d(3.2, 0.225, 0.45)).norm(), 1e-9);
+  // The chair's near top corner on the passage side projects inside the box.
+  const Eigen::Vector3d corner = pose_.inverse() * Eigen::Vector3d(2.95, 0.45, 0.9);
   const cv::Point2f pixel(static_cast<float>(camera_.fx * corner.x() / corner.z() + camera_.cx),
                           static_cast<float>(camera_.fy * corner.y() / corner.z() + camera_.cy));
-  cv::Rect2f grown = bench.box_px;
+  cv::Rect2f grown = chair.box_px;
   grown.x -= 3, grown.y -= 3, grown.width += 6, grown.height += 6;
-  EXPECT_TRUE(grown.contains(pixel)) << bench.box_px << " " << pixel;
+  EXPECT_TRUE(grown.contains(pixel)) << chair.box_px << " " << pixel;
 }
 
 TEST_F(ViewFixture, AnObjectBehindTheCameraIsNotVisible) {
@@ -58,11 +58,11 @@ TEST_F(ViewFixture, AnObjectBehindTheCameraIsNotVisible) {
 }
 
 TEST_F(ViewFixture, AnOccludedObjectIsNotVisible) {
-  // A tall cabinet right in front of the camera hides the bench.
+  // A tall cabinet right in front of the camera hides the first chair.
   scene_.objects.push_back({.class_name = "refrigerator", .position_m = {1.8, 0.6}, .size_m = {0.3, 1.1, 2.4}});
   const auto views = View(1.0, 0.0);
   EXPECT_LT(views[0].visible_fraction, 0.05);
-  EXPECT_GT(views[2].visible_fraction, 0.0);  // its front, as far as the image reaches
+  EXPECT_GT(views.back().visible_fraction, 0.0);  // its front, as far as the image reaches
 }
 
 TEST_F(ViewFixture, APerfectOracleReportsWhatIsVisible) {
@@ -70,11 +70,11 @@ TEST_F(ViewFixture, APerfectOracleReportsWhatIsVisible) {
   OracleDetector perfect({.miss_probability = 0, .false_positives_per_frame = 0,
                           .confusion_probability = 0, .box_jitter = 0}, 1);
   const auto detections = perfect.Detect(scene_, views, 7, Timestamp{0}, {960, 720});
-  ASSERT_EQ(detections.size(), 2u);  // the bench and, 7.8 m away, the plant
-  EXPECT_EQ(detections[0].class_name, "bench");
+  ASSERT_EQ(detections.size(), 3u);  // the chairs and, 7.8 m away, the plant
+  EXPECT_EQ(detections[0].class_name, "chair");
   EXPECT_EQ(detections[0].frame_index, 7);
   EXPECT_EQ(detections[0].box_px, views[0].box_px);
-  EXPECT_EQ(detections[1].class_name, "potted plant");
+  EXPECT_EQ(detections[2].class_name, "potted plant");
   OracleDetector blind({.miss_probability = 1, .false_positives_per_frame = 0}, 1);
   EXPECT_TRUE(blind.Detect(scene_, views, 7, Timestamp{0}, {960, 720}).empty());
 }

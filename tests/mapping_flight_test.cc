@@ -18,14 +18,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(MappingOnSimulatedFlight, FindsTheBenchJudgesThePassageAndWritesTheExports) {
+TEST(MappingOnSimulatedFlight, FindsTheChairsJudgesThePassageAndWritesTheExports) {
   const fs::path dir =
       fs::temp_directory_path() / fmt::format("amaius-mapping-flight-{}", ::getpid());
   fs::remove_all(dir);
   const Scene scene = LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes/narrow_passage.yaml");
   SurveyRenderOptions render;
   render.seed = 3;
-  render.duration_s = 25;  // past the bench
+  render.duration_s = 25;  // past the chairs
   const fs::path config = AMAIUS_CONFIG_DIR;
   const CameraProfile camera = LoadCameraProfile(ResolveCameraProfilePath("tello", config));
   RenderSurvey(scene, camera, render, dir);
@@ -40,16 +40,15 @@ TEST(MappingOnSimulatedFlight, FindsTheBenchJudgesThePassageAndWritesTheExports)
   const auto& classes = settings.detector.obstacle_classes;
   const ObjectMetrics amaius = EvaluateObjects(truth, ObjectsAsMapFile(run.map.amaius), classes);
   const ObjectMetrics paper = EvaluateObjects(truth, ObjectsAsMapFile(run.map.paper), classes);
-  const auto bench =
+  const auto chairs =
       std::find_if(amaius.per_class.begin(), amaius.per_class.end(),
-                   [](const ObjectClassMetrics& m) { return m.class_name == "bench"; });
-  ASSERT_NE(bench, amaius.per_class.end());
-  EXPECT_EQ(bench->scores[1].true_positives, 1);  // within 0.5 m
+                   [](const ObjectClassMetrics& m) { return m.class_name == "chair"; });
+  ASSERT_NE(chairs, amaius.per_class.end());
+  EXPECT_EQ(chairs->scores[1].true_positives, 2);  // within 0.5 m
   EXPECT_LE(amaius.duplicate_rate, paper.duplicate_rate);
   EXPECT_GE(amaius.all.scores[1].f1, paper.all.scores[1].f1);
 
-  // The passage fails (750 mm) and the map says so; the width within a regression bound (this
-  // flight measured 653 mm; the bench's volume reaches too far into the passage).
+  // The passage fails (750 mm) and the map says so, its width within a regression bound.
   const PassageMetrics passages = EvaluatePassages(truth, PassagesAsMapFile(run.map));
   ASSERT_EQ(passages.passages.size(), 1u);
   ASSERT_TRUE(passages.passages[0].found);
@@ -57,11 +56,9 @@ TEST(MappingOnSimulatedFlight, FindsTheBenchJudgesThePassageAndWritesTheExports)
   EXPECT_LT(std::abs(passages.passages[0].error_m), 0.15);
   const PassageReport& route = run.map.access.passages.front();
   ASSERT_TRUE(route.declared);
-  ASSERT_FALSE(route.limiters.empty());  // the bench narrows it
+  ASSERT_FALSE(route.limiters.empty());  // a chair narrows it
   const auto& limiter = run.map.amaius.objects.at(static_cast<size_t>(route.limiters[0].object));
-  EXPECT_EQ(limiter.class_name, "bench");
-  // Moving it would gain 0.45 m; the map's box holds only part of the bench (seen end-on),
-  // so the rest of its points stay behind as structure: the gain is not asserted yet.
+  EXPECT_EQ(limiter.class_name, "chair");
 
   WriteSurvey(run.map, run.meta, settings.mapping, dir / "out");
   const MapFile report = ReadMapFile(dir / "out/report.json");  // what `amaius eval` reads
