@@ -9,13 +9,13 @@ ceiling_height_m: 2.5
 ceiling: {texture: gimp_patterns/paper.png, tile_m: 1.2, shade: 1.1}
 walls:
   - {polyline_m: [[0, 0], [9, 0], [9, 1.2], [0, 1.2], [0, 0]], texture: gimp_patterns/stone33.png, tile_m: 1.0}
+  - {polyline_m: [[8.99, 0.6], [8.99, 1.19]], height_m: 1.5, texture: gimp_patterns/corkboard.png, tile_m: 0.25}
 posters:
   - {image: wallpaper_photos/BytheWater.jpg, from_m: [1.0, 0.01], to_m: [2.8, 0.01], bottom_m: 1.0, height_m: 1.1}
   - {image: wallpaper_photos/FallenLeaf.jpg, from_m: [5.5, 0.01], to_m: [7.3, 0.01], bottom_m: 1.0, height_m: 1.1}
   - {image: wallpaper_photos/Autumn.jpg, from_m: [8.0, 1.19], to_m: [6.2, 1.19], bottom_m: 1.0, height_m: 1.1}
   - {image: wallpaper_photos/ColorfulCups.jpg, from_m: [3.0, 1.19], to_m: [1.2, 1.19], bottom_m: 1.0, height_m: 1.1}
   - {image: wallpaper_photos/Path.jpg, from_m: [8.99, 0.05], to_m: [8.99, 0.55], bottom_m: 0.9, height_m: 0.8}
-  - {image: gimp_patterns/corkboard.png, from_m: [8.99, 0.6], to_m: [8.99, 1.19], bottom_m: 0.0, height_m: 1.5}
 objects:
   - {class: chair, position_m: [3.2, 0.225], size_m: [0.5, 0.45, 0.9], photo_of: 000000374628.jpg}
   - {class: chair, position_m: [5.8, 0.225], size_m: [0.5, 0.45, 0.9], photo_of: 000000374628.jpg}
