@@ -41,7 +41,8 @@ TEST_F(ViewFixture, AnObjectAheadIsVisibleInsideItsProjection) {
   const auto views = View(1.0, 0.0);
   const ObjectView& chair = views[0];
   EXPECT_GT(chair.visible_fraction, 0.6);  // its legs below the image
-  EXPECT_NEAR(chair.distance_m, (pose_.translation() - Eigen::Vector3d(3.2, 0.225, 0.45)).norm(), 1e-9);
+  EXPECT_NEAR(chair.distance_m, (pose_.translation() - Eigen::Vector3d(3.2, 0.225, 0.45)).norm(),
+              1e-9);
   // The chair's near top corner on the passage side projects inside the box.
   const Eigen::Vector3d corner = pose_.inverse() * Eigen::Vector3d(2.95, 0.45, 0.9);
   const cv::Point2f pixel(static_cast<float>(camera_.fx * corner.x() / corner.z() + camera_.cx),

@@ -49,11 +49,14 @@ TEST(SceneFurniture, TheDetectorNamesEachObjectsPhotoSeenAloneFaceOn) {
   const YoloOptions options;  // the default settings, every class
   YoloDetector detector(FindModel("yolo-fastest-1.1-xl", ""), options);
   int checked = 0;
-  for (const char* name : {"lab_room", "office_corridor", "narrow_passage"}) {
+  const struct {
+    const char* name;
+    bool plain_wall;
+  } scenes[] = {{"lab_room", false}, {"office_corridor", false}, {"narrow_passage", true}};
+  for (const auto& [name, plain_wall] : scenes) {
     const Scene scene =
         LoadScene(fs::path(AMAIUS_SOURCE_DIR) / "sim/scenes" / (std::string(name) + ".yaml"));
-    const bool plain = std::string(name) == "narrow_passage";
-    const cv::Mat wall = Wall(scene, plain);
+    const cv::Mat wall = Wall(scene, plain_wall);
     for (const SceneObject& object : scene.objects) {
       // No fridge among the labelled crops is named on its own; the lab's is, in its renders.
       if (object.photo_of.empty() || object.class_name == "refrigerator") continue;

@@ -301,10 +301,10 @@ TEST(SlamOnSimulatedFlight, JoinsTheMapBegunAfterABlackoutToTheOneBefore) {
 TEST(SlamOnSimulatedFlight, PutsRightTheScaleThatCreptThroughATurnWithFewPoints) {
   const fs::path dir = TempDir("creep");
   // The narrow passage with its bench and a plainer photo on the plant by the wall where the
-  // drone turns round: through the turn (27-31 s) tracking holds on about 40 points a frame, and the map's
-  // way back came out 1.7 times the way out, each leg true in itself. To 40 s, with neither
-  // the scale watch nor the scale graph: Sim(3) ATE 61 cm, SE(3) 115 cm, scale off 64 %. Which
-  // of the two puts it right hangs on a lost frame at the turn, and that on the last bits of
+  // drone turns round: through the turn (27-31 s) tracking holds on about 40 points a frame, and
+  // the map's way back came out 1.7 times the way out, each leg true in itself. To 40 s, with
+  // neither the scale watch nor the scale graph: Sim(3) ATE 61 cm, SE(3) 115 cm, scale off 64 %.
+  // Which of the two puts it right hangs on a lost frame at the turn, and that on the last bits of
   // the attitude's rotation: the graph alone at the end (one map) 7.4 cm, 9.1 cm, 2.1 %; the
   // watch starting a new map at the turn 3.7 cm, 4.3 cm, 0.9 %.
   const Scene scene =
