@@ -206,6 +206,7 @@ TEST(VolumeBuilder, ABoxHoldingTooFewPointsOfAnObjectIsNoVolume) {
   ASSERT_EQ(volumes.size(), 1u);
   EXPECT_GT(volumes[0].box.centre_m.x(), 2.0);  // from the object's front, not the floor's
   EXPECT_LT(volumes[0].box.centre_m.x(), 2.5);
+  EXPECT_NEAR(volumes[0].range_m, 2.0, 0.05);  // its front's depth: the class vote's range
 }
 
 TEST(PaperRefinement, MergesContainedVolumesOfOneClassAndFiltersByAppearances) {
@@ -345,6 +346,23 @@ TEST(ObjectMap, AnObjectOutsideTheMostVotedClassesSizeTakesTheNextOne) {
   EXPECT_EQ(voted("bed", "couch", {2.0, 0.7, 0.85}), "bed");
 }
 
+TEST(ObjectMap, AFarViewsClassCountsLessThanANearOnes) {
+  MappingSettings settings;
+  const auto voted = [&](double far_range_m) {
+    ObjectMap map(kCamera, settings);
+    // Hovering 5 m off, the views name a small table a chair; flying nearer, a table.
+    for (int i = 0; i < 30; ++i) {
+      ObjectVolume view =
+          Volume(i % 3 == 2 ? "dining table" : "chair", {2, 1, 0.375}, {0.8, 0.7, 0.75});
+      view.range_m = i % 3 == 2 ? 2.0 : far_range_m;
+      map.Add(view);
+    }
+    const Refinement r = map.Objects({});
+    return r.objects.size() == 1 ? r.objects[0].class_name : "";
+  };
+  EXPECT_EQ(voted(5.0), "dining table");
+  EXPECT_EQ(voted(2.5), "chair");  // as sure as the near views: the votes alone
+}
 TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
   MappingSettings settings;
   const auto reported = [&](int stray_views) {

@@ -36,6 +36,9 @@ constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin 
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
 // direction toward the cameras points this far out along the line from the other box.
 constexpr double kOwnSideMin = 0.5;
+// A view's class counts in full up to this range, then as the inverse square of the range: the
+// detector names a far, small thing less surely (a table 5 m off, seen end-on, a chair).
+constexpr double kSureClassRangeM = 3.0;
 // An object's side faces the cameras when this share of its views came from in front of it; its
 // face is then at this quantile of its points along its normal, plus the margin.
 constexpr double kFacingShare = 0.2;
@@ -55,6 +58,11 @@ double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
 // 90 deg).
 Eigen::Vector2d TowardCamera(const OrientedBox& view) {
   return {std::sin(view.yaw_rad), -std::cos(view.yaw_rad)};
+}
+
+double ClassVote(const ObjectVolume& volume) {
+  const double beyond = volume.range_m / kSureClassRangeM;
+  return volume.confidence / std::max(1.0, beyond * beyond);
 }
 
 double VoteShare(const std::map<std::string, double>& votes, const std::string& class_name) {
@@ -177,7 +185,7 @@ void ObjectMap::Add(const ObjectVolume& volume) {
 }
 
 void ObjectMap::Absorb(Tracked& object, const ObjectVolume& volume) {
-  object.class_votes[volume.class_name] += volume.confidence;
+  object.class_votes[volume.class_name] += ClassVote(volume);
   object.confidence_sum += volume.confidence;
   object.observations.push_back(volume.box);
   object.cut_sides.push_back(volume.cut_sides);

@@ -18,6 +18,7 @@ struct ObjectVolume {
   int appearances = 1;    // detections merged into it
   double first_seen_s = 0, last_seen_s = 0;
   int64_t frame_index = 0;  // of a raw volume
+  double range_m = 0;       // of a raw volume: its front's depth in the view (0: not known)
   // Sides of its detection box on the image border, where the object may go on beyond.
   enum Cut : uint8_t { kLeft = 1, kRight = 2, kTop = 4, kBottom = 8 };
   uint8_t cut_sides = 0;

@@ -198,6 +198,7 @@ ObjectVolume VolumeBuilder::Lift(const Detection& detection, const MapObservatio
   volume.box = BoundingBox(corners_world.data(), corners_world.size(), yaw_rad);
   volume.first_seen_s = volume.last_seen_s = observation.t_s;
   volume.frame_index = observation.frame_index;
+  volume.range_m = front_m;
   const cv::Rect2f& box = detection.box_px;
   const float bx = kBorderShare * static_cast<float>(camera_.width_px);
   const float by = kBorderShare * static_cast<float>(camera_.height_px);
