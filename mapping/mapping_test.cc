@@ -363,6 +363,7 @@ TEST(ObjectMap, AFarViewsClassCountsLessThanANearOnes) {
   EXPECT_EQ(voted(5.0), "dining table");
   EXPECT_EQ(voted(2.5), "chair");  // as sure as the near views: the votes alone
 }
+
 TEST(ObjectMap, AFewStrayViewsBesideAWellSeenObjectOfTheirClassAreOfIt) {
   MappingSettings settings;
   const auto reported = [&](int stray_views) {

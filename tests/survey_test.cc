@@ -135,7 +135,8 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
 // A minute of the corridor (its whole flight) streamed live: the survey meets the mapping's
 // SLAM + YOLO bounds against the flight's ground truth, as `amaius eval survey` scores it. Not
 // yet in the default suite: a live run still misses them too often (the Bebop's detector names
-// the corridor's table, seen end-on from afar, a chair), see the README.
+// the corridor's table, seen end-on from afar, a chair; the Tello's SLAM can lose the east turn),
+// see the README.
 TEST_P(Survey, AMinuteFlightMeetsTheMappingBoundsLive) {
   if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
     GTEST_SKIP() << "a live minute's accuracy, not yet met steadily: make test-live";
