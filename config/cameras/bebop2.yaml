@@ -17,5 +17,5 @@ body_from_cam:
   translation_m: [0.09, 0.0, 0.0]  # camera in the nose
 # The detector's network input for these 16:9 frames: the model's 320x320, letterboxed, would
 # leave 44 % of it padding; 448x256 fills it, objects 1.4 times as large, in about the same time
-# (detector_bench: 35 ms a frame, the Tello's at 320x320 34 ms).
+# (detector_bench: 24 ms a frame, the Tello's at 320x320 22 ms).
 detector_input_px: [448, 256]
