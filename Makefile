@@ -34,7 +34,7 @@ test: build models
 # Each drone's emulator streaming the corridor's minute-long flight to a live survey, scored
 # against the mapping's SLAM + YOLO bounds (skipped in `make test`: not yet met steadily).
 test-live: build models
-	cd $(BUILD) && AMAIUS_LIVE_ACCURACY=1 ctest -R AMinuteFlight --output-on-failure
+	cd $(BUILD) && AMAIUS_LIVE_ACCURACY=1 ctest -R AMinuteOfThe --output-on-failure
 
 # Unit tests under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps

@@ -132,20 +132,16 @@ TEST_P(Survey, MapsALiveFlightAndWritesEveryExport) {
   EXPECT_EQ(journal.survey->drone, drone.drone);
 }
 
-// A minute of the corridor (its whole flight) streamed live: the survey meets the mapping's
-// SLAM + YOLO bounds against the flight's ground truth, as `amaius eval survey` scores it. Not
-// yet in the default suite: a live run still misses them too often (the Bebop's detector names
-// the corridor's table, seen end-on from afar, a chair; the Tello's SLAM can lose the east turn),
-// see the README.
-TEST_P(Survey, AMinuteFlightMeetsTheMappingBoundsLive) {
-  if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
-    GTEST_SKIP() << "a live minute's accuracy, not yet met steadily: make test-live";
-  const DroneCase& drone = GetParam();
-  const fs::path dir = fs::temp_directory_path() / ("amaius_survey_minute_" + drone.drone);
+// A minute of a scene's flight (its whole flight, seed 1) streamed live: the survey meets the
+// mapping's SLAM + YOLO bounds against the flight's ground truth, as `amaius eval survey`
+// scores it.
+void ExpectAMinuteWithinTheBounds(const DroneCase& drone, const std::string& scene_name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("amaius_survey_minute_" + scene_name + "_" + drone.drone);
   fs::remove_all(dir);
   const fs::path source = dir / "flight", out = dir / "out";
   const Scene scene =
-      LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/office_corridor.yaml");
+      LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/" + scene_name + ".yaml");
   const SurveyRenderStats rendered = RenderSurvey(
       scene, LoadCameraProfile(ResolveCameraProfilePath(drone.camera, DefaultConfigDir())),
       {.drone = drone.sim_drone, .seed = 1}, source);
@@ -188,6 +184,22 @@ TEST_P(Survey, AMinuteFlightMeetsTheMappingBoundsLive) {
   }
   // The trajectory is metric: the telemetry fixed the scale.
   EXPECT_LT(eval["trajectory_se3"]["ate_m"]["rmse"].as<double>(), 0.20);
+}
+
+// Not yet in the default suite: a live run still misses the bounds too often, see the README.
+// The corridor: the Bebop's detector names its table, seen end-on from afar, a chair; the
+// Tello's SLAM can lose the east turn.
+TEST_P(Survey, AMinuteOfTheCorridorMeetsTheMappingBoundsLive) {
+  if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
+    GTEST_SKIP() << "the corridor's live minute, not yet met steadily: make test-live";
+  ExpectAMinuteWithinTheBounds(GetParam(), "office_corridor");
+}
+
+// The lab's lap round the room: the Bebop's detector leaves out its bench and table.
+TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
+  if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
+    GTEST_SKIP() << "the lab's live minute, not yet met steadily: make test-live";
+  ExpectAMinuteWithinTheBounds(GetParam(), "lab_room");
 }
 
 INSTANTIATE_TEST_SUITE_P(
