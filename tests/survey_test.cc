@@ -195,7 +195,8 @@ TEST_P(Survey, AMinuteOfTheCorridorMeetsTheMappingBoundsLive) {
   ExpectAMinuteWithinTheBounds(GetParam(), "office_corridor");
 }
 
-// The lab's lap round the room: the Bebop's detector leaves out its bench and table.
+// The lab's lap round the room: the Bebop maps the table as a thin slab of its front and names
+// it a chair; the Tello may join the table with its neighbours or leave it out.
 TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
   if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
     GTEST_SKIP() << "the lab's live minute, not yet met steadily: make test-live";
