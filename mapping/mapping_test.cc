@@ -471,6 +471,62 @@ TEST(ObjectMap, ABoxMostlyInsideAnotherIsOneObjectWhateverTheClasses) {
   EXPECT_EQ(r.objects[0].appearances, 21);
 }
 
+TEST(ObjectMap, ABoxInsideAnotherTakesTheClassTheirVotesTogetherChoose) {
+  // A table's near half seen by many views, named a chair; the whole table, around it, by fewer
+  // that name it a table more surely. The better-seen box takes in the other, and their votes
+  // together make it a table; with the whole's views unsure, it stays a chair.
+  MappingSettings settings;
+  const auto names = [&](double whole_confidence) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 12; ++i) {
+      ObjectVolume half = Volume("chair", {5.6, 1.8, 0.4}, {0.45, 0.45, 0.8});
+      half.confidence = 0.5;
+      map.Add(half);
+    }
+    for (int i = 0; i < 10; ++i) {
+      ObjectVolume whole = Volume("dining table", {6.0, 1.8, 0.45}, {1.4, 0.9, 0.9});
+      whole.confidence = whole_confidence;
+      map.Add(whole);
+    }
+    const Refinement r = map.Objects({});
+    return std::to_string(r.stages.merged) + " " + ReportedClasses(map);
+  };
+  EXPECT_EQ(names(0.9), "2 dining table;");
+  EXPECT_EQ(names(0.5), "2 chair;");
+}
+
+TEST(ObjectMap, AThinBoxSeenFromOneSideIsDeepenedToTheClassItsVotesChoose) {
+  // A table's west end, 0.3 m deep, seen only from the west (so its depth is its front face's),
+  // two views in three named a table: too thin for a table, the box is one, deepened to a
+  // table's least width away from the cameras. With a wall's points where that depth would go,
+  // the views did see its rear, and it is the chair its size allows.
+  MappingSettings settings;
+  const auto objects = [&](bool wall_behind) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) {
+      map.Add(SeenFrom(Volume(i % 3 ? "dining table" : "chair", {5.55, 1.8, 0.4}, {0.72, 0.3, 0.8}),
+                       0));
+    }
+    std::vector<Eigen::Vector3d> points;
+    std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+    for (double y = 1.5; wall_behind && y < 2.1; y += 0.05) {
+      for (double z = 0.1; z < 0.8; z += 0.1) {
+        positions[points.size()] = Eigen::Vector3d(5.75, y, z);
+        points.push_back(positions[points.size()]);
+      }
+    }
+    std::string found;
+    for (const ObjectVolume& o :
+         map.Objects({}, {.points_world = &points, .positions = &positions}).objects) {
+      found += fmt::format("{} {:.2f} {:.2f};", o.class_name, o.box.centre_m.x(),
+                           o.box.size_m.head<2>().minCoeff());
+    }
+    return found;
+  };
+  EXPECT_EQ(objects(false), "dining table 5.60 0.40;");
+  EXPECT_EQ(objects(true), "chair 5.55 0.30;");
+}
+
 TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   // A 1.2 m table along x at (6, 1.8): flying out, the views see its west end as a thin box,
   // flying back its east end. Two chairs 0.2 m apart together are longer than a chair may be;
@@ -634,6 +690,29 @@ TEST(ObjectMap, ATablesFacesSeenEachFromBeyondItAreTheTableThoughOneIsDeep) {
   };
   EXPECT_EQ(names(180), "dining table;");
   EXPECT_EQ(names(0), "chair;");
+}
+
+TEST(ObjectMap, ATablesTwoSidesEachSeenFromBeyondItAreOneTableThoughOneIsOverHalfOfIt) {
+  // Flying east, a 1.1 m table's west end, 0.4 m deep; flying back, its east side, 0.68 m deep,
+  // more than half the whole; both named a table. Seen from beyond each, they are one table;
+  // seen both from the west, two.
+  MappingSettings settings;
+  const auto objects = [&](double east_heading_deg) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) {
+      const double j = 0.01 * (i % 3 - 1);
+      map.Add(SeenFrom(Volume("dining table", {5.65 + j, 1.8, 0.4}, {0.72, 0.4, 0.8}), 0));
+      if (i % 3 == 0)
+        map.Add(SeenFrom(Volume("dining table", {6.21, 1.8, 0.45}, {0.7, 0.68, 0.9}),
+                         east_heading_deg));
+    }
+    std::string found;
+    for (const ObjectVolume& o : map.Objects({}).objects)
+      found += fmt::format("{:.1f};", o.box.size_m.head<2>().maxCoeff());
+    return found;
+  };
+  EXPECT_EQ(objects(180), "1.1;");
+  EXPECT_EQ(objects(0), "0.7;0.7;");
 }
 
 TEST(ObjectMap, TwoPiecesOfAThingEachSeenTooLittleTogetherAreIt) {

@@ -45,6 +45,8 @@ constexpr double kFacingShare = 0.2;
 constexpr double kFaceQuantile = 0.95, kFaceMarginM = 0.03;
 constexpr size_t kMinFacePoints = 10;
 constexpr double kMinSideM = 0.1;  // a side trimmed shorter is left as the views have it
+// An object is seen from one side when its views' mean unit vector toward the cameras is this long.
+constexpr double kOneSidedMin = 0.9;
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -382,6 +384,45 @@ void ObjectMap::TrimToFaces(Tracked& object,
   box.centre_m.head<2>() += shift;
 }
 
+void ObjectMap::DeepenOneSided(
+    Tracked& object, const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const {
+  const Eigen::Vector2d toward =
+      object.toward_cameras / static_cast<double>(object.observations.size());
+  if (toward.norm() < kOneSidedMin) return;
+  const auto& votes = object.class_votes;
+  const std::string& voted =
+      std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
+        return a.second < b.second;
+      })->first;
+  const ObjectSizeLimit* limit = settings_.SizeLimitOf(voted);
+  if (voted == object.estimate.class_name || !limit) return;
+  OrientedBox deepened = object.estimate.box;
+  const Eigen::Vector2d x_axis(std::cos(deepened.yaw_rad), std::sin(deepened.yaw_rad));
+  const Eigen::Vector2d y_axis(-x_axis.y(), x_axis.x());
+  // The box's axis along the views, and the one away from them.
+  const int k = std::abs(x_axis.dot(toward)) >= std::abs(y_axis.dot(toward)) ? 0 : 1;
+  const Eigen::Vector2d axis = k == 0 ? x_axis : y_axis;
+  const Eigen::Vector2d away = axis.dot(toward) > 0 ? -axis : axis;
+  const double grow_m = limit->min_width_m - deepened.size_m(k);
+  if (grow_m <= 0) return;
+  deepened.size_m(k) += grow_m;
+  deepened.centre_m.head<2>() += away * grow_m / 2;
+  if (!FitsClassFootprint(deepened, voted, settings_)) return;
+  // Where the map has points in the added depth (the wall it stands against), the views did
+  // show its rear.
+  OrientedBox added = deepened;
+  added.size_m(k) = grow_m;
+  added.centre_m.head<2>() += away * (deepened.size_m(k) - grow_m) / 2;
+  int behind = 0;
+  for (const auto& [id, position] : positions) {
+    if (position.z() >= settings_.floor_clearance_m && added.Contains(position) &&
+        ++behind >= kSeenThroughMin)
+      return;
+  }
+  object.estimate.box = deepened;
+  object.estimate.class_name = voted;
+}
+
 double ObjectMap::Confidence(const Tracked& object) const {
   const double n = static_cast<double>(object.observations.size());
   const double detector = object.confidence_sum / n;
@@ -419,15 +460,15 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
   const double overlap_m3 = BoxIntersection(a, b);
   const bool inside = overlap_m3 >= kInsideShare * std::min(a.Volume(), b.Volume());
   // Two boxes of a class that are the two ends of one object keeping to its size are that object:
-  // a long thing's (a table's, each end a thin box), or a smaller thing's when each end's views
-  // came from beyond it (a chair's two sides, flying out and back, each as deep as the views
-  // made it); two chairs side by side, seen from one side as thin boxes, are two.
+  // a long thing's (a table's, each end a thin box), or any thing's when each end's views came
+  // from beyond it (a chair's two sides, flying out and back, each as deep as the views made it;
+  // a table's west end and its deeper east side); two chairs side by side, seen from one side
+  // as thin boxes, are two.
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
   std::optional<OrientedBox> ends;
-  if (same_class && limit && limit->max_length_m > kEndsGapM) {
-    ends = EndsOfOne(a, b);
-  } else if (same_class && SeenFromTheirOwnEnds(whole, whole_object.toward_cameras, part,
-                                                part_object.toward_cameras)) {
+  if (same_class && limit && limit->max_length_m > kEndsGapM) ends = EndsOfOne(a, b);
+  if (!ends && same_class &&
+      SeenFromTheirOwnEnds(whole, whole_object.toward_cameras, part, part_object.toward_cameras)) {
     ends = EndsOfOne(a, b, 1.0);
   }
   const std::optional<Parts> parts = PartsOfOne(whole_object, part_object);
@@ -455,6 +496,7 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
       whole_object.confident || whole.confidence >= whole_object.min_confidence;
   for (const auto& [class_name, vote] : part_object.class_votes)
     whole_object.class_votes[class_name] += vote;
+  if (!parts) whole.class_name = VotedClass(whole_object.class_votes, whole.box);
   whole_object.toward_cameras += part_object.toward_cameras;
   whole.first_seen_s = std::min(whole.first_seen_s, part.first_seen_s);
   whole.last_seen_s = std::max(whole.last_seen_s, part.last_seen_s);
@@ -484,7 +526,10 @@ Refinement ObjectMap::Objects(const std::vector<ReportedObject>& reported,
     copy.min_confidence =
         WasReported(copy.estimate, reported) ? settings_.keep_confidence : settings_.min_confidence;
     copy.confident = copy.estimate.confidence >= copy.min_confidence;
-    if (map.positions) TrimToFaces(copy, *map.positions);
+    if (map.positions) {
+      TrimToFaces(copy, *map.positions);
+      DeepenOneSided(copy, *map.positions);
+    }
     kept.push_back(std::move(copy));
   }
   // Duplicates that grew apart and together again: the better-seen one absorbs the other, over

@@ -11,9 +11,10 @@
 // and so are objects of a floor-standing class (a chair, a toilet) whose underside floats above the
 // floor, and objects outside their class's size limits. At the end a box mostly inside another
 // is of it, whatever the classes, and two boxes of a class with a length limit that together
-// keep to it are one (a table's two ends, each seen from its own side as a thin box); an object
-// seen with too little confidence to be reported may still be such a part of one that is. An
-// object an earlier map reported stays reported down to a lower confidence (hysteresis).
+// keep to it are one (a table's two ends, each seen from its own side as a thin box); a merged
+// object takes the class the votes of both choose. An object seen with too little confidence
+// to be reported may still be such a part of one that is. An object an earlier map reported
+// stays reported down to a lower confidence (hysteresis).
 #pragma once
 
 #include <map>
@@ -91,6 +92,12 @@ class ObjectMap {
   // points do.
   void TrimToFaces(Tracked& object,
                    const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
+  // A box seen from one side only is as deep as the views show its front; when its most voted
+  // class is one its depth alone keeps it from, it is that class, deepened away from the views to
+  // the class's min_width_m (a table seen end-on across a room, only its end face in the map),
+  // unless the map has points in that added depth (the wall it stands against).
+  void DeepenOneSided(Tracked& object,
+                      const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
   // Two boxes of other classes in line, their tops level, that together are an object of a class
   // their views voted for and too long for at least one's class: that class and the box around
   // both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken for a
