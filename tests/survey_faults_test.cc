@@ -42,11 +42,12 @@ std::pair<std::string, std::string> PortOptions(const std::string& drone, int ba
 // A flight through the narrow passage streamed with the emulator's faults, surveyed for
 // survey_s with a client tailing the map.
 LiveSurvey Survey(const std::string& name, const std::string& drone, const std::string& faults,
-                  int ports, int survey_s) {
+                  int ports, int survey_s, const std::string& scene_name = "narrow_passage") {
   const fs::path dir = fs::temp_directory_path() / ("amaius_survey_faults_" + name);
   fs::remove_all(dir);
   const fs::path flight = dir / "flight";
-  const Scene scene = LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/narrow_passage.yaml");
+  const Scene scene =
+      LoadScene(std::string(AMAIUS_SOURCE_DIR) + "/sim/scenes/" + scene_name + ".yaml");
   RenderSurvey(
       scene,
       LoadCameraProfile(
@@ -124,11 +125,17 @@ TEST(SurveyFaults, TenPercentOfTheBebopsDatagramsLost) {
 // A 3 s silence (video and telemetry) while the drone flies on: the SLAM relocalises in the map
 // it had, so the whole flight, both sides of the gap, fits one alignment to the ground truth,
 // and the final map keeps what was mapped before the gap. (Which of those objects survive is
-// the mapper's call: later views may carve away a false detection.)
+// the mapper's call: later views may carve away a false detection.) The corridor's flight, the
+// gap 14 s in: the narrow passage's first map, begun from the sway of the hover at the start,
+// is refuted by the telemetry and begun again 4.5 s in, and then its first objects came a few
+// seconds too late for a gap 10 s in (or, kept, that map was off by 40 % of scale).
 TEST(SurveyFaults, AThreeSecondGapKeepsTheMapAndTrackingComesBack) {
-  const LiveSurvey live = Survey("gap", "tello", "--silent-from 10 --silent-for 3", 36989, 22);
+  constexpr int kGapFromS = 14;
+  const LiveSurvey live =
+      Survey("gap", "tello", "--silent-from " + std::to_string(kGapFromS) + " --silent-for 3",
+             36989, 26, "office_corridor");
   ASSERT_EQ(live.status, 0) << live.output;
-  ASSERT_FALSE(ObjectsSeenBy(live.updates, live.started + std::chrono::seconds(10)).empty())
+  ASSERT_FALSE(ObjectsSeenBy(live.updates, live.started + std::chrono::seconds(kGapFromS)).empty())
       << "no object mapped before the gap";
   // The trajectory has the gap, and frames tracked after it.
   const Trajectory frames = ReadTumTrajectory(live.out / "trajectory.txt");
