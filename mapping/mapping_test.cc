@@ -474,16 +474,19 @@ TEST(ObjectMap, ABoxMostlyInsideAnotherIsOneObjectWhateverTheClasses) {
 TEST(ObjectMap, ABoxInsideAnotherTakesTheClassTheirVotesTogetherChoose) {
   // A table's near half seen by many views, named a chair; the whole table, around it, by fewer
   // that name it a table more surely. The better-seen box takes in the other, and their votes
-  // together make it a table; with the whole's views unsure, it stays a chair.
+  // together make it a table; with the whole's views unsure, it stays a chair. A few views
+  // (a quarter or fewer) are confused ones, however sure, and rename nothing: the chair's 24
+  // views from 6 m (their votes a quarter each) keep it a chair, though the table's 6 outvote them.
   MappingSettings settings;
-  const auto names = [&](double whole_confidence) {
+  const auto names = [&](int half_views, double half_range_m, double whole_confidence) {
     ObjectMap map(kCamera, settings);
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < half_views; ++i) {
       ObjectVolume half = Volume("chair", {5.6, 1.8, 0.4}, {0.45, 0.45, 0.8});
-      half.confidence = 0.5;
+      half.confidence = 0.4;
+      half.range_m = half_range_m;
       map.Add(half);
     }
-    for (int i = 0; i < 10; ++i) {
+    for (int i = 0; i < 6; ++i) {
       ObjectVolume whole = Volume("dining table", {6.0, 1.8, 0.45}, {1.4, 0.9, 0.9});
       whole.confidence = whole_confidence;
       map.Add(whole);
@@ -491,8 +494,9 @@ TEST(ObjectMap, ABoxInsideAnotherTakesTheClassTheirVotesTogetherChoose) {
     const Refinement r = map.Objects({});
     return std::to_string(r.stages.merged) + " " + ReportedClasses(map);
   };
-  EXPECT_EQ(names(0.9), "2 dining table;");
-  EXPECT_EQ(names(0.5), "2 chair;");
+  EXPECT_EQ(names(12, 2.0, 0.9), "2 dining table;");
+  EXPECT_EQ(names(12, 2.0, 0.5), "2 chair;");
+  EXPECT_EQ(names(24, 6.0, 0.9), "2 chair;");
 }
 
 TEST(ObjectMap, AThinBoxSeenFromOneSideIsDeepenedToTheClassItsVotesChoose) {

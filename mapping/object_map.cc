@@ -496,7 +496,7 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
       whole_object.confident || whole.confidence >= whole_object.min_confidence;
   for (const auto& [class_name, vote] : part_object.class_votes)
     whole_object.class_votes[class_name] += vote;
-  if (!parts) whole.class_name = VotedClass(whole_object.class_votes, whole.box);
+  if (!parts && !outvoted) whole.class_name = VotedClass(whole_object.class_votes, whole.box);
   whole_object.toward_cameras += part_object.toward_cameras;
   whole.first_seen_s = std::min(whole.first_seen_s, part.first_seen_s);
   whole.last_seen_s = std::max(whole.last_seen_s, part.last_seen_s);
