@@ -408,8 +408,8 @@ void ObjectMap::DeepenOneSided(
   deepened.size_m(k) += grow_m;
   deepened.centre_m.head<2>() += away * grow_m / 2;
   if (!FitsClassFootprint(deepened, voted, settings_)) return;
-  // Where the map has points in the added depth (the wall it stands against), the views did
-  // show its rear.
+  // Where the map has points in the added depth (the wall it stands against; as many as show a
+  // view seeing through an object), the views did show its rear.
   OrientedBox added = deepened;
   added.size_m(k) = grow_m;
   added.centre_m.head<2>() += away * (deepened.size_m(k) - grow_m) / 2;

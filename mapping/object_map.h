@@ -12,7 +12,8 @@
 // floor, and objects outside their class's size limits. At the end a box mostly inside another
 // is of it, whatever the classes, and two boxes of a class with a length limit that together
 // keep to it are one (a table's two ends, each seen from its own side as a thin box); a merged
-// object takes the class the votes of both choose. An object seen with too little confidence
+// object takes the class the votes of both choose, unless the part was a few confused views of
+// it (a quarter of its views or fewer). An object seen with too little confidence
 // to be reported may still be such a part of one that is. An object an earlier map reported
 // stays reported down to a lower confidence (hysteresis).
 #pragma once
