@@ -56,6 +56,18 @@ double Quantile(std::vector<double>& values, double q) {
 
 double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
 
+// A box's footprint axes: its x and y turned by its yaw.
+std::array<Eigen::Vector2d, 2> FootprintAxes(const OrientedBox& box) {
+  return {Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)),
+          Eigen::Vector2d(-std::sin(box.yaw_rad), std::cos(box.yaw_rad))};
+}
+
+const std::string& MostVoted(const std::map<std::string, double>& votes) {
+  return std::max_element(votes.begin(), votes.end(),
+                          [](const auto& a, const auto& b) { return a.second < b.second; })
+      ->first;
+}
+
 // The unit vector from a raw volume toward its camera (its yaw is the camera's heading less
 // 90 deg).
 Eigen::Vector2d TowardCamera(const OrientedBox& view) {
@@ -250,11 +262,7 @@ std::string ObjectMap::VotedClass(const std::map<std::string, double>& votes,
     if (FitsClassFootprint(box, vote.first, settings_) && (!best || vote.second > best->second))
       best = &vote;
   }
-  if (!best) {
-    best = &*std::max_element(votes.begin(), votes.end(),
-                              [](const auto& a, const auto& b) { return a.second < b.second; });
-  }
-  return best->first;
+  return best ? best->first : MostVoted(votes);
 }
 
 void ObjectMap::Observe(const MapObservation& observation) {
@@ -349,9 +357,7 @@ void ObjectMap::TrimToFaces(Tracked& object,
                             const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const {
   OrientedBox& box = object.estimate.box;
   const Eigen::Vector2d centre = box.centre_m.head<2>();
-  const std::array<Eigen::Vector2d, 2> axes = {
-      Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)),
-      Eigen::Vector2d(-std::sin(box.yaw_rad), std::cos(box.yaw_rad))};
+  const std::array<Eigen::Vector2d, 2> axes = FootprintAxes(box);
   // Its points off the floor (strays aside), along each of the box's axes.
   std::array<std::vector<double>, 2> along;
   const int min_count = std::max(2, static_cast<int>(object.observations.size()) / 20);
@@ -389,19 +395,14 @@ void ObjectMap::DeepenOneSided(
   const Eigen::Vector2d toward =
       object.toward_cameras / static_cast<double>(object.observations.size());
   if (toward.norm() < kOneSidedMin) return;
-  const auto& votes = object.class_votes;
-  const std::string& voted =
-      std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
-        return a.second < b.second;
-      })->first;
+  const std::string& voted = MostVoted(object.class_votes);
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(voted);
   if (voted == object.estimate.class_name || !limit) return;
   OrientedBox deepened = object.estimate.box;
-  const Eigen::Vector2d x_axis(std::cos(deepened.yaw_rad), std::sin(deepened.yaw_rad));
-  const Eigen::Vector2d y_axis(-x_axis.y(), x_axis.x());
+  const std::array<Eigen::Vector2d, 2> axes = FootprintAxes(deepened);
   // The box's axis along the views, and the one away from them.
-  const int k = std::abs(x_axis.dot(toward)) >= std::abs(y_axis.dot(toward)) ? 0 : 1;
-  const Eigen::Vector2d axis = k == 0 ? x_axis : y_axis;
+  const int k = std::abs(axes[0].dot(toward)) >= std::abs(axes[1].dot(toward)) ? 0 : 1;
+  const Eigen::Vector2d& axis = axes[static_cast<size_t>(k)];
   const Eigen::Vector2d away = axis.dot(toward) > 0 ? -axis : axis;
   const double grow_m = limit->min_width_m - deepened.size_m(k);
   if (grow_m <= 0) return;

@@ -39,8 +39,8 @@ std::pair<std::string, std::string> PortOptions(const std::string& drone, int ba
               " --set bebop.control_port=" + port(6)};
 }
 
-// A flight through the narrow passage streamed with the emulator's faults, surveyed for
-// survey_s with a client tailing the map.
+// A flight through a built-in scene (the narrow passage unless named) streamed with the
+// emulator's faults, surveyed for survey_s with a client tailing the map.
 LiveSurvey Survey(const std::string& name, const std::string& drone, const std::string& faults,
                   int ports, int survey_s, const std::string& scene_name = "narrow_passage") {
   const fs::path dir = fs::temp_directory_path() / ("amaius_survey_faults_" + name);
