@@ -195,10 +195,10 @@ struct MappingSettings {
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
   double max_volume_m3 = 8.0;
   std::vector<ObjectSizeLimit> size_limits = {{"chair", 0.02, 1.5, 1.0},
-                                              {"couch", 0.2, 6.0},
-                                              {"bench", 0.05, 4.0},
+                                              {"couch", 0.2, 6.0, 3.5},
+                                              {"bench", 0.05, 4.0, 3.0},
                                               {"dining table", 0.1, 5.0, 2.5, 0.4},
-                                              {"bed", 0.5, 8.0, 0, 0.85},
+                                              {"bed", 0.5, 8.0, 2.5, 0.85},
                                               {"potted plant", 0.005, 2.0},
                                               {"tv", 0.005, 1.0},
                                               {"refrigerator", 0.2, 4.0},

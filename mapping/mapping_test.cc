@@ -499,6 +499,40 @@ TEST(ObjectMap, ABoxInsideAnotherTakesTheClassTheirVotesTogetherChoose) {
   EXPECT_EQ(names(24, 6.0, 0.9), "2 chair;");
 }
 
+TEST(ObjectMap, AFaceSeenFromOneSideInsideAnotherBoxIsAFaceOfItsThing) {
+  // A table's front, seen only from the front by many views that name it a chair (pictures of
+  // chairs on it), and the table around it by fewer: the front's depth unseen, the table's box is
+  // the thing's, and too long for a chair, it is the table. A box as deep as a chair's seen there
+  // is the chair the votes choose, in its own box.
+  MappingSettings settings;
+  const auto found = [&](double front_depth_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i)
+      map.Add(Volume("chair", {2.3, 0.86, 0.375}, {0.8, front_depth_m, 0.75}));
+    for (int i = 0; i < 12; ++i)
+      map.Add(Volume("dining table", {2.0, 0.6, 0.375}, {1.4, 0.65, 0.75}));
+    std::string objects;
+    for (const ObjectVolume& o : map.Objects({}).objects)
+      objects += fmt::format("{} {:.2f};", o.class_name, o.box.size_m.head<2>().maxCoeff());
+    return objects;
+  };
+  EXPECT_EQ(found(0.1), "dining table 1.40;");
+  EXPECT_EQ(found(0.45), "chair 0.80;");
+}
+
+TEST(ObjectMap, APlantAndTheChairBesideItAreTwoThoughTheirTopsAreLevel) {
+  // Their tops 7 cm apart and together too long for a chair: not the parts of one long thing,
+  // as a bench's end and the rest of it are.
+  MappingSettings settings;
+  ObjectMap map(kCamera, settings);
+  for (int i = 0; i < 24; ++i) {
+    map.Add(Volume("potted plant", {5.14, 0.5, 0.52}, {0.36, 0.32, 1.04}));
+    map.Add(Volume("potted plant", {5.14, 0.5, 0.52}, {0.36, 0.32, 1.04}));
+    map.Add(Volume("chair", {5.9, 0.47, 0.485}, {0.43, 0.31, 0.97}));
+  }
+  EXPECT_EQ(ReportedClasses(map), "potted plant;chair;");
+}
+
 TEST(ObjectMap, AThinBoxSeenFromOneSideIsDeepenedToTheClassItsVotesChoose) {
   // A table's west end, 0.3 m deep, seen only from the west (so its depth is its front face's),
   // two views in three named a table: too thin for a table, the box is one, deepened to a

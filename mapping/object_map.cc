@@ -32,7 +32,8 @@ constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's
 constexpr double kTouchingGapM = 0.2;  // between two that touch, given the views' spread
 constexpr double kShortEndShare = 1.0 / 3;  // of a whole's length, for one of its ends
 constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
-constexpr double kEndOnDepthM = 0.15, kEndOnTopM = 0.1;  // where one is a thin face in line
+constexpr double kThinFaceM = 0.15;  // a box no deeper is a face of a thing
+constexpr double kEndOnTopM = 0.1;   // the tops of two boxes where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
 // direction toward the cameras points this far out along the line from the other box.
 constexpr double kOwnSideMin = 0.5;
@@ -60,6 +61,11 @@ double Median(std::vector<double>& values) { return Quantile(values, 0.5); }
 std::array<Eigen::Vector2d, 2> FootprintAxes(const OrientedBox& box) {
   return {Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)),
           Eigen::Vector2d(-std::sin(box.yaw_rad), std::cos(box.yaw_rad))};
+}
+
+// Which of a box's footprint axes lies more along a direction.
+int AxisAlong(const std::array<Eigen::Vector2d, 2>& axes, const Eigen::Vector2d& direction) {
+  return std::abs(axes[0].dot(direction)) >= std::abs(axes[1].dot(direction)) ? 0 : 1;
 }
 
 const std::string& MostVoted(const std::map<std::string, double>& votes) {
@@ -346,8 +352,10 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
     if (!best || VoteShare(votes, best->first) < kPartsShareMin) return std::nullopt;
     class_name = best->first;
   }
+  // Only a long thing is seen in parts (not a plant and the chair beside it).
+  if (!LongClass(class_name)) return std::nullopt;
   // Their tops level; less so where one is a thin face in line (an end seen end-on from afar).
-  const bool end_on = shorter_m <= kEndOnDepthM;
+  const bool end_on = shorter_m <= kThinFaceM;
   if (std::abs(a_object.box.Top() - b_object.box.Top()) > (end_on ? kEndOnTopM : kSameTopM))
     return std::nullopt;
   return Parts{class_name, *both};
@@ -390,10 +398,21 @@ void ObjectMap::TrimToFaces(Tracked& object,
   box.centre_m.head<2>() += shift;
 }
 
+bool ObjectMap::LongClass(const std::string& class_name) const {
+  const ObjectSizeLimit* limit = settings_.SizeLimitOf(class_name);
+  return limit && limit->max_length_m > kEndsGapM;
+}
+
+bool ObjectMap::ThinFaceSeenFromOneSide(const Tracked& object) {
+  const Eigen::Vector2d toward = object.MeanTowardCameras();
+  const OrientedBox& box = object.estimate.box;
+  return toward.norm() >= kOneSidedMin &&
+         box.size_m(AxisAlong(FootprintAxes(box), toward)) <= kThinFaceM;
+}
+
 void ObjectMap::DeepenOneSided(
     Tracked& object, const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const {
-  const Eigen::Vector2d toward =
-      object.toward_cameras / static_cast<double>(object.observations.size());
+  const Eigen::Vector2d toward = object.MeanTowardCameras();
   if (toward.norm() < kOneSidedMin) return;
   const std::string& voted = MostVoted(object.class_votes);
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(voted);
@@ -401,7 +420,7 @@ void ObjectMap::DeepenOneSided(
   OrientedBox deepened = object.estimate.box;
   const std::array<Eigen::Vector2d, 2> axes = FootprintAxes(deepened);
   // The box's axis along the views, and the one away from them.
-  const int k = std::abs(axes[0].dot(toward)) >= std::abs(axes[1].dot(toward)) ? 0 : 1;
+  const int k = AxisAlong(axes, toward);
   const Eigen::Vector2d& axis = axes[static_cast<size_t>(k)];
   const Eigen::Vector2d away = axis.dot(toward) > 0 ? -axis : axis;
   const double grow_m = limit->min_width_m - deepened.size_m(k);
@@ -465,9 +484,8 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
   // from beyond it (a chair's two sides, flying out and back, each as deep as the views made it;
   // a table's west end and its deeper east side); two chairs side by side, seen from one side
   // as thin boxes, are two.
-  const ObjectSizeLimit* limit = settings_.SizeLimitOf(whole.class_name);
   std::optional<OrientedBox> ends;
-  if (same_class && limit && limit->max_length_m > kEndsGapM) ends = EndsOfOne(a, b);
+  if (same_class && LongClass(whole.class_name)) ends = EndsOfOne(a, b);
   if (!ends && same_class &&
       SeenFromTheirOwnEnds(whole, whole_object.toward_cameras, part, part_object.toward_cameras)) {
     ends = EndsOfOne(a, b, 1.0);
@@ -484,6 +502,10 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
         !(near && (same_class ? outvoted || touching : outvoted && touching)))
       return false;
     if (!same_class && !outvoted) return false;
+  } else if (!outvoted && a.Volume() < b.Volume() && ThinFaceSeenFromOneSide(whole_object)) {
+    // The whole a face inside the part, its depth unseen: the part's box is the thing's (a
+    // table's front, named a chair by more views than saw the table).
+    whole.box = b;
   }
   whole.appearances += part.appearances;
   whole_object.observations.insert(whole_object.observations.end(),

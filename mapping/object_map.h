@@ -74,6 +74,9 @@ class ObjectMap {
     std::unordered_map<uint64_t, int> point_counts;
     // Its views' unit vectors from it toward their cameras, summed.
     Eigen::Vector2d toward_cameras = Eigen::Vector2d::Zero();
+    Eigen::Vector2d MeanTowardCameras() const {
+      return toward_cameras / static_cast<double>(observations.size());
+    }
     double confidence_sum = 0;
     int contradictions = 0;
     int64_t last_frame = -1;
@@ -99,6 +102,8 @@ class ObjectMap {
   // unless the map has points in that added depth (the wall it stands against).
   void DeepenOneSided(Tracked& object,
                       const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
+  // Seen from one side only and no deeper than a face: its depth unseen.
+  static bool ThinFaceSeenFromOneSide(const Tracked& object);
   // Two boxes of other classes in line, their tops level, that together are an object of a class
   // their views voted for and too long for at least one's class: that class and the box around
   // both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken for a
@@ -109,6 +114,8 @@ class ObjectMap {
     OrientedBox box;
   };
   std::optional<Parts> PartsOfOne(const Tracked& a, const Tracked& b) const;
+  // A class whose things may be longer than the gap between two ends (max_length_m).
+  bool LongClass(const std::string& class_name) const;
   // At the final merge: whether the better-seen whole takes in part (a duplicate, a confused
   // detection of it, its other end), growing or renaming it to do so.
   bool Absorbs(Tracked& whole, const Tracked& part) const;
