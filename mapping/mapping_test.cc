@@ -595,6 +595,23 @@ TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   EXPECT_EQ(chairs, 4);
 }
 
+TEST(ObjectMap, TwoBoxesOfATableAreItsEndsOnlyWithTheirTopsLevel) {
+  // Two boxes named a table, 0.5 m apart in line: its two ends where their tops are level; with
+  // one's 25 cm higher (a few views of the wall behind it), two things.
+  MappingSettings settings;
+  const auto tables = [&](double raised_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 10; ++i) {
+      map.Add(Volume("dining table", {5.5, 1.8, 0.375}, {0.45, 0.7, 0.75}));
+      map.Add(
+          Volume("dining table", {6.45, 1.8, 0.375 + raised_m / 2}, {0.45, 0.7, 0.75 + raised_m}));
+    }
+    return ReportedClasses(map);
+  };
+  EXPECT_EQ(tables(0), "dining table;");
+  EXPECT_EQ(tables(0.25), "dining table;dining table;");
+}
+
 TEST(ObjectMap, AChairsTwoSidesSeenFlyingOutAndBackAreOneChairTwoChairsSeenFromOneSideAreTwo) {
   // Flying east, the views see a chair's west side as a thin box; flying back, its east side,
   // deeper. Two chairs 0.2 m apart, both seen from the west as thin boxes, together would fit a

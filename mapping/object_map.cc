@@ -32,6 +32,7 @@ constexpr double kEndsGapM = 1.0;  // between two boxes that may be one object's
 constexpr double kTouchingGapM = 0.2;  // between two that touch, given the views' spread
 constexpr double kShortEndShare = 1.0 / 3;  // of a whole's length, for one of its ends
 constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
+constexpr double kEndsTopM = 0.15;  // those of two of its class that may be its ends
 constexpr double kThinFaceM = 0.15;  // a box no deeper is a face of a thing
 constexpr double kEndOnTopM = 0.1;   // the tops of two boxes where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
@@ -143,6 +144,13 @@ std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b,
       b_size_m(along) > max_share * both.size_m(along))
     return std::nullopt;
   return both;
+}
+
+// How deep a box is along the length of the box around it and another.
+double DepthAlong(const OrientedBox& box, const OrientedBox& both) {
+  const int along = both.size_m.x() >= both.size_m.y() ? 0 : 1;
+  const auto corners = box.Corners();
+  return BoundingBox(corners.data(), corners.size(), both.yaw_rad).size_m(along);
 }
 
 // Whether each of two boxes was seen from beyond its end away from the other: the mean of its
@@ -324,13 +332,10 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
       !both && SeenFromTheirOwnEnds(a_object, a.toward_cameras, b_object, b.toward_cameras);
   if (own_ends) both = EndsOfOne(a_object.box, b_object.box, 1.0, kTouchingGapM);
   if (!both) return std::nullopt;
-  const int along = both->size_m.x() >= both->size_m.y() ? 0 : 1;
-  const auto depth_along = [&](const OrientedBox& box) {
-    const auto corners = box.Corners();
-    return BoundingBox(corners.data(), corners.size(), both->yaw_rad).size_m(along);
-  };
-  const double shorter_m = std::min(depth_along(a_object.box), depth_along(b_object.box));
-  if (own_ends && shorter_m > kShortEndShare * both->size_m(along)) return std::nullopt;
+  const double shorter_m =
+      std::min(DepthAlong(a_object.box, *both), DepthAlong(b_object.box, *both));
+  if (own_ends && shorter_m > kShortEndShare * both->size_m.head<2>().maxCoeff())
+    return std::nullopt;
   // Two things each of its own class side by side, not one.
   const bool a_fits = FitsClassFootprint(*both, a_object.class_name, settings_);
   const bool b_fits = FitsClassFootprint(*both, b_object.class_name, settings_);
@@ -482,14 +487,15 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
   // Two boxes of a class that are the two ends of one object keeping to its size are that object:
   // a long thing's (a table's, each end a thin box), or any thing's when each end's views came
   // from beyond it (a chair's two sides, flying out and back, each as deep as the views made it;
-  // a table's west end and its deeper east side); two chairs side by side, seen from one side
-  // as thin boxes, are two.
+  // a table's west end and its deeper east side), their tops level; two chairs side by side,
+  // seen from one side as thin boxes, are two.
   std::optional<OrientedBox> ends;
   if (same_class && LongClass(whole.class_name)) ends = EndsOfOne(a, b);
   if (!ends && same_class &&
       SeenFromTheirOwnEnds(whole, whole_object.toward_cameras, part, part_object.toward_cameras)) {
     ends = EndsOfOne(a, b, 1.0);
   }
+  if (ends && std::abs(a.Top() - b.Top()) > kEndsTopM) ends.reset();
   const std::optional<Parts> parts = PartsOfOne(whole_object, part_object);
   if (ends && FitsClassFootprint(*ends, whole.class_name, settings_)) {
     whole.box = *ends;
