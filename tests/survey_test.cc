@@ -187,7 +187,7 @@ void ExpectAMinuteWithinTheBounds(const DroneCase& drone, const std::string& sce
 }
 
 // Not yet in the default suite: a live run still misses the bounds too often, see the README.
-// The corridor: the Bebop's detector names its table, seen end-on from afar, a chair; the
+// The corridor: the Bebop's views of its table's west face can vote chair as much as table; the
 // Tello's SLAM can lose the east turn.
 TEST_P(Survey, AMinuteOfTheCorridorMeetsTheMappingBoundsLive) {
   if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
@@ -195,8 +195,8 @@ TEST_P(Survey, AMinuteOfTheCorridorMeetsTheMappingBoundsLive) {
   ExpectAMinuteWithinTheBounds(GetParam(), "office_corridor");
 }
 
-// The lab's lap round the room: the Bebop maps the table as a thin slab of its front and names
-// it a chair; the Tello may join the table with its neighbours or leave it out.
+// The lab's lap round the room: the Bebop may miss the bench, or place the couch by its front
+// face alone.
 TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
   if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
     GTEST_SKIP() << "the lab's live minute, not yet met steadily: make test-live";
