@@ -104,10 +104,10 @@ class ObjectMap {
                       const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
   // Seen from one side only and no deeper than a face: its depth unseen.
   static bool ThinFaceSeenFromOneSide(const Tracked& object);
-  // Two boxes of other classes in line, their tops level, that together are an object of a class
-  // their views voted for and too long for at least one's class: that class and the box around
-  // both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken for a
-  // chair, one for a suitcase). Each end is at most half the whole, or, where each was seen only
+  // Two boxes of other classes in line, their tops level, that together are an object of a long
+  // class their views voted for and too long for at least one's class: that class and the box
+  // around both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken
+  // for a chair, one for a suitcase). Each end is at most half the whole, or, where each was seen only
   // from beyond it, the shorter a third.
   struct Parts {
     std::string class_name;
