@@ -349,13 +349,10 @@ std::optional<ObjectMap::Parts> ObjectMap::PartsOfOne(const Tracked& a, const Tr
     // views that named both together a table).
     std::map<std::string, double> votes = a.class_votes;
     for (const auto& [name, vote] : b.class_votes) votes[name] += vote;
-    const std::pair<const std::string, double>* best = nullptr;
-    for (const auto& vote : votes) {
-      if (FitsClassFootprint(*both, vote.first, settings_) && (!best || vote.second > best->second))
-        best = &vote;
-    }
-    if (!best || VoteShare(votes, best->first) < kPartsShareMin) return std::nullopt;
-    class_name = best->first;
+    class_name = VotedClass(votes, *both);
+    if (!FitsClassFootprint(*both, class_name, settings_) ||
+        VoteShare(votes, class_name) < kPartsShareMin)
+      return std::nullopt;
   }
   // Only a long thing is seen in parts (not a plant and the chair beside it).
   if (!LongClass(class_name)) return std::nullopt;
