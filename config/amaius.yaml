@@ -134,7 +134,7 @@ mapping:
   max_volume_m3: 8.0
   size_limits:
     - {class: chair, min_volume_m3: 0.02, max_volume_m3: 1.5, max_length_m: 1.0}  # longer: not a chair, whatever the votes
-    - {class: couch, min_volume_m3: 0.2, max_volume_m3: 6.0, max_length_m: 3.5}
+    - {class: couch, min_volume_m3: 0.2, max_volume_m3: 6.0, max_length_m: 3.5, depth_m: 0.8}  # seen from the front alone: this deep
     - {class: bench, min_volume_m3: 0.05, max_volume_m3: 4.0, max_length_m: 3.0}
     - {class: dining table, min_volume_m3: 0.1, max_volume_m3: 5.0, max_length_m: 2.5, min_width_m: 0.4}  # two ends together no longer: one table; narrower: a piece of something
     - {class: bed, min_volume_m3: 0.5, max_volume_m3: 8.0, max_length_m: 2.5, min_width_m: 0.85}  # narrower: not a bed

@@ -166,6 +166,7 @@ void Bind(ConfigReader& reader, MappingSettings& m) {
     r.Read("max_volume_m3", limit.max_volume_m3, 0.0, 1000.0);
     r.Read("max_length_m", limit.max_length_m, 0.0, 100.0);
     r.Read("min_width_m", limit.min_width_m, 0.0, 100.0);
+    r.Read("depth_m", limit.depth_m, 0.0, 100.0);
   });
   reader.Read("paper_contain_margin_m", m.paper_contain_margin_m, 0.0, 10.0);
   reader.Read("paper_max_volume_ratio", m.paper_max_volume_ratio, 1.0, 1e6);

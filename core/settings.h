@@ -169,6 +169,9 @@ struct ObjectSizeLimit {
   // chair; a couch taken for a bed).
   double max_length_m = 0;
   double min_width_m = 0;
+  // How deep one is at least (0: unknown): one seen from its front alone is taken this deep,
+  // where the map shows nothing behind its face (a couch seen only from the room).
+  double depth_m = 0;
   bool operator==(const ObjectSizeLimit&) const = default;
 };
 
@@ -195,7 +198,7 @@ struct MappingSettings {
   double min_volume_m3 = 0.005;         // ValidObject for classes not listed in size_limits
   double max_volume_m3 = 8.0;
   std::vector<ObjectSizeLimit> size_limits = {{"chair", 0.02, 1.5, 1.0},
-                                              {"couch", 0.2, 6.0, 3.5},
+                                              {"couch", 0.2, 6.0, 3.5, 0, 0.8},
                                               {"bench", 0.05, 4.0, 3.0},
                                               {"dining table", 0.1, 5.0, 2.5, 0.4},
                                               {"bed", 0.5, 8.0, 2.5, 0.85},

@@ -129,16 +129,19 @@ int Passages(const CommandLine& cli) {
 }
 
 CommandLine SurveySpec() {
-  CommandLine cli("amaius eval survey --flight DIR --survey DIR [--map OUT] [--json]",
-                  "A live survey of a simulator flight (the emulator streaming it) against the\n"
-                  "flight's ground truth: the trajectory's ATE after Sim(3) and SE(3) alignment,\n"
-                  "scale and gravity errors; then the survey's map in the ground truth's frame\n"
-                  "against objects.json (objects, and the flight's passages). Reads the survey's\n"
-                  "journal.");
+  CommandLine cli(
+      "amaius eval survey --flight DIR --survey DIR [--map OUT] [--mapping FILE] [--json]",
+      "A live survey of a simulator flight (the emulator streaming it) against the\n"
+      "flight's ground truth: the trajectory's ATE after Sim(3) and SE(3) alignment,\n"
+      "scale and gravity errors; then the survey's map in the ground truth's frame\n"
+      "against objects.json (objects, and the flight's passages). Reads the survey's\n"
+      "journal.");
   cli.Option("flight", "DIR", "the simulator folder the emulator streamed")
       .Option("survey", "DIR", "the survey's folder (amaius survey --out)")
       .Option("map", "OUT",
               "write the map it scores, in the ground truth's frame, with its exports")
+      .Option("mapping", "FILE",
+              "build the map with this settings file's mapping section, not the recorded one")
       .Flag("json", "print JSON instead of text");
   AddCommonOptions(cli);
   return cli;
@@ -147,10 +150,12 @@ CommandLine SurveySpec() {
 int Survey(const CommandLine& cli) {
   if (!cli.Has("flight") || !cli.Has("survey")) throw UsageError("--flight and --survey are required");
   LoadCommon(cli);
+  const std::optional<MappingSettings> mapping =
+      cli.Has("mapping") ? std::optional(LoadSettings(cli.Get("mapping")).mapping) : std::nullopt;
   SurveyEvaluation evaluation;
   try {
     evaluation = EvaluateSurvey(cli.Get("flight"), cli.Get("survey"),
-                                cli.Has("map") ? cli.Get("map") : std::string());
+                                cli.Has("map") ? cli.Get("map") : std::string(), mapping);
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }

@@ -38,8 +38,10 @@ std::optional<double> FlightClockOffsetS(const ViewList& views, const Trajectory
 
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
                                 const std::filesystem::path& survey,
-                                const std::filesystem::path& map_out) {
-  const JournalSurvey s = SurveyFromJournal(journal::ReadJournal(survey / kJournalFile));
+                                const std::filesystem::path& map_out,
+                                const std::optional<MappingSettings>& mapping) {
+  JournalSurvey s = SurveyFromJournal(journal::ReadJournal(survey / kJournalFile));
+  if (mapping) s.settings.mapping = *mapping;
   const Trajectory truth = ReadTumTrajectory(flight / "groundtruth.txt");  // one pose per frame
   std::map<double, Eigen::Isometry3d> pose;
   for (const StampedPose& p : s.slam.frames) pose[p.t_s] = p.world_from_cam;

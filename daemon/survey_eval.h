@@ -8,8 +8,10 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
+#include "core/settings.h"
 #include "sim/map_metrics.h"
 #include "sim/trajectory_metrics.h"
 
@@ -23,10 +25,12 @@ struct SurveyEvaluation {
 };
 
 // Throws std::runtime_error naming what cannot be read or aligned. With map_out, the map it
-// scores (in the ground truth's frame) is written there too, with every export.
+// scores (in the ground truth's frame) is written there too, with every export. With mapping,
+// the map is built with those settings instead of the ones the survey recorded.
 SurveyEvaluation EvaluateSurvey(const std::filesystem::path& flight,
                                 const std::filesystem::path& survey,
-                                const std::filesystem::path& map_out = {});
+                                const std::filesystem::path& map_out = {},
+                                const std::optional<MappingSettings>& mapping = std::nullopt);
 
 std::string FormatText(const SurveyEvaluation& evaluation);
 std::string FormatJson(const SurveyEvaluation& evaluation);

@@ -565,6 +565,36 @@ TEST(ObjectMap, AThinBoxSeenFromOneSideIsDeepenedToTheClassItsVotesChoose) {
   EXPECT_EQ(objects(true), "chair 5.55 0.30;");
 }
 
+TEST(ObjectMap, ACouchSeenFromItsFrontAloneIsAsDeepAsACouch) {
+  // A couch's front, 0.3 m deep, seen from the room to its south by views 40 deg either side:
+  // the couch is deepened to a couch's depth away from the cameras, though the map has points of
+  // its top there (seen over its front). With points lower down there, hidden behind its front
+  // but seen, the views did see its rear and it stays as deep as they show.
+  MappingSettings settings;
+  const auto objects = [&](double points_z_m) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i)
+      map.Add(SeenFrom(Volume("couch", {3.5, 4.15, 0.45}, {1.5, 0.3, 0.9}), 50 + 40 * (i % 3)));
+    std::vector<Eigen::Vector3d> points;
+    std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+    for (double x = 3.0; x < 4.0; x += 0.1) {
+      for (double y = 4.4; y < 4.9; y += 0.1) {
+        positions[points.size()] = Eigen::Vector3d(x, y, points_z_m);
+        points.push_back(positions[points.size()]);
+      }
+    }
+    std::string found;
+    for (const ObjectVolume& o :
+         map.Objects({}, {.points_world = &points, .positions = &positions}).objects) {
+      found += fmt::format("{} {:.2f} {:.2f};", o.class_name, o.box.centre_m.y(),
+                           o.box.size_m.head<2>().minCoeff());
+    }
+    return found;
+  };
+  EXPECT_EQ(objects(0.85), "couch 4.40 0.80;");
+  EXPECT_EQ(objects(0.5), "couch 4.15 0.30;");
+}
+
 TEST(ObjectMap, ATablesEndsSeenEachFromItsOwnSideAreOneTableTwoChairsStayTwo) {
   // A 1.2 m table along x at (6, 1.8): flying out, the views see its west end as a thin box,
   // flying back its east end. Two chairs 0.2 m apart together are longer than a chair may be;

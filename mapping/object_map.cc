@@ -49,6 +49,8 @@ constexpr size_t kMinFacePoints = 10;
 constexpr double kMinSideM = 0.1;  // a side trimmed shorter is left as the views have it
 // An object is seen from one side when its views' mean unit vector toward the cameras is this long.
 constexpr double kOneSidedMin = 0.9;
+constexpr double kBehindViewsMax = 0.05;  // share of views from behind a box seen from one side
+constexpr double kOverTheTopM = 0.15;     // behind a face and this near its top: seen over it
 
 double Quantile(std::vector<double>& values, double q) {
   const auto k = static_cast<size_t>(q * static_cast<double>(values.size() - 1) + 0.5);
@@ -414,31 +416,47 @@ bool ObjectMap::ThinFaceSeenFromOneSide(const Tracked& object) {
 
 void ObjectMap::DeepenOneSided(
     Tracked& object, const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const {
-  const Eigen::Vector2d toward = object.MeanTowardCameras();
-  if (toward.norm() < kOneSidedMin) return;
   const std::string& voted = MostVoted(object.class_votes);
   const ObjectSizeLimit* limit = settings_.SizeLimitOf(voted);
-  if (voted == object.estimate.class_name || !limit) return;
+  if (!limit) return;
   OrientedBox deepened = object.estimate.box;
   const std::array<Eigen::Vector2d, 2> axes = FootprintAxes(deepened);
-  // The box's axis along the views, and the one away from them.
-  const int k = AxisAlong(axes, toward);
-  const Eigen::Vector2d& axis = axes[static_cast<size_t>(k)];
-  const Eigen::Vector2d away = axis.dot(toward) > 0 ? -axis : axis;
-  const double grow_m = limit->min_width_m - deepened.size_m(k);
+  // Its depth: the thinner of the box's axes that the views all (but a few) saw from one side.
+  const int views = static_cast<int>(object.observations.size());
+  std::optional<int> depth_axis;
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector2d& axis = axes[static_cast<size_t>(k)];
+    int from_high = 0;  // views from beyond its side along +axis
+    for (const OrientedBox& view : object.observations)
+      from_high += TowardCamera(view).dot(axis) > 0 ? 1 : 0;
+    const int from_low = views - from_high;
+    if (std::min(from_high, from_low) > kBehindViewsMax * views) continue;  // seen from both
+    if (depth_axis && deepened.size_m(*depth_axis) <= deepened.size_m(k)) continue;
+    depth_axis = k;
+    away = from_high > from_low ? -axis : axis;
+  }
+  if (!depth_axis) return;
+  const int k = *depth_axis;
+  const double depth_m = voted == object.estimate.class_name
+                             ? limit->depth_m
+                             : std::max(limit->min_width_m, limit->depth_m);
+  const double grow_m = depth_m - deepened.size_m(k);
   if (grow_m <= 0) return;
   deepened.size_m(k) += grow_m;
   deepened.centre_m.head<2>() += away * grow_m / 2;
   if (!FitsClassFootprint(deepened, voted, settings_)) return;
-  // Where the map has points in the added depth (the wall it stands against; as many as show a
-  // view seeing through an object), the views did show its rear.
+  // Where the map has points in the added depth that its face hides from views over its top
+  // (the wall it stands against; as many as show a view seeing through an object), the views
+  // did show its rear. Those near its top were seen over it: its own top, seen from above.
   OrientedBox added = deepened;
   added.size_m(k) = grow_m;
   added.centre_m.head<2>() += away * (deepened.size_m(k) - grow_m) / 2;
+  const double hidden_below_m = deepened.Top() - kOverTheTopM;
   int behind = 0;
   for (const auto& [id, position] : positions) {
-    if (position.z() >= settings_.floor_clearance_m && added.Contains(position) &&
-        ++behind >= kSeenThroughMin)
+    if (position.z() >= settings_.floor_clearance_m && position.z() < hidden_below_m &&
+        added.Contains(position) && ++behind >= kSeenThroughMin)
       return;
   }
   object.estimate.box = deepened;

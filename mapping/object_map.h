@@ -96,10 +96,11 @@ class ObjectMap {
   // points do.
   void TrimToFaces(Tracked& object,
                    const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
-  // A box seen from one side only is as deep as the views show its front; when its most voted
-  // class is one its depth alone keeps it from, it is that class, deepened away from the views to
-  // the class's min_width_m (a table seen end-on across a room, only its end face in the map),
-  // unless the map has points in that added depth (the wall it stands against).
+  // A box seen from one side only is as deep as the views show its front. It is deepened away
+  // from the views to its most voted class's depth_m (a couch seen only from the room), and when
+  // that class is one its depth alone keeps it from, to at least the class's min_width_m, taking
+  // that class (a table seen end-on across a room, only its end face in the map); unless the map
+  // has points in the added depth that its front hides (the wall it stands against).
   void DeepenOneSided(Tracked& object,
                       const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
   // Seen from one side only and no deeper than a face: its depth unseen.

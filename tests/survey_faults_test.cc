@@ -156,6 +156,11 @@ TEST(SurveyFaults, AThreeSecondGapKeepsTheMapAndTrackingComesBack) {
   for (const YAML::Node& o : report["objects"])
     if (o["first_seen_s"].as<double>() < gap_from_s) ++kept;
   EXPECT_GT(kept, 0) << "the final map has no object first seen before the gap";
+  // The recorded survey mapped again with other settings: none seen often enough, no object.
+  EXPECT_GT(evaluation.objects.all.estimated, 0);
+  MappingSettings strict;
+  strict.min_observations = 100000;
+  EXPECT_EQ(EvaluateSurvey(live.flight, live.out, {}, strict).objects.all.estimated, 0);
 }
 
 }  // namespace
