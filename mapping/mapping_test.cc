@@ -501,9 +501,9 @@ TEST(ObjectMap, ABoxInsideAnotherTakesTheClassTheirVotesTogetherChoose) {
 
 TEST(ObjectMap, AFaceSeenFromOneSideInsideAnotherBoxIsAFaceOfItsThing) {
   // A table's front, seen only from the front by many views that name it a chair (pictures of
-  // chairs on it), and the table around it by fewer: the front's depth unseen, the table's box is
-  // the thing's, and too long for a chair, it is the table. A box as deep as a chair's seen there
-  // is the chair the votes choose, in its own box.
+  // chairs on it), and the table around it by fewer: the front's depth unseen (10 cm, or 20 cm of
+  // the table's 65), the table's box is the thing's, and too long for a chair, it is the table.
+  // A box as deep as a chair's seen there is the chair the votes choose, in its own box.
   MappingSettings settings;
   const auto found = [&](double front_depth_m) {
     ObjectMap map(kCamera, settings);
@@ -517,6 +517,7 @@ TEST(ObjectMap, AFaceSeenFromOneSideInsideAnotherBoxIsAFaceOfItsThing) {
     return objects;
   };
   EXPECT_EQ(found(0.1), "dining table 1.40;");
+  EXPECT_EQ(found(0.2), "dining table 1.40;");
   EXPECT_EQ(found(0.45), "chair 0.80;");
 }
 

@@ -34,6 +34,7 @@ constexpr double kShortEndShare = 1.0 / 3;  // of a whole's length, for one of i
 constexpr double kSameTopM = 0.08;  // the tops of two boxes that may be one object's parts
 constexpr double kEndsTopM = 0.15;  // those of two of its class that may be its ends
 constexpr double kThinFaceM = 0.15;  // a box no deeper is a face of a thing
+constexpr double kFaceShare = 0.4;   // nor one no deeper than this share of a box around it
 constexpr double kEndOnTopM = 0.1;   // the tops of two boxes where one is a thin face in line
 // Two boxes are the ends of one object, each seen from its own side, when their views' mean
 // direction toward the cameras points this far out along the line from the other box.
@@ -407,11 +408,14 @@ bool ObjectMap::LongClass(const std::string& class_name) const {
   return limit && limit->max_length_m > kEndsGapM;
 }
 
-bool ObjectMap::ThinFaceSeenFromOneSide(const Tracked& object) {
+bool ObjectMap::FaceSeenFromOneSide(const Tracked& object, const OrientedBox& around) {
   const Eigen::Vector2d toward = object.MeanTowardCameras();
   const OrientedBox& box = object.estimate.box;
-  return toward.norm() >= kOneSidedMin &&
-         box.size_m(AxisAlong(FootprintAxes(box), toward)) <= kThinFaceM;
+  if (toward.norm() < kOneSidedMin) return false;
+  const int k = AxisAlong(FootprintAxes(box), toward);
+  const auto corners = around.Corners();
+  const double around_m = BoundingBox(corners.data(), corners.size(), box.yaw_rad).size_m(k);
+  return box.size_m(k) <= std::max(kThinFaceM, kFaceShare * around_m);
 }
 
 void ObjectMap::DeepenOneSided(
@@ -523,7 +527,7 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
         !(near && (same_class ? outvoted || touching : outvoted && touching)))
       return false;
     if (!same_class && !outvoted) return false;
-  } else if (!outvoted && a.Volume() < b.Volume() && ThinFaceSeenFromOneSide(whole_object)) {
+  } else if (!outvoted && a.Volume() < b.Volume() && FaceSeenFromOneSide(whole_object, b)) {
     // The whole a face inside the part, its depth unseen: the part's box is the thing's (a
     // table's front, named a chair by more views than saw the table).
     whole.box = b;

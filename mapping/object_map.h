@@ -103,8 +103,9 @@ class ObjectMap {
   // has points in the added depth that its front hides (the wall it stands against).
   void DeepenOneSided(Tracked& object,
                       const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) const;
-  // Seen from one side only and no deeper than a face: its depth unseen.
-  static bool ThinFaceSeenFromOneSide(const Tracked& object);
+  // Seen from one side only and no deeper than a face, or than a share of the box around it
+  // along the views: its depth unseen.
+  static bool FaceSeenFromOneSide(const Tracked& object, const OrientedBox& around);
   // Two boxes of other classes in line, their tops level, that together are an object of a long
   // class their views voted for and too long for at least one's class: that class and the box
   // around both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken
