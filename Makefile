@@ -31,9 +31,9 @@ test: build models
 	cd $(BUILD) && ctest -j$(JOBS) --output-on-failure
 	scripts/run-fuzzers $(FUZZ_SECONDS_SHORT)
 
-# Each drone's emulator streaming the corridor's and the lab's minute-long flights to a live
-# survey, scored against the mapping's SLAM + YOLO bounds (skipped in `make test`: not yet met
-# steadily).
+# Each drone's emulator streaming the lab's and the corridor's minute-long flights to a live
+# survey, scored against the mapping's SLAM + YOLO bounds (`make test` runs the Tello's lab;
+# the others are skipped there, not yet met steadily).
 test-live: build models
 	cd $(BUILD) && AMAIUS_LIVE_ACCURACY=1 ctest -R AMinuteOfThe --output-on-failure
 

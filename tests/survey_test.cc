@@ -186,21 +186,24 @@ void ExpectAMinuteWithinTheBounds(const DroneCase& drone, const std::string& sce
   EXPECT_LT(eval["trajectory_se3"]["ate_m"]["rmse"].as<double>(), 0.20);
 }
 
-// Not yet in the default suite: a live run still misses the bounds too often, see the README.
-// The corridor: the Bebop's views of its table's west face can vote chair as much as table; the
-// Tello's SLAM can lose the east turn.
+// The lab's lap round the room; the Tello's is in the default suite. Its ten objects leave room
+// for one miss: the bench, seen little and from afar, is the one most often missed or misplaced.
+// The Bebop's telemetry can leave the map's scale 2-3 % short, and the 3 m passage with it
+// measures 10-12 cm narrow: not yet in the default suite.
+TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
+  if (GetParam().drone == "bebop" && std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
+    GTEST_SKIP() << "the Bebop's live minute of the lab, not yet met steadily: make test-live";
+  ExpectAMinuteWithinTheBounds(GetParam(), "lab_room");
+}
+
+// Not yet in the default suite: a live run of the corridor still misses the bounds now and then
+// (its four objects of the detector's classes leave no room for a miss), see the README. The
+// Bebop's views of its table's west face can vote chair as much as table; the Tello can map a
+// phantom bench between the chairs.
 TEST_P(Survey, AMinuteOfTheCorridorMeetsTheMappingBoundsLive) {
   if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
     GTEST_SKIP() << "the corridor's live minute, not yet met steadily: make test-live";
   ExpectAMinuteWithinTheBounds(GetParam(), "office_corridor");
-}
-
-// The lab's lap round the room: the Bebop may miss the bench, or place the couch by its front
-// face alone.
-TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
-  if (std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
-    GTEST_SKIP() << "the lab's live minute, not yet met steadily: make test-live";
-  ExpectAMinuteWithinTheBounds(GetParam(), "lab_room");
 }
 
 INSTANTIATE_TEST_SUITE_P(
