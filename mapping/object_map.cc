@@ -48,9 +48,11 @@ constexpr double kFacingShare = 0.2;
 constexpr double kFaceQuantile = 0.95, kFaceMarginM = 0.03;
 constexpr size_t kMinFacePoints = 10;
 constexpr double kMinSideM = 0.1;  // a side trimmed shorter is left as the views have it
-// An object is seen from one side when its views' mean unit vector toward the cameras is this long.
+// A face is seen from one side when its views' mean unit vector toward the cameras is this long.
 constexpr double kOneSidedMin = 0.9;
-constexpr double kBehindViewsMax = 0.05;  // share of views from behind a box seen from one side
+// A box is seen from one side of an axis when no more than this share of its views are beyond
+// the other (to be deepened away from them).
+constexpr double kBehindViewsMax = 0.05;
 constexpr double kOverTheTopM = 0.15;     // behind a face and this near its top: seen over it
 
 double Quantile(std::vector<double>& values, double q) {
