@@ -71,6 +71,21 @@ std::string ReportedClasses(const ObjectMap& map) {
   return names;
 }
 
+// The objects the map reports with these map points: each one's class, centre along the world
+// axis (0: x, 1: y) and thinnest side, each followed by ';'.
+std::string CentresAndDepths(const ObjectMap& map, const std::vector<Eigen::Vector3d>& points,
+                             int axis) {
+  std::unordered_map<uint64_t, Eigen::Vector3d> positions;
+  for (size_t i = 0; i < points.size(); ++i) positions[i] = points[i];
+  std::string found;
+  for (const ObjectVolume& o :
+       map.Objects({}, {.points_world = &points, .positions = &positions}).objects) {
+    found += fmt::format("{} {:.2f} {:.2f};", o.class_name, o.box.centre_m(axis),
+                         o.box.size_m.head<2>().minCoeff());
+  }
+  return found;
+}
+
 // The volumes a fresh builder makes of one frame, and its counts.
 std::vector<ObjectVolume> BuildVolumes(const MapObservation& observation,
                                        const MappingSettings& settings,
@@ -547,20 +562,9 @@ TEST(ObjectMap, AThinBoxSeenFromOneSideIsDeepenedToTheClassItsVotesChoose) {
                        0));
     }
     std::vector<Eigen::Vector3d> points;
-    std::unordered_map<uint64_t, Eigen::Vector3d> positions;
-    for (double y = 1.5; wall_behind && y < 2.1; y += 0.05) {
-      for (double z = 0.1; z < 0.8; z += 0.1) {
-        positions[points.size()] = Eigen::Vector3d(5.75, y, z);
-        points.push_back(positions[points.size()]);
-      }
-    }
-    std::string found;
-    for (const ObjectVolume& o :
-         map.Objects({}, {.points_world = &points, .positions = &positions}).objects) {
-      found += fmt::format("{} {:.2f} {:.2f};", o.class_name, o.box.centre_m.x(),
-                           o.box.size_m.head<2>().minCoeff());
-    }
-    return found;
+    for (double y = 1.5; wall_behind && y < 2.1; y += 0.05)
+      for (double z = 0.1; z < 0.8; z += 0.1) points.emplace_back(5.75, y, z);
+    return CentresAndDepths(map, points, 0);
   };
   EXPECT_EQ(objects(false), "dining table 5.60 0.40;");
   EXPECT_EQ(objects(true), "chair 5.55 0.30;");
@@ -577,20 +581,9 @@ TEST(ObjectMap, ACouchSeenFromItsFrontAloneIsAsDeepAsACouch) {
     for (int i = 0; i < 30; ++i)
       map.Add(SeenFrom(Volume("couch", {3.5, 4.15, 0.45}, {1.5, 0.3, 0.9}), 50 + 40 * (i % 3)));
     std::vector<Eigen::Vector3d> points;
-    std::unordered_map<uint64_t, Eigen::Vector3d> positions;
-    for (double x = 3.0; x < 4.0; x += 0.1) {
-      for (double y = 4.4; y < 4.9; y += 0.1) {
-        positions[points.size()] = Eigen::Vector3d(x, y, points_z_m);
-        points.push_back(positions[points.size()]);
-      }
-    }
-    std::string found;
-    for (const ObjectVolume& o :
-         map.Objects({}, {.points_world = &points, .positions = &positions}).objects) {
-      found += fmt::format("{} {:.2f} {:.2f};", o.class_name, o.box.centre_m.y(),
-                           o.box.size_m.head<2>().minCoeff());
-    }
-    return found;
+    for (double x = 3.0; x < 4.0; x += 0.1)
+      for (double y = 4.4; y < 4.9; y += 0.1) points.emplace_back(x, y, points_z_m);
+    return CentresAndDepths(map, points, 1);
   };
   EXPECT_EQ(objects(0.85), "couch 4.40 0.80;");
   EXPECT_EQ(objects(0.5), "couch 4.15 0.30;");
