@@ -151,11 +151,22 @@ std::optional<OrientedBox> EndsOfOne(const OrientedBox& a, const OrientedBox& b,
   return both;
 }
 
+// How far a box reaches along axis k (0 or 1) of a footprint turned by yaw_rad.
+double ExtentAlong(const OrientedBox& box, double yaw_rad, int k) {
+  const auto corners = box.Corners();
+  return BoundingBox(corners.data(), corners.size(), yaw_rad).size_m(k);
+}
+
 // How deep a box is along the length of the box around it and another.
 double DepthAlong(const OrientedBox& box, const OrientedBox& both) {
-  const int along = both.size_m.x() >= both.size_m.y() ? 0 : 1;
-  const auto corners = box.Corners();
-  return BoundingBox(corners.data(), corners.size(), both.yaw_rad).size_m(along);
+  return ExtentAlong(box, both.yaw_rad, both.size_m.x() >= both.size_m.y() ? 0 : 1);
+}
+
+// How many of an object's views were from beyond its side along the axis.
+int ViewsFrom(const std::vector<OrientedBox>& views, const Eigen::Vector2d& axis) {
+  return static_cast<int>(std::count_if(views.begin(), views.end(), [&](const OrientedBox& view) {
+    return TowardCamera(view).dot(axis) > 0;
+  }));
 }
 
 // Whether each of two boxes was seen from beyond its end away from the other: the mean of its
@@ -386,12 +397,8 @@ void ObjectMap::TrimToFaces(Tracked& object,
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();
   for (size_t k = 0; k < 2; ++k) {
     // The views from beyond each side.
-    int beyond_low = 0, beyond_high = 0;
-    for (const OrientedBox& view : object.observations) {
-      const double toward = TowardCamera(view).dot(axes[k]);
-      beyond_high += toward > 0 ? 1 : 0;
-      beyond_low += toward < 0 ? 1 : 0;
-    }
+    const int beyond_high = ViewsFrom(object.observations, axes[k]);
+    const int beyond_low = ViewsFrom(object.observations, -axes[k]);
     const double needed = kFacingShare * static_cast<double>(object.observations.size());
     double low = -box.size_m(static_cast<int>(k)) / 2, high = -low;
     if (beyond_high >= needed)
@@ -415,9 +422,7 @@ bool ObjectMap::FaceSeenFromOneSide(const Tracked& object, const OrientedBox& ar
   const OrientedBox& box = object.estimate.box;
   if (toward.norm() < kOneSidedMin) return false;
   const int k = AxisAlong(FootprintAxes(box), toward);
-  const auto corners = around.Corners();
-  const double around_m = BoundingBox(corners.data(), corners.size(), box.yaw_rad).size_m(k);
-  return box.size_m(k) <= std::max(kThinFaceM, kFaceShare * around_m);
+  return box.size_m(k) <= std::max(kThinFaceM, kFaceShare * ExtentAlong(around, box.yaw_rad, k));
 }
 
 void ObjectMap::DeepenOneSided(
@@ -433,9 +438,7 @@ void ObjectMap::DeepenOneSided(
   Eigen::Vector2d away = Eigen::Vector2d::Zero();
   for (int k = 0; k < 2; ++k) {
     const Eigen::Vector2d& axis = axes[static_cast<size_t>(k)];
-    int from_high = 0;  // views from beyond its side along +axis
-    for (const OrientedBox& view : object.observations)
-      from_high += TowardCamera(view).dot(axis) > 0 ? 1 : 0;
+    const int from_high = ViewsFrom(object.observations, axis);
     const int from_low = views - from_high;
     if (std::min(from_high, from_low) > kBehindViewsMax * views) continue;  // seen from both
     if (depth_axis && deepened.size_m(*depth_axis) <= deepened.size_m(k)) continue;

@@ -109,8 +109,8 @@ class ObjectMap {
   // Two boxes of other classes in line, their tops level, that together are an object of a long
   // class their views voted for and too long for at least one's class: that class and the box
   // around both (a bench's end seen end-on and taken for a chair; a table's two ends, one taken
-  // for a chair, one for a suitcase). Each end is at most half the whole, or, where each was seen only
-  // from beyond it, the shorter a third.
+  // for a chair, one for a suitcase). Each end is at most half the whole, or, where each was seen
+  // only from beyond it, the shorter a third.
   struct Parts {
     std::string class_name;
     OrientedBox box;
