@@ -8,7 +8,7 @@ amaius_library(amaius_sim
 target_compile_definitions(amaius_sim PRIVATE AMAIUS_DATA_DIR="${AMAIUS_DATA_DIR}")
 
 amaius_test(sim_test
-  SOURCES drone_telemetry_test.cc map_metrics_test.cc object_visibility_test.cc passage_geometry_test.cc
+  SOURCES drone_telemetry_test.cc emulated_flight_test.cc map_metrics_test.cc object_visibility_test.cc passage_geometry_test.cc
           fault_injector_test.cc rasterizer_test.cc scene_test.cc
           still_flyover_test.cc trajectory_metrics_test.cc
   DEPS amaius_sim)

@@ -131,13 +131,13 @@ void BebopEmulator::Connected(const asio::ip::address& controller, int d2c_port,
   }
   if (connected_) return;
   connected_ = true;
-  connect_time_ = std::chrono::steady_clock::now();
   faults_.StartClock();
   SendNavdata();
 }
 
-double BebopEmulator::SecondsSinceConnect() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - connect_time_).count();
+double BebopEmulator::FlightSeconds() const {
+  if (!streaming_) return -1;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - stream_start_).count();
 }
 
 void BebopEmulator::ReceiveNetwork() {
@@ -218,8 +218,7 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
   }
   switch (command.command) {
     case BebopCommand::kAllStates: {
-      const BebopNavdata navdata =
-          ToBebopNavdata(flight_.SampleAt(connected_ ? SecondsSinceConnect() : 0));
+      const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(FlightSeconds()));
       battery_percent_ = navdata.battery_percent;
       SendEvent(BebopCommand::kBatteryStateChanged, {int64_t{battery_percent_}});
       SetFlyingState(commanded_ ? flying_state_ : navdata.flying_state);
@@ -285,8 +284,8 @@ void BebopEmulator::SendFrame(FrameType type, uint8_t buffer, std::span<const ui
 
 void BebopEmulator::SendNavdata() {
   if (!running_) return;
-  const double t = SecondsSinceConnect();
-  const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(t));
+  const double flight_s = FlightSeconds();
+  const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(flight_s));
   std::vector<uint8_t> datagram;
   const auto add = [&](BebopCommand command, std::vector<ArgValue> args) {
     AppendFrame(datagram, FrameType::kData, bebop_buffer::kNavdata,
@@ -314,7 +313,14 @@ void BebopEmulator::SendNavdata() {
     std::lock_guard lock(stats_mutex_);
     ++stats_.navdata_datagrams;
   }
-  navdata_timer_.expires_after(std::chrono::milliseconds(200));
+  const std::optional<double> due_s = flight_.NextSampleDue(flight_s);
+  if (streaming_ && due_s) {
+    navdata_timer_.expires_at(stream_start_ +
+                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(*due_s)));
+  } else {
+    navdata_timer_.expires_after(std::chrono::milliseconds(200));
+  }
   navdata_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error) SendNavdata();
   });

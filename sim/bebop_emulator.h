@@ -1,10 +1,11 @@
 // A Bebop 2 on the wire, for tests and the demo: the TCP discovery handshake, ARNetworkAL over
 // UDP (acknowledgements both ways, ping/pong), navdata at 5 Hz on buffer 127 (speed, attitude
-// and altitude, packed into one datagram as the drone's sender does), events on buffer 126
-// (battery, flying state, video state) retried until acknowledged, answers to AllStates and
-// AllSettings, and after VideoEnable(1) the recording's video as RTP (STAP-A / FU-A) from its
-// stream port to the controller's, paced at the frame rate; RTCP receiver reports are read on its
-// control port. Faults: sim/fault_injector.h.
+// and altitude, packed into one datagram as the drone's sender does; each recorded sample when
+// the flight's clock, started with the video, reaches it: sim/emulated_flight.h), events on
+// buffer 126 (battery, flying state, video state) retried until acknowledged, answers to
+// AllStates and AllSettings, and after VideoEnable(1) the recording's video as RTP (STAP-A /
+// FU-A) from its stream port to the controller's, paced at the frame rate; RTCP receiver
+// reports are read on its control port. Faults: sim/fault_injector.h.
 #pragma once
 
 #include <array>
@@ -76,7 +77,7 @@ class BebopEmulator {
   void SendNavdata();
   void SendVideo();
   void SendFrame(FrameType type, uint8_t buffer, std::span<const uint8_t> payload);
-  double SecondsSinceConnect() const;
+  double FlightSeconds() const;  // since the video stream started; -1 before
 
   boost::asio::io_context& io_;
   BebopEmulatorOptions options_;
@@ -91,7 +92,7 @@ class BebopEmulator {
   SequenceCounter sequences_;
   SequenceWindow incoming_;
   bool running_ = false, connected_ = false, streaming_ = false;
-  std::chrono::steady_clock::time_point connect_time_, stream_start_;
+  std::chrono::steady_clock::time_point stream_start_;
   size_t next_frame_ = 0;
   uint64_t navdata_ticks_ = 0;
   uint16_t rtp_sequence_ = 0;

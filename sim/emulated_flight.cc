@@ -20,8 +20,9 @@ EmulatedFlight::EmulatedFlight(const std::filesystem::path& recording_dir) {
     fps_ = static_cast<double>(recording.video.size() - 1) /
            ToSeconds(recording.video.back().t - recording.video.front().t);
   }
-  const Timestamp start =
-      recording.telemetry.empty() ? Timestamp{0} : recording.telemetry.front().t;
+  const Timestamp start = !recording.video.empty()       ? recording.video.front().t
+                          : !recording.telemetry.empty() ? recording.telemetry.front().t
+                                                         : Timestamp{0};
   for (TelemetrySample& sample : recording.telemetry) sample.t -= start;
   telemetry_ = std::move(recording.telemetry);
 }
@@ -90,6 +91,11 @@ EmulatedFlight EmulatedFlight::Load(const std::filesystem::path& recording, cons
   return EmulatedFlight(video, trajectory, drone, camera.body_from_cam);
 }
 
+double EmulatedFlight::LoopS() const {
+  if (!frames_.empty()) return static_cast<double>(frames_.size()) / fps_;
+  return std::max(ToSeconds(telemetry_.back().t), 0.1);
+}
+
 TelemetrySample EmulatedFlight::SampleAt(double t_s) const {
   if (telemetry_.empty()) {
     TelemetrySample hovering;
@@ -97,12 +103,27 @@ TelemetrySample EmulatedFlight::SampleAt(double t_s) const {
     hovering.flying_state = FlyingState::kLanded;
     return hovering;
   }
-  const double span = std::max(ToSeconds(telemetry_.back().t), 0.1);
-  const double at = std::fmod(t_s, span);
-  const auto it = std::lower_bound(
+  if (t_s < 0) return telemetry_.front();
+  const double loop_s = LoopS();
+  const double at = std::fmod(t_s, loop_s);
+  const auto after = std::upper_bound(
       telemetry_.begin(), telemetry_.end(), at,
-      [](const TelemetrySample& s, double value) { return ToSeconds(s.t) < value; });
-  return it == telemetry_.end() ? telemetry_.back() : *it;
+      [](double value, const TelemetrySample& s) { return value < ToSeconds(s.t); });
+  if (after != telemetry_.begin()) return *(after - 1);
+  return t_s < loop_s ? telemetry_.front() : telemetry_.back();  // the previous loop's last
+}
+
+std::optional<double> EmulatedFlight::NextSampleDue(double t_s) const {
+  if (telemetry_.empty()) return std::nullopt;
+  if (t_s < 0) return std::max(0.0, ToSeconds(telemetry_.front().t));
+  const double loop_s = LoopS();
+  const double loop_start_s = std::floor(t_s / loop_s) * loop_s;
+  const auto after = std::upper_bound(
+      telemetry_.begin(), telemetry_.end(), t_s - loop_start_s,
+      [](double value, const TelemetrySample& s) { return value < ToSeconds(s.t); });
+  if (after == telemetry_.end())
+    return loop_start_s + loop_s + std::max(0.0, ToSeconds(telemetry_.front().t));
+  return loop_start_s + ToSeconds(after->t);
 }
 
 }  // namespace amaius

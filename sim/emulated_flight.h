@@ -1,13 +1,18 @@
 // What an emulated drone flies: the access units and telemetry of a recording folder (the
 // simulator's output), or of an H.264 file with telemetry derived from a TUM trajectory of its
 // camera (else hovering), looped, at the video's frame rate; or hovering on the ground.
+//
+// The flight's clock starts with its first frame: an emulator starts it when its video stream
+// starts, and sends each telemetry sample when that clock reaches the sample's stamp, as a drone
+// sends what it has just measured. Were the samples sent ahead of the frames they go with, the
+// telemetry's motion would lead the video's, which a survey reads as a scale error.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "core/telemetry.h"
 #include "sim/drone_telemetry.h"
@@ -32,12 +37,17 @@ class EmulatedFlight {
 
   const std::vector<std::string>& frames() const { return frames_; }
   double fps() const { return fps_; }
-  // The recorded sample t_s into the flight, looped; a hovering sample without a recording.
+  // The newest sample stamped at or before t_s into the flight, looped with the video; the first
+  // one before the flight starts (t_s < 0); a hovering sample without a recording.
   TelemetrySample SampleAt(double t_s) const;
+  // The stamp of the first sample after t_s on the flight's clock (looped); nullopt without a
+  // recording, whose drone sends at its own rate.
+  std::optional<double> NextSampleDue(double t_s) const;
 
  private:
+  double LoopS() const;
   std::vector<std::string> frames_;         // access units, in order
-  std::vector<TelemetrySample> telemetry_;  // t from 0
+  std::vector<TelemetrySample> telemetry_;  // t on the flight's clock
   double fps_ = 30;
 };
 

@@ -82,6 +82,7 @@ void TelloEmulator::Answer(const std::string& command) {
     if (!streaming_) {
       streaming_ = true;
       stream_start_ = std::chrono::steady_clock::now();
+      next_frame_ = 0;
       SendVideo();
     }
   } else if (command == "streamoff") {
@@ -100,20 +101,29 @@ void TelloEmulator::Answer(const std::string& command) {
 }
 
 void TelloEmulator::SendState() {
-  const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - sdk_start_).count();
-  const TelemetrySample sample = flight_.SampleAt(t);
+  const auto now = std::chrono::steady_clock::now();
+  const double flight_s =
+      streaming_ ? std::chrono::duration<double>(now - stream_start_).count() : -1;
+  const TelemetrySample sample = flight_.SampleAt(flight_s);
   const udp::endpoint state_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_state_port));
   TelloState state = ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond);
   battery_percent_ = state.battery_percent;
   state.mission_pad = -1;
-  state.motor_time_s = static_cast<int>(t);
+  state.motor_time_s = static_cast<int>(std::chrono::duration<double>(now - sdk_start_).count());
   faults_.Send(command_socket_, state_endpoint, FormatTelloState(state));
   if (faults_.GarbageDue(0.1)) faults_.Send(command_socket_, state_endpoint, "pitch:;;\x01\xff garbage");
   {
     std::lock_guard lock(stats_mutex_);
     ++stats_.state_datagrams;
   }
-  state_timer_.expires_after(std::chrono::milliseconds(100));
+  const std::optional<double> due_s = streaming_ ? flight_.NextSampleDue(flight_s) : std::nullopt;
+  if (due_s) {
+    state_timer_.expires_at(stream_start_ +
+                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(*due_s)));
+  } else {
+    state_timer_.expires_after(std::chrono::milliseconds(100));
+  }
   state_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error && running_) SendState();
   });

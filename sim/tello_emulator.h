@@ -1,8 +1,9 @@
 // A Tello on the wire, for tests and the demo: answers the SDK commands on its command port,
-// sends state strings at 10 Hz from that port to the controller's state port once in SDK mode,
-// and after "streamon" streams H.264 in 1460-byte datagrams paced at the frame rate. Telemetry
-// and video come from a recording folder (the simulator's output), looped, else it hovers.
-// Faults can be injected (sim/fault_injector.h).
+// sends state strings at 10 Hz from that port to the controller's state port once in SDK mode
+// (each recorded sample when the flight's clock, started with the video, reaches it:
+// sim/emulated_flight.h), and after "streamon" streams H.264 in 1460-byte datagrams paced at
+// the frame rate. Telemetry and video come from a recording folder (the simulator's output),
+// looped, else it hovers. Faults can be injected (sim/fault_injector.h).
 #pragma once
 
 #include <cstdint>
