@@ -143,6 +143,8 @@ void Bind(ConfigReader& reader, SlamSettings& slam) {
   reader.Read("telemetry_height_sigma_m", slam.telemetry_height_sigma_m, 0.0, 10.0);
   reader.Read("telemetry_heading_sigma_deg", slam.telemetry_heading_sigma_deg, 0.0, 180.0);
   reader.Read("telemetry_bias_sigma_m_s", slam.telemetry_bias_sigma_m_s, 0.0, 1.0);
+  reader.Read("video_delay_s", slam.video_delay_s, -1.0, 1.0);
+  reader.Read("video_delay_search_s", slam.video_delay_search_s, 0.0, 1.0);
   reader.Read("loop_closure", slam.loop_closure);
   reader.Read("final_adjustment_iterations", slam.final_adjustment_iterations, 0, 1000);
   reader.Read("scale_drift_correction", slam.scale_drift_correction);

@@ -74,6 +74,7 @@ std::string FormatSummary(const SlamSummary& s, bool metric) {
     out += fmt::format("scale_final: {:.5f}\n", last.scale);
     out += fmt::format("scale_sigma_relative: {:.5f}\n", last.scale_sigma);
     out += fmt::format("scale_corrections_refused: {}\n", s.scale_corrections_refused);
+    out += fmt::format("video_delay_s: {:.3f}\n", s.video_delay_s);
   }
   out += fmt::format("tracking_ms_median: {:.2f}\n", Percentile(s.tracking_ms, 0.5));
   out += fmt::format("tracking_ms_p95: {:.2f}\n", Percentile(s.tracking_ms, 0.95));

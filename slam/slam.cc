@@ -45,6 +45,8 @@ Slam::Slam(const SlamSettings& settings, const CameraProfile& camera)
                          Telemetry().heights, Telemetry().headings}),
       tracker_(settings, camera_, orb_, mapper_),
       telemetry_(camera.body_from_cam.translation()) {
+  telemetry_.SetVideoDelay(settings.video_delay_s);
+  summary_.video_delay_s = settings.video_delay_s;
   maps_.push_back(std::make_unique<Map>());
   mapper_.SetMap(maps_.back().get());
   tracker_.SetRotationSource([this](double t_s) -> std::optional<Eigen::Matrix3d> {
@@ -445,6 +447,7 @@ void Slam::AlignWithTelemetry(Map& map) {
       alignment.min_path_m = settings_.scale_min_path_m;
       alignment.bias_sigma_m_s = settings_.telemetry_bias_sigma_m_s;
       alignment.anchor = anchor;
+      alignment.video_delay_search_s = settings_.video_delay_search_s;
       estimate = EstimateWindowAlignment(poses, telemetry_, body_from_cam, alignment);
     }
   }
@@ -477,13 +480,16 @@ void Slam::AlignWithTelemetry(Map& map) {
   if (confident) {
     std::lock_guard telemetry_lock(telemetry_mutex_);
     velocity_bias_m_s_ = estimate->velocity_bias_m_s;
+    telemetry_.SetVideoDelay(estimate->video_delay_s);
   }
   ModuleLogger("slam")->debug(
       "alignment at {:.2f} s: scale x{:.4f} (sigma {:.2f} %), velocity bias forward {:+.4f} "
-      "left {:+.4f} m/s over {} keyframes{}",
+      "left {:+.4f} m/s, video delay {:.3f} s over {} keyframes{}",
       poses.back().t_s, s.scale, 100 * relative_sigma, estimate->velocity_bias_m_s.x(),
-      estimate->velocity_bias_m_s.y(), estimate->keyframes, apply ? "" : ", not applied");
+      estimate->velocity_bias_m_s.y(), estimate->video_delay_s, estimate->keyframes,
+      apply ? "" : ", not applied");
   std::lock_guard lock(summary_mutex_);
+  if (confident) summary_.video_delay_s = estimate->video_delay_s;
   if (confident && !plausible) ++summary_.scale_corrections_refused;
   summary_.scale.push_back(
       {poses.back().t_s, apply ? scale_total_.load() : scale_total_.load() * s.scale,

@@ -76,6 +76,7 @@ struct SlamSummary {
   int loops_closed = 0;               // keyframe pairs tied by loop closure (at Finish)
   int loop_points_fused = 0;
   double finish_ms = 0;  // loop closure and the final adjustment, all maps
+  double video_delay_s = 0;  // behind the telemetry, as last estimated
 
   int64_t initialised_frame = -1;
   double initialised_t_s = 0;

@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace amaius::slam {
 namespace {
@@ -108,19 +109,23 @@ std::optional<TelemetryTrack::Interpolated> TelemetryTrack::InterpolatedAt(doubl
 
 std::optional<Eigen::Vector3d> TelemetryTrack::PositionAt(double t_s,
                                                           const Eigen::Vector2d& bias_m_s) const {
-  auto at = InterpolatedAt(t_s);
+  auto at = InterpolatedAt(t_s - video_delay_s_);
   if (!at) return std::nullopt;
   at->position_T.head<2>() -= at->heading_integral_s * bias_m_s;
   return at->position_T;
 }
 
 std::optional<Eigen::Matrix2d> TelemetryTrack::HeadingIntegralAt(double t_s) const {
-  const auto at = InterpolatedAt(t_s);
+  const auto at = InterpolatedAt(t_s - video_delay_s_);
   if (!at) return std::nullopt;
   return at->heading_integral_s;
 }
 
 std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
+  return AttitudeAt(t_s - video_delay_s_);
+}
+
+std::optional<Eigen::Matrix3d> TelemetryTrack::AttitudeAt(double t_s) const {
   if (samples_.empty() || t_s < samples_.front().t_s || t_s > samples_.back().t_s)
     return std::nullopt;
   auto it = std::lower_bound(samples_.begin(), samples_.end(), t_s,
@@ -134,16 +139,19 @@ std::optional<Eigen::Matrix3d> TelemetryTrack::RotationAt(double t_s) const {
   return qa.slerp(f, qb).toRotationMatrix();
 }
 
-std::optional<Eigen::Matrix3d> TelemetryTrack::RotationNear(double t_s, double max_age_s) const {
+std::optional<Eigen::Matrix3d> TelemetryTrack::RotationNear(double frame_t_s,
+                                                            double max_age_s) const {
+  const double t_s = frame_t_s - video_delay_s_;
   if (!samples_.empty() && t_s > samples_.back().t_s && t_s - samples_.back().t_s <= max_age_s) {
     const Sample& last = samples_.back();
     return Attitude(last.roll, last.pitch, last.yaw);
   }
-  return RotationAt(t_s);
+  return AttitudeAt(t_s);
 }
 
-std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double t_s, double max_age_s,
+std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double frame_t_s, double max_age_s,
                                                             const Eigen::Vector2d& bias_m_s) const {
+  const double t_s = frame_t_s - video_delay_s_;
   if (!samples_.empty() && t_s > samples_.back().t_s && t_s - samples_.back().t_s <= max_age_s) {
     const Sample& last = samples_.back();
     const double dt = t_s - last.t_s;
@@ -152,13 +160,22 @@ std::optional<Eigen::Vector3d> TelemetryTrack::PositionNear(double t_s, double m
                           last.heading_integral_s * bias_m_s;
     return position;
   }
-  return PositionAt(t_s, bias_m_s);
+  return PositionAt(frame_t_s, bias_m_s);
 }
 
-std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
-                                                         const TelemetryTrack& track,
-                                                         const Eigen::Matrix3d& body_from_cam,
-                                                         const AlignmentSettings& settings) {
+namespace {
+
+struct WindowFit {
+  AlignmentEstimate estimate;
+  std::vector<double> residuals_m;  // per pair, of the final pass
+  double sigma_residual_m = 0;
+};
+
+// The alignment of the keyframes as the track has them (its video delay).
+std::optional<WindowFit> FitWindow(const std::vector<KeyframePose>& keyframes,
+                                   const TelemetryTrack& track,
+                                   const Eigen::Matrix3d& body_from_cam,
+                                   const AlignmentSettings& settings) {
   std::vector<KeyframePose> used;
   std::vector<Eigen::Vector3d> q;
   std::vector<Eigen::Matrix2d> heading_integral;
@@ -203,6 +220,7 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   std::vector<double> weight(pairs.size(), 1.0);
   double sigma_residual = 0.01;  // a first guess, for the bias prior's weight on the first pass
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  std::vector<double> residuals;
   for (int iteration = 0; iteration < 8; ++iteration) {
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -223,7 +241,7 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
     if (std::abs(A.determinant()) < 1e-12) return std::nullopt;
     x = A.ldlt().solve(b);
     information = A;
-    std::vector<double> residuals;
+    residuals.clear();
     for (const Pair& p : pairs) {
       Eigen::Vector3d predicted = x(0) * p.a;
       predicted.head<2>() += p.dh * x.tail<2>();
@@ -274,7 +292,63 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
   estimate.outlier_pairs = static_cast<int>(
       std::count_if(weight.begin(), weight.end(), [](double w) { return w < 0.5; }));
   estimate.path_m = path;
-  return estimate;
+  estimate.video_delay_s = track.video_delay_s();
+  return WindowFit{estimate, residuals, sigma_residual};
+}
+
+}  // namespace
+
+std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<KeyframePose>& keyframes,
+                                                         const TelemetryTrack& track,
+                                                         const Eigen::Matrix3d& body_from_cam,
+                                                         const AlignmentSettings& settings) {
+  const std::optional<WindowFit> base = FitWindow(keyframes, track, body_from_cam, settings);
+  if (!base || settings.video_delay_search_s <= 0) {
+    if (!base) return std::nullopt;
+    return base->estimate;
+  }
+  // The fit with a video delay shift_s longer than the track's: the telemetry is read that much
+  // earlier, as if the keyframes (and the anchor) were stamped that much earlier.
+  const auto fit_shifted = [&](double shift_s) {
+    std::vector<KeyframePose> shifted = keyframes;
+    for (KeyframePose& kf : shifted) kf.t_s -= shift_s;
+    AlignmentSettings shifted_settings = settings;
+    if (shifted_settings.anchor) shifted_settings.anchor->t_s -= shift_s;
+    return FitWindow(shifted, track, body_from_cam, shifted_settings);
+  };
+  // Each shift's Huber cost in the base fit's noise, per pair (a shift moves pairs in or out at
+  // the telemetry's ends), with the prior on the delay.
+  const double huber_m = 1.345 * base->sigma_residual_m;
+  const double variance_m2 = base->sigma_residual_m * base->sigma_residual_m / 3;
+  const auto cost = [&](const WindowFit& fit, double shift_s) {
+    double sum = 0;
+    for (double r : fit.residuals_m)
+      sum += r <= huber_m ? r * r : 2 * huber_m * r - huber_m * huber_m;
+    const double per_pair = sum / static_cast<double>(fit.residuals_m.size());
+    return per_pair * static_cast<double>(base->residuals_m.size()) / variance_m2 +
+           std::pow(shift_s / settings.video_delay_sigma_s, 2);
+  };
+  constexpr double kStepS = 0.02;
+  const int steps = static_cast<int>(std::floor(settings.video_delay_search_s / kStepS));
+  std::vector<double> costs;
+  for (int i = -steps; i <= steps; ++i) {
+    const double shift_s = i * kStepS;
+    const std::optional<WindowFit> fit = i == 0 ? base : fit_shifted(shift_s);
+    costs.push_back(fit ? cost(*fit, shift_s) : std::numeric_limits<double>::infinity());
+  }
+  const auto best = static_cast<int>(std::min_element(costs.begin(), costs.end()) - costs.begin());
+  double shift_s = (best - steps) * kStepS;
+  if (best > 0 && best + 1 < static_cast<int>(costs.size()) && std::isfinite(costs[best - 1]) &&
+      std::isfinite(
+          costs[best + 1])) {  // the parabola's vertex through the best and its two neighbours
+    const double curvature = costs[best - 1] - 2 * costs[best] + costs[best + 1];
+    if (curvature > 0) shift_s += kStepS * 0.5 * (costs[best - 1] - costs[best + 1]) / curvature;
+  }
+  if (shift_s == 0) return base->estimate;
+  std::optional<WindowFit> fit = fit_shifted(shift_s);
+  if (!fit) return base->estimate;
+  fit->estimate.video_delay_s = track.video_delay_s() + shift_s;
+  return fit->estimate;
 }
 
 std::optional<AlignmentEstimate> EstimateFromTwoKeyframes(const KeyframePose& first,

@@ -15,7 +15,8 @@
 //    for a scale error on a flight that keeps moving sideways while it turns):
 //    dq_xy = s R dp_xy + H b, dq_z = s (R dp)_z, with H the heading integral over the pair,
 //    solved by iteratively reweighted least squares (Huber), which also gives the scale's
-//    standard deviation;
+//    standard deviation; the video's delay behind the telemetry, when searched, is the one
+//    whose fit leaves the least Huber cost (the search's prior added);
 //  - translation as the mean residual offset (horizontally from an anchor, when given).
 // The paper's way (one ratio of displacement norms between the two initialisation frames) is
 // EstimateFromTwoKeyframes.
@@ -36,6 +37,11 @@ class TelemetryTrack {
       : cam_in_body_m_(cam_in_body_m) {}
   // Samples must come in time order; an older one is ignored.
   void Add(const TelemetrySample& sample);
+  // Frames and samples are both stamped on arrival, and a frame arrives later than the telemetry
+  // of the moment it shows (encoding, a longer path). Every lookup below takes a frame's stamp
+  // and reads the telemetry this much before it.
+  void SetVideoDelay(double delay_s) { video_delay_s_ = delay_s; }
+  double video_delay_s() const { return video_delay_s_; }
   bool empty() const { return samples_.empty(); }
   double first_t_s() const { return samples_.empty() ? 0 : samples_.front().t_s; }
   double last_t_s() const { return samples_.empty() ? 0 : samples_.back().t_s; }
@@ -69,8 +75,11 @@ class TelemetryTrack {
     Eigen::Vector3d position_T;
     Eigen::Matrix2d heading_integral_s;
   };
+  // These take the telemetry's time.
   std::optional<Interpolated> InterpolatedAt(double t_s) const;
+  std::optional<Eigen::Matrix3d> AttitudeAt(double t_s) const;
   Eigen::Vector3d cam_in_body_m_;
+  double video_delay_s_ = 0;
   std::vector<Sample> samples_;
 };
 
@@ -86,6 +95,7 @@ struct AlignmentEstimate {
   int keyframes = 0, pairs = 0, outlier_pairs = 0;
   double path_m = 0;                                            // telemetry travel over the window
   Eigen::Vector2d velocity_bias_m_s = Eigen::Vector2d::Zero();  // forward, left
+  double video_delay_s = 0;  // the track's, or the better one the search found
 };
 
 // How far the dead reckoning's horizontal position wanders, per square root of a second (its
@@ -109,6 +119,11 @@ struct AlignmentSettings {
   double bias_sigma_m_s = 0.01;
   std::optional<AlignmentAnchor> anchor;  // horizontal position only; the height is measured
   double anchor_sigma_m = 0.02;           // how well the earlier map placed its last keyframe
+  // How far from the track's video delay to look for a better one (0: take it as it is). A
+  // delay left out reads each keyframe's telemetry from another moment; on a flight that turns
+  // and changes speed, 0.1 s of it shortens or stretches the map by about 1.5 %.
+  double video_delay_search_s = 0;
+  double video_delay_sigma_s = 0.1;  // prior about the track's delay, per window
 };
 
 // nullopt without enough keyframes inside the telemetry, motion or a sane solution.

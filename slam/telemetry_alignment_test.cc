@@ -102,6 +102,40 @@ TEST(TelemetryAlignment, ABiasThatTurnsWithTheDroneIsNotTakenForScale) {
   EXPECT_NEAR(estimate->velocity_bias_m_s.y(), 0.015, 0.005);
 }
 
+// The frames arrive 0.15 s after the telemetry of their moment: each keyframe is stamped that
+// much late. The drone faces the loop's centre and flies sideways, speeding up and slowing down;
+// read at the keyframes' stamps, the telemetry is of moments 0.15 s on, and the scale comes out
+// 1 % short. The search finds the delay, and the scale with it.
+TEST(TelemetryAlignment, TheVideosDelayBehindTheTelemetryIsFoundWithTheScale) {
+  constexpr double kDelayS = 0.15;
+  Flight flight = MakeFlight(4.0, Eigen::Matrix3d::Identity(), {0, 0}, 0.01, {M_PI / 2, 0});
+  for (KeyframePose& kf : flight.keyframes) kf.t_s += kDelayS;
+  TelemetryTrack track;
+  for (const auto& s : flight.telemetry) track.Add(s);
+  const auto unaware = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {});
+  ASSERT_TRUE(unaware);
+  EXPECT_DOUBLE_EQ(unaware->video_delay_s, 0);
+  EXPECT_LT(unaware->world_T_from_slam.scale, 4.0 * 0.993);
+
+  AlignmentSettings searching;
+  searching.video_delay_search_s = 0.3;
+  const auto found = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), searching);
+  ASSERT_TRUE(found);
+  EXPECT_NEAR(found->video_delay_s, kDelayS, 0.01);
+  EXPECT_NEAR(found->world_T_from_slam.scale, 4.0, 0.01);
+
+  // A track told the delay reads the telemetry of each keyframe's moment, and a search from
+  // there stays.
+  track.SetVideoDelay(kDelayS);
+  EXPECT_NEAR(track.PositionAt(10 + kDelayS)->y(), TruePosition(10).y(), 0.02);
+  const auto told = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), {});
+  ASSERT_TRUE(told);
+  EXPECT_NEAR(told->world_T_from_slam.scale, 4.0, 0.01);
+  const auto again = EstimateWindowAlignment(flight.keyframes, track, BodyFromCam(), searching);
+  ASSERT_TRUE(again);
+  EXPECT_NEAR(again->video_delay_s, kDelayS, 0.01);
+}
+
 // The flight's telemetry with 2 s of a gust from gust_s: 10 cm/s forward that the images do not
 // see, so the dead reckoning drifts 20 cm.
 TelemetryTrack TrackWithAGust(const Flight& flight, double gust_s) {
