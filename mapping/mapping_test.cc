@@ -536,6 +536,25 @@ TEST(ObjectMap, AFaceSeenFromOneSideInsideAnotherBoxIsAFaceOfItsThing) {
   EXPECT_EQ(found(0.45), "chair 0.80;");
 }
 
+TEST(ObjectMap, AChairTouchingATableWhoseFrontWasNamedAChairIsAChair) {
+  // The table of the test above, its front named a chair by more views than saw the table, and
+  // a chair seen in 8 views touching its west end. The table took in its front's views, four
+  // times the chair's, but its votes for a table are not four times the chair's for a chair:
+  // the chair is not a few confused views of the table. With the table's views four times the
+  // chair's, it is.
+  MappingSettings settings;
+  const auto found = [&](int table_views) {
+    ObjectMap map(kCamera, settings);
+    for (int i = 0; i < 30; ++i) map.Add(Volume("chair", {2.3, 0.86, 0.375}, {0.8, 0.1, 0.75}));
+    for (int i = 0; i < table_views; ++i)
+      map.Add(Volume("dining table", {2.0, 0.6, 0.375}, {1.4, 0.65, 0.75}));
+    for (int i = 0; i < 8; ++i) map.Add(Volume("chair", {1.06, 0.62, 0.45}, {0.5, 0.5, 0.9}));
+    return ReportedClasses(map);
+  };
+  EXPECT_EQ(found(12), "dining table;chair;");
+  EXPECT_EQ(found(32), "dining table;");
+}
+
 TEST(ObjectMap, APlantAndTheChairBesideItAreTwoThoughTheirTopsAreLevel) {
   // Their tops 7 cm apart and together too long for a chair: not the parts of one long thing,
   // as a bench's end and the rest of it are.

@@ -528,8 +528,17 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
     whole.class_name = parts->class_name;
   } else if (!inside) {
     const bool touching = overlap_m3 > 0;
+    // Merely touching, another class must be outvoted by the votes for each's own as well: a
+    // whole that took in a face named the part's class is not the better seen for it (a table
+    // whose front was named a chair, beside a chair).
+    const auto own_votes = [](const Tracked& object) {
+      const auto found = object.class_votes.find(object.estimate.class_name);
+      return found == object.class_votes.end() ? 0.0 : found->second;
+    };
+    const bool outvoted_as_itself =
+        own_votes(whole_object) >= static_cast<double>(kOutvoted) * own_votes(part_object);
     if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
-        !(near && (same_class ? outvoted || touching : outvoted && touching)))
+        !(near && (same_class ? outvoted || touching : outvoted && outvoted_as_itself && touching)))
       return false;
     if (!same_class && !outvoted) return false;
   } else if (!outvoted && a.Volume() < b.Volume() && FaceSeenFromOneSide(whole_object, b)) {
