@@ -15,6 +15,7 @@ constexpr double kFlatM = 0.06;
 // may go on a little beyond the points it holds.
 constexpr double kPastEndFromM = 0.2, kPastEndToM = 1.0;
 constexpr size_t kMinPoints = 10;       // on the object, and on the plane past each end
+constexpr double kNeighbourMarginM = 0.05;  // about another object's box: its points are its own
 constexpr double kPastEndShare = 0.05;  // of the object's points, past each end
 
 struct Plane {
@@ -23,7 +24,8 @@ struct Plane {
   double bottom_m = 0, top_m = 0;  // and in height
 };
 
-bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d>& points_world,
+bool IsPieceOfWall(const ObjectVolume& object, const std::vector<ObjectVolume>& objects,
+                   const std::vector<Eigen::Vector3d>& points_world,
                    const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) {
   std::vector<Eigen::Vector3d> own;
   for (uint64_t id : object.point_ids) {
@@ -54,13 +56,19 @@ bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d
     plane.bottom_m = std::min(plane.bottom_m, p.z());
     plane.top_m = std::max(plane.top_m, p.z());
   }
-  // Over its upper half: below, the floor runs on past any object.
+  // Over its upper half: below, the floor runs on past any object. Another object's points are
+  // not the wall's (chairs in line with a table's front at its ends).
+  const auto neighbours = [&](const Eigen::Vector3d& p) {
+    return std::any_of(objects.begin(), objects.end(), [&](const ObjectVolume& other) {
+      return &other != &object && other.box.Contains(p, kNeighbourMarginM);
+    });
+  };
   const double from_m = (plane.bottom_m + plane.top_m) / 2;
   size_t before = 0, after = 0;
   for (const Eigen::Vector3d& p : points_world) {
     if (p.z() < from_m || p.z() > plane.top_m) continue;
     const Eigen::Vector2d d = p.head<2>() - plane.centre_m;
-    if (std::abs(d.dot(plane.normal)) > kFlatM) continue;
+    if (std::abs(d.dot(plane.normal)) > kFlatM || neighbours(p)) continue;
     const double s = d.dot(plane.along);
     before += s < plane.low_m - kPastEndFromM && s > plane.low_m - kPastEndToM ? 1 : 0;
     after += s > plane.high_m + kPastEndFromM && s < plane.high_m + kPastEndToM ? 1 : 0;
@@ -75,11 +83,11 @@ bool IsPieceOfWall(const ObjectVolume& object, const std::vector<Eigen::Vector3d
 int64_t RemoveWallPieces(std::vector<ObjectVolume>& objects,
                          const std::vector<Eigen::Vector3d>& points_world,
                          const std::unordered_map<uint64_t, Eigen::Vector3d>& positions) {
-  const auto wall = std::remove_if(objects.begin(), objects.end(), [&](const ObjectVolume& o) {
-    return IsPieceOfWall(o, points_world, positions);
-  });
-  const auto removed = static_cast<int64_t>(objects.end() - wall);
-  objects.erase(wall, objects.end());
+  std::vector<ObjectVolume> kept;
+  for (const ObjectVolume& o : objects)
+    if (!IsPieceOfWall(o, objects, points_world, positions)) kept.push_back(o);
+  const auto removed = static_cast<int64_t>(objects.size() - kept.size());
+  objects = std::move(kept);
   for (size_t i = 0; i < objects.size(); ++i) objects[i].id = static_cast<int>(i);
   return removed;
 }

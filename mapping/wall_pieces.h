@@ -1,7 +1,8 @@
 // Detections of a wall: a picture on it, or a patch of it seen at a grazing angle, taken for an
 // object. Such an object's points lie on one vertical plane that the map carries on past both
-// of its ends at its heights; a real object's face ends with it (or meets a neighbour's at one
-// end), and a thing standing out from the wall has depth.
+// of its ends at its heights; a real object's face ends with it (or meets its neighbours', whose
+// points inside their boxes are theirs, not a wall's), and a thing standing out from the wall
+// has depth.
 #pragma once
 
 #include <Eigen/Core>

@@ -81,6 +81,32 @@ TEST(WallPieces, APictureOnAWallIsPartOfItAFlatFaceOrASolidBeforeItIsNot) {
   EXPECT_EQ(RemoveWallPieces(one, corner.points_world, corner.Positions()), 0);
 }
 
+TEST(WallPieces, ATablesFrontBetweenTwoChairsInLineWithItIsNoPartOfAWall) {
+  // A table's front seen from the room, and a chair at each of its ends, their fronts in line
+  // with it: its plane goes on past both ends, on the chairs' points. Those are the chairs', not
+  // a wall's; with no chairs mapped there, they would be a wall's.
+  Cloud cloud;
+  std::vector<uint64_t> table, west, east;
+  cloud.Face(1.0, 1.2, 2.8, 0.05, 0.75, 1.2, 2.8, table);
+  cloud.Face(1.0, 0.65, 1.0, 0.05, 0.9, 0.65, 1.0, west);
+  cloud.Face(1.0, 3.0, 3.35, 0.05, 0.9, 3.0, 3.35, east);
+  const auto boxed = [](const std::string& class_name, std::vector<uint64_t> ids,
+                        const Eigen::Vector3d& centre_m, const Eigen::Vector3d& size_m) {
+    ObjectVolume object = Holding(class_name, std::move(ids));
+    object.box.centre_m = centre_m;
+    object.box.size_m = size_m;
+    return object;
+  };
+  std::vector<ObjectVolume> all = {
+      boxed("dining table", table, {2.0, 0.7, 0.375}, {1.6, 0.6, 0.75}),
+      boxed("chair", west, {0.825, 0.8, 0.45}, {0.35, 0.4, 0.9}),
+      boxed("chair", east, {3.175, 0.8, 0.45}, {0.35, 0.4, 0.9})};
+  std::vector<ObjectVolume> alone = {all[0]};
+  EXPECT_EQ(RemoveWallPieces(all, cloud.points_world, cloud.Positions()), 0);
+  EXPECT_EQ(all.size(), 3u);
+  EXPECT_EQ(RemoveWallPieces(alone, cloud.points_world, cloud.Positions()), 1);
+}
+
 TEST(WallPieces, APictureOnAWallMappedSomeCentimetresThickIsStillPartOfIt) {
   // Where the map's scale drifted, a wall's points lie up to 5 cm off its plane (3.5 cm rms).
   Cloud cloud;
