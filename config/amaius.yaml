@@ -118,7 +118,7 @@ slam:  # monocular SLAM, made metric and gravity-aligned with the drone's teleme
   telemetry_heading_sigma_deg: 0 # keyframes in local and final BA turned as the attitude turned, at this sigma (0: off; experimental, 0.5 tried)
   telemetry_bias_sigma_m_s: 0.01 # the velocity sensor's bias (it turns with the drone), estimated with this prior (0: none)
   video_delay_s: 0            # how much later than the telemetry of its moment a frame arrives (video encoding and its path), to begin with
-  video_delay_search_s: 0.3   # each window alignment looks this far about the current delay for one the motion fits better (0: fixed)
+  video_delay_search_s: 0     # each window alignment looks this far about the current delay for one the motion fits better (0: fixed; 0.3 for a drone whose delay is not known)
   loop_closure: true          # once the flight is mapped: loops closed (pose graph, fusion, global BA with the telemetry)
   final_adjustment_iterations: 20 # and a metric map with no loop adjusted whole with the telemetry's displacements and heights (0: off)
   scale_drift_correction: true # before both, a metric map whose scale crept (a Sim(3) pose graph fitted to the telemetry) corrected

@@ -153,10 +153,8 @@ struct SlamSettings {
   double telemetry_height_sigma_m = 0.02;  // metric maps: frame and keyframe centres held to the measured height (0: off)
   double telemetry_heading_sigma_deg = 0;  // metric maps: keyframes held to the attitude's headings, up to an offset, in BA (0: off; experimental)
   double telemetry_bias_sigma_m_s = 0.01;  // prior on the velocity sensor's bias in the heading frame (0: none)
-  double video_delay_s =
-      0;  // how much later than the telemetry of its moment a frame arrives, to begin with
-  double video_delay_search_s =
-      0.3;  // each window alignment looks this far about it for a better fit (0: fixed)
+  double video_delay_s = 0;                // a frame's arrival after the telemetry of its moment
+  double video_delay_search_s = 0;  // each window alignment looks this far about it (0: fixed)
   bool loop_closure = true;        // at the end, keyframes that see again what older ones saw are tied to them
   int final_adjustment_iterations = 20;  // at the end, metric maps adjusted whole with the telemetry (0: off)
   bool scale_drift_correction = true;    // at the end first, a metric map's crept scale undone

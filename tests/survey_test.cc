@@ -186,13 +186,9 @@ void ExpectAMinuteWithinTheBounds(const DroneCase& drone, const std::string& sce
   EXPECT_LT(eval["trajectory_se3"]["ate_m"]["rmse"].as<double>(), 0.20);
 }
 
-// The lab's lap round the room; the Tello's is in the default suite. Its ten objects leave room
+// The lab's lap round the room, both drones in the default suite. Its ten objects leave room
 // for one miss: the bench, seen little and from afar, is the one most often missed or misplaced.
-// The Bebop's telemetry can leave the map's scale 2-3 % short, and the 3 m passage with it
-// measures 10-12 cm narrow: not yet in the default suite.
 TEST_P(Survey, AMinuteOfTheLabMeetsTheMappingBoundsLive) {
-  if (GetParam().drone == "bebop" && std::getenv("AMAIUS_LIVE_ACCURACY") == nullptr)
-    GTEST_SKIP() << "the Bebop's live minute of the lab, not yet met steadily: make test-live";
   ExpectAMinuteWithinTheBounds(GetParam(), "lab_room");
 }
 
