@@ -91,11 +91,15 @@ double ClassVote(const ObjectVolume& volume) {
   return volume.confidence / std::max(1.0, beyond * beyond);
 }
 
+double VoteFor(const std::map<std::string, double>& votes, const std::string& class_name) {
+  const auto found = votes.find(class_name);
+  return found == votes.end() ? 0.0 : found->second;
+}
+
 double VoteShare(const std::map<std::string, double>& votes, const std::string& class_name) {
   double total = 0;
   for (const auto& vote : votes) total += vote.second;
-  const auto found = votes.find(class_name);
-  return found == votes.end() || total <= 0 ? 0.0 : found->second / total;
+  return total <= 0 ? 0.0 : VoteFor(votes, class_name) / total;
 }
 
 // The angle of b relative to a, folded into [-45, 45) deg: boxes look the same turned by 90 deg.
@@ -531,12 +535,9 @@ bool ObjectMap::Absorbs(Tracked& whole_object, const Tracked& part_object) const
     // Merely touching, another class must be outvoted by the votes for each's own as well: a
     // whole that took in a face named the part's class is not the better seen for it (a table
     // whose front was named a chair, beside a chair).
-    const auto own_votes = [](const Tracked& object) {
-      const auto found = object.class_votes.find(object.estimate.class_name);
-      return found == object.class_votes.end() ? 0.0 : found->second;
-    };
     const bool outvoted_as_itself =
-        own_votes(whole_object) >= static_cast<double>(kOutvoted) * own_votes(part_object);
+        VoteFor(whole_object.class_votes, whole.class_name) >=
+        static_cast<double>(kOutvoted) * VoteFor(part_object.class_votes, part.class_name);
     if (BoxIoU3d(a, b) < settings_.merge_min_iou && !a.Contains(b.centre_m) &&
         !(near && (same_class ? outvoted || touching : outvoted && outvoted_as_itself && touching)))
       return false;

@@ -303,10 +303,8 @@ std::optional<AlignmentEstimate> EstimateWindowAlignment(const std::vector<Keyfr
                                                          const Eigen::Matrix3d& body_from_cam,
                                                          const AlignmentSettings& settings) {
   const std::optional<WindowFit> base = FitWindow(keyframes, track, body_from_cam, settings);
-  if (!base || settings.video_delay_search_s <= 0) {
-    if (!base) return std::nullopt;
-    return base->estimate;
-  }
+  if (!base) return std::nullopt;
+  if (settings.video_delay_search_s <= 0) return base->estimate;
   // The fit with a video delay shift_s longer than the track's: the telemetry is read that much
   // earlier, as if the keyframes (and the anchor) were stamped that much earlier.
   const auto fit_shifted = [&](double shift_s) {
