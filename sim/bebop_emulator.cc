@@ -135,11 +135,6 @@ void BebopEmulator::Connected(const asio::ip::address& controller, int d2c_port,
   SendNavdata();
 }
 
-double BebopEmulator::FlightSeconds() const {
-  if (!streaming_) return -1;
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - stream_start_).count();
-}
-
 void BebopEmulator::ReceiveNetwork() {
   network_socket_.async_receive_from(
       asio::buffer(buffer_), sender_, [this](const boost::system::error_code& error, size_t size) {
@@ -218,7 +213,8 @@ void BebopEmulator::HandleCommand(std::span<const uint8_t> payload) {
   }
   switch (command.command) {
     case BebopCommand::kAllStates: {
-      const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(FlightSeconds()));
+      const BebopNavdata navdata =
+          ToBebopNavdata(flight_.SampleAt(EmulatedFlight::SecondsInto(streaming_, stream_start_)));
       battery_percent_ = navdata.battery_percent;
       SendEvent(BebopCommand::kBatteryStateChanged, {int64_t{battery_percent_}});
       SetFlyingState(commanded_ ? flying_state_ : navdata.flying_state);
@@ -284,7 +280,7 @@ void BebopEmulator::SendFrame(FrameType type, uint8_t buffer, std::span<const ui
 
 void BebopEmulator::SendNavdata() {
   if (!running_) return;
-  const double flight_s = FlightSeconds();
+  const double flight_s = EmulatedFlight::SecondsInto(streaming_, stream_start_);
   const BebopNavdata navdata = ToBebopNavdata(flight_.SampleAt(flight_s));
   std::vector<uint8_t> datagram;
   const auto add = [&](BebopCommand command, std::vector<ArgValue> args) {
@@ -313,14 +309,8 @@ void BebopEmulator::SendNavdata() {
     std::lock_guard lock(stats_mutex_);
     ++stats_.navdata_datagrams;
   }
-  const std::optional<double> due_s = flight_.NextSampleDue(flight_s);
-  if (streaming_ && due_s) {
-    navdata_timer_.expires_at(stream_start_ +
-                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(*due_s)));
-  } else {
-    navdata_timer_.expires_after(std::chrono::milliseconds(200));
-  }
+  navdata_timer_.expires_at(
+      flight_.NextSendTime(streaming_, stream_start_, flight_s, kNavdataPeriodS));
   navdata_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error) SendNavdata();
   });

@@ -77,7 +77,6 @@ class BebopEmulator {
   void SendNavdata();
   void SendVideo();
   void SendFrame(FrameType type, uint8_t buffer, std::span<const uint8_t> payload);
-  double FlightSeconds() const;  // since the video stream started; -1 before
 
   boost::asio::io_context& io_;
   BebopEmulatorOptions options_;

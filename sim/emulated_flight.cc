@@ -126,4 +126,22 @@ std::optional<double> EmulatedFlight::NextSampleDue(double t_s) const {
   return loop_start_s + ToSeconds(after->t);
 }
 
+double EmulatedFlight::SecondsInto(bool streaming,
+                                   std::chrono::steady_clock::time_point stream_start) {
+  if (!streaming) return -1;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - stream_start).count();
+}
+
+std::chrono::steady_clock::time_point EmulatedFlight::NextSendTime(
+    bool streaming, std::chrono::steady_clock::time_point stream_start, double flight_s,
+    double period_s) const {
+  using Duration = std::chrono::steady_clock::duration;
+  const std::optional<double> due_s = streaming ? NextSampleDue(flight_s) : std::nullopt;
+  if (due_s)
+    return stream_start +
+           std::chrono::duration_cast<Duration>(std::chrono::duration<double>(*due_s));
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<Duration>(std::chrono::duration<double>(period_s));
+}
+
 }  // namespace amaius

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -43,6 +44,14 @@ class EmulatedFlight {
   // The stamp of the first sample after t_s on the flight's clock (looped); nullopt without a
   // recording, whose drone sends at its own rate.
   std::optional<double> NextSampleDue(double t_s) const;
+
+  // An emulator's view of the clock: seconds since its video stream started, -1 while it does not
+  // stream; and when to send the sample after the one sent at flight_s: at that sample's stamp
+  // while the video streams, else period_s after now.
+  static double SecondsInto(bool streaming, std::chrono::steady_clock::time_point stream_start);
+  std::chrono::steady_clock::time_point NextSendTime(
+      bool streaming, std::chrono::steady_clock::time_point stream_start, double flight_s,
+      double period_s) const;
 
  private:
   double LoopS() const;

@@ -102,8 +102,7 @@ void TelloEmulator::Answer(const std::string& command) {
 
 void TelloEmulator::SendState() {
   const auto now = std::chrono::steady_clock::now();
-  const double flight_s =
-      streaming_ ? std::chrono::duration<double>(now - stream_start_).count() : -1;
+  const double flight_s = EmulatedFlight::SecondsInto(streaming_, stream_start_);
   const TelemetrySample sample = flight_.SampleAt(flight_s);
   const udp::endpoint state_endpoint(controller_.address(), static_cast<uint16_t>(options_.controller_state_port));
   TelloState state = ToTelloState(sample, TelloVelocityUnit::kDecimetresPerSecond);
@@ -116,14 +115,7 @@ void TelloEmulator::SendState() {
     std::lock_guard lock(stats_mutex_);
     ++stats_.state_datagrams;
   }
-  const std::optional<double> due_s = streaming_ ? flight_.NextSampleDue(flight_s) : std::nullopt;
-  if (due_s) {
-    state_timer_.expires_at(stream_start_ +
-                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                std::chrono::duration<double>(*due_s)));
-  } else {
-    state_timer_.expires_after(std::chrono::milliseconds(100));
-  }
+  state_timer_.expires_at(flight_.NextSendTime(streaming_, stream_start_, flight_s, 0.1));
   state_timer_.async_wait([this](const boost::system::error_code& error) {
     if (!error && running_) SendState();
   });
