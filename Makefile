@@ -32,8 +32,8 @@ test: build models
 	scripts/run-fuzzers $(FUZZ_SECONDS_SHORT)
 
 # Each drone's emulator streaming the lab's and the corridor's minute-long flights to a live
-# survey, scored against the mapping's SLAM + YOLO bounds (`make test` runs the Tello's lab;
-# the others are skipped there, not yet met steadily).
+# survey, scored against the mapping's SLAM + YOLO bounds (`make test` runs both drones' lab;
+# the corridor's are skipped there, its four objects leaving no room for a miss).
 test-live: build models
 	cd $(BUILD) && AMAIUS_LIVE_ACCURACY=1 ctest -R AMinuteOfThe --output-on-failure
 

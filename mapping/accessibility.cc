@@ -5,12 +5,17 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "mapping/skeleton.h"
+
 namespace amaius {
 namespace {
 
 constexpr double kSampleM = 0.02;
 constexpr double kMaxReachM = 10.0;
 constexpr double kMinGapM = 0.3;  // narrower gaps on the medial axis are clutter, not passages
+// A branch of the medial axis widening this fast (metres of clearance per metre) from its tip
+// leads into a corner: no passage (where two walls meet at 135 deg it widens 0.38).
+constexpr double kSpurWideningSlope = 0.3;
 
 Eigen::Vector2d Left(const Eigen::Vector2d& along) { return {-along.y(), along.x()}; }
 
@@ -73,6 +78,14 @@ void DiscoverPassages(AccessibilityMap& map, const MappingSettings& settings) {
   cv::morphologyEx(free, free, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   free.setTo(0, grid.state == kOccupied);
   cv::Mat1b axis = Skeleton(free);
+  // The axis's own clearance, to the edge of the free space (an obstacle, or what no camera saw
+  // across): where it is narrower than a gap it is clutter or a fringe of rays beyond a wall;
+  // the spurs left running into corners are no passages either.
+  cv::Mat free_distance;
+  cv::distanceTransform(free, free_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  const cv::Mat1f free_clearance_m = free_distance * grid.cell_m;
+  axis.setTo(0, free_clearance_m * 2 < kMinGapM);
+  PruneSpurs(axis, free_clearance_m, grid.cell_m, kSpurWideningSlope);
   axis.setTo(0, grid.clearance_m * 2 >= settings.passage_max_width_m);
   axis.setTo(0, grid.clearance_m * 2 < kMinGapM);
   cv::Mat1i labels;
@@ -181,39 +194,6 @@ PassageReport::ProfileVerdict Judge(const std::vector<double>& widths_m, double 
     verdict.verdict = Verdict::kFail;
   }
   return verdict;
-}
-
-cv::Mat1b Skeleton(const cv::Mat1b& mask) {
-  cv::Mat1b image = (mask > 0) / 255;
-  cv::copyMakeBorder(image, image, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  std::vector<cv::Point> remove;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int pass = 0; pass < 2; ++pass) {
-      remove.clear();
-      for (int y = 1; y < image.rows - 1; ++y) {
-        for (int x = 1; x < image.cols - 1; ++x) {
-          if (!image(y, x)) continue;
-          // Neighbours p2..p9 clockwise from north.
-          const int p[8] = {image(y - 1, x),     image(y - 1, x + 1), image(y, x + 1),
-                            image(y + 1, x + 1), image(y + 1, x),     image(y + 1, x - 1),
-                            image(y, x - 1),     image(y - 1, x - 1)};
-          int neighbours = 0, transitions = 0;
-          for (int i = 0; i < 8; ++i) {
-            neighbours += p[i];
-            transitions += (!p[i] && p[(i + 1) % 8]) ? 1 : 0;
-          }
-          if (neighbours < 2 || neighbours > 6 || transitions != 1) continue;
-          if (pass == 0 && ((p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6]))) continue;
-          if (pass == 1 && ((p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]))) continue;
-          remove.emplace_back(x, y);
-        }
-      }
-      for (const cv::Point& q : remove) image(q) = 0;
-      changed = changed || !remove.empty();
-    }
-  }
-  return image(cv::Rect(1, 1, mask.cols, mask.rows)) * 255;
 }
 
 AccessibilityMap AnalyseAccessibility(const GridInput& input, const std::vector<Route>& routes,

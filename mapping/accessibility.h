@@ -5,7 +5,8 @@
 // Passages come two ways: routes the surveyor names (a walking line each, e.g. from config or
 // from a simulator folder's objects.json), measured like the ground truth; and discovered ones,
 // the stretches of the free space's medial axis where it is narrower than
-// passage_max_width_m, by its clearance and measured across. Widths are measured perpendicular to the walking line every 2 cm as the
+// passage_max_width_m, by its clearance and measured across, less its spurs into corners.
+// Widths are measured perpendicular to the walking line every 2 cm as the
 // sum of the reaches to the first obstacle on either side.
 #pragma once
 
@@ -70,8 +71,5 @@ AccessibilityMap AnalyseAccessibility(const GridInput& input, const std::vector<
 // The verdict of a width profile (samples spacing_m apart) for one mobility profile.
 PassageReport::ProfileVerdict Judge(const std::vector<double>& widths_m, double spacing_m,
                                     const MobilityProfile& profile);
-
-// The medial axis of a binary mask (Zhang-Suen thinning): 255 on the axis.
-cv::Mat1b Skeleton(const cv::Mat1b& mask);
 
 }  // namespace amaius

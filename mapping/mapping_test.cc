@@ -1019,15 +1019,6 @@ TEST(Judge, PassPinchAndFailByWidthAndLength) {
   EXPECT_EQ(Judge({1.0, 0.7, 1.0}, 0.02, ada).verdict, Verdict::kFail);
 }
 
-TEST(Skeleton, OfABarIsItsMiddleLine) {
-  cv::Mat1b bar = cv::Mat1b::zeros(20, 60);
-  bar(cv::Rect(5, 6, 50, 9)) = 255;
-  const cv::Mat1b axis = Skeleton(bar);
-  EXPECT_GT(cv::countNonZero(axis), 35);
-  EXPECT_LT(cv::countNonZero(axis), 55);
-  for (int x = 15; x < 45; ++x) EXPECT_EQ(axis(10, x), 255) << x;
-}
-
 // A corridor 1.2 m wide (walls of points at y = 0 and 1.2) with a bench narrowing it.
 struct Corridor {
   std::vector<Eigen::Vector3d> points;
@@ -1143,6 +1134,46 @@ TEST(Accessibility, AFringeOfFreeCellsBeyondAWallIsNoPassage) {
     corridor_found |= p.clear_width_m > 1.1 && p.clear_width_m < 1.3 && p.length_m > 2;
   }
   EXPECT_TRUE(corridor_found);
+}
+
+// Two rooms, each 2.5 x 3 m, and the 0.8 m gap between them at the end of the wall that parts
+// them: one passage, the gap. Neither room's corners, where the walls meet, is one.
+TEST(Accessibility, TheGapBetweenTwoRoomsIsAPassageTheirCornersAreNot) {
+  GridInput input;
+  const auto wall = [&](Eigen::Vector2d from, Eigen::Vector2d to) {
+    const int steps = static_cast<int>((to - from).norm() / 0.03);
+    for (int i = 0; i <= steps; ++i) {
+      const Eigen::Vector2d xy = from + (to - from) * i / steps;
+      for (double z = 0.1; z < 2.0; z += 0.1) input.points_world.emplace_back(xy.x(), xy.y(), z);
+    }
+  };
+  wall({0, 0}, {5, 0});
+  wall({0, 3}, {5, 3});
+  wall({0, 0}, {0, 3});
+  wall({5, 0}, {5, 3});
+  wall({2.5, 0}, {2.5, 2.2});
+  for (double x = 0.05; x < 5; x += 0.1)
+    for (double y = 0.05; y < 3; y += 0.1) input.points_world.emplace_back(x, y, 0.0);
+  for (const double x : {0.8, 1.6, 3.4, 4.2}) {
+    for (const double y : {0.8, 1.5, 2.2}) {
+      FloorView view;
+      view.camera_m = {x, y};
+      for (const Eigen::Vector3d& p : input.points_world) {
+        const bool same_room = (p.x() < 2.5) == (x < 2.5) || p.y() > 2.2;
+        if (same_room) view.seen_m.push_back(p.head<2>().cast<float>());
+      }
+      input.views.push_back(view);
+    }
+  }
+  input.floor = FitFloor(input.points_world);
+  const AccessibilityMap map = AnalyseAccessibility(input, {}, MappingSettings{});
+  ASSERT_EQ(map.passages.size(), 1u);
+  const PassageReport& gap = map.passages.front();
+  // The ray down the parting wall meets it end on: its points along it are a face, the ray
+  // stopping at their median a few centimetres in.
+  EXPECT_NEAR(gap.clear_width_m, 0.8, 0.08);
+  EXPECT_NEAR(gap.narrowest_m.x(), 2.5, 0.15);
+  EXPECT_NEAR(gap.narrowest_m.y(), 2.6, 0.15);
 }
 
 TEST(Accessibility, FlagsAShelfThatProtrudesOverThePath) {
