@@ -998,7 +998,7 @@ TEST(OccupancyGrid, WildPointsDoNotStretchTheGrid) {
     input.points_world.emplace_back(0.004 * i, (i % 2) * 4.0, 0.5);  // two 8 m walls, 4 m apart
   input.points_world.emplace_back(3e3, -5e4, 1.0);
   input.points_world.emplace_back(-1e9, 1e12, 1.0);
-  input.views.push_back({Eigen::Vector2d(4, 2), {}});
+  input.views.push_back({Eigen::Vector3d(4, 2, 1.2), {}});
   const OccupancyGrid grid = BuildOccupancyGrid(input, MappingSettings{});
   EXPECT_LT(grid.width() * grid.cell_m, 10.0);
   EXPECT_LT(grid.height() * grid.cell_m, 6.0);
@@ -1079,12 +1079,46 @@ TEST(OccupancyGrid, ARayMeetsANoisyFaceAtItsMiddleNotAtItsNearestPoints) {
     EXPECT_NEAR(CastRay(grid, {x, 0.6}, {0, 1}, 3).distance_m, 0.6, 0.01) << x;
 }
 
+// Points where the cameras saw through them, mapped there by a wrong pose: no obstacle. A thin
+// pole the cameras saw is one.
+TEST(OccupancyGrid, PointsTheCamerasSawThroughAreNoObstacleAPoleTheySawIs) {
+  GridInput input = Corridor().Input();
+  std::vector<Eigen::Vector3f> end_wall;
+  for (double y = 0.03; y < 1.2; y += 0.03)
+    for (double z = 0.1; z < 2.0; z += 0.1) end_wall.emplace_back(6.0f, y, z);
+  std::vector<Eigen::Vector3f> pole;
+  for (double z = 0.1; z < 2.0; z += 0.05) pole.emplace_back(4.5f, 0.9f, z);
+  for (FloorView& view : input.views) {
+    view.seen_m.insert(view.seen_m.end(), end_wall.begin(), end_wall.end());
+    view.seen_m.insert(view.seen_m.end(), pole.begin(), pole.end());
+  }
+  for (const auto& p : end_wall) input.points_world.push_back(p.cast<double>());
+  for (const auto& p : pole) input.points_world.push_back(p.cast<double>());
+  // In the middle of the corridor at the cameras' height, on their way to the end wall.
+  for (int i = 0; i < 20; ++i)
+    input.points_world.emplace_back(3.01 + 0.001 * i, 0.61, 1.0 + 0.02 * i);
+  const OccupancyGrid grid = BuildOccupancyGrid(input, MappingSettings{});
+  const Eigen::Vector2i ghost = grid.CellOf({3.01, 0.61}), post = grid.CellOf({4.5, 0.9});
+  EXPECT_NE(grid.state(ghost.y(), ghost.x()), kOccupied);
+  EXPECT_EQ(grid.state(post.y(), post.x()), kOccupied);
+  EXPECT_NEAR(CastRay(grid, {3.01, 0.2}, {0, 1}, 3).distance_m, 1.0, 0.01);
+}
+
 TEST(Accessibility, MeasuresARouteJudgesItAndNamesTheObjectThatNarrowsIt) {
   GridInput input = Corridor().Input();
   // A bench against the wall, seen (points on its front and top), and a case the map has a
   // volume for but no points of its own: measured by its footprint.
+  const size_t bench_first = input.points_world.size();
   for (double x = 2.25; x <= 3.75; x += 0.03) {
     for (double z = 0.1; z <= 0.5; z += 0.05) input.points_world.emplace_back(x, 0.35, z);
+  }
+  // The cameras see the bench, not the wall and floor it hides.
+  for (FloorView& view : input.views) {
+    std::erase_if(view.seen_m, [](const Eigen::Vector3f& p) {
+      return p.y() < 0.35f && p.z() < 0.5f && p.x() > 2.2f && p.x() < 3.8f;
+    });
+    for (size_t i = bench_first; i < input.points_world.size(); i += 7)
+      view.seen_m.push_back(input.points_world[i].cast<float>());
   }
   ObjectVolume bench = Volume("bench", {3, 0.175, 0.25}, {1.5, 0.35, 0.5});
   bench.id = 0;
@@ -1157,10 +1191,12 @@ TEST(Accessibility, TheGapBetweenTwoRoomsIsAPassageTheirCornersAreNot) {
   for (const double x : {0.8, 1.6, 3.4, 4.2}) {
     for (const double y : {0.8, 1.5, 2.2}) {
       FloorView view;
-      view.camera_m = {x, y};
+      view.camera_m = {x, y, 1.2};
       for (const Eigen::Vector3d& p : input.points_world) {
-        const bool same_room = (p.x() < 2.5) == (x < 2.5) || p.y() > 2.2;
-        if (same_room) view.seen_m.push_back(p.head<2>().cast<float>());
+        // Seen unless the parting wall is in the way.
+        const double crossing = (2.5 - x) / (p.x() - x);
+        const bool parted = crossing > 0 && crossing < 1 && y + crossing * (p.y() - y) < 2.2;
+        if (!parted) view.seen_m.push_back(p.cast<float>());
       }
       input.views.push_back(view);
     }

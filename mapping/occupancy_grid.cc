@@ -15,6 +15,17 @@ constexpr double kBelongsMarginM = 0.05;  // a point this close to an object box
 constexpr int kPointsToMeasureBy = 10;    // an object with fewer is measured by its footprint
 constexpr size_t kSurfacePoints = 3;      // a ray meets a surface of this many points ...
 constexpr double kSurfaceDepthM = 0.1;    // ... within this of the first
+// A cell's points are ghosts (mapped where the camera saw through, as from a map placed wrong)
+// where this many rays or more ran through them at their height, and that many times the rays
+// that ended in or next to the cell; a ray is taken to its end less kRayEndCells, its point's
+// scatter.
+constexpr int kGhostMinRays = 8, kGhostRaysPerEnd = 3, kRayEndCells = 3;
+constexpr double kHeightBinM = 0.1;
+
+int HeightBit(double above_floor_m) {
+  const int bin = static_cast<int>(std::floor(above_floor_m / kHeightBinM));
+  return bin >= 0 && bin < 31 ? 1 << bin : 0;
+}
 
 cv::Point ToPoint(const Eigen::Vector2i& c) { return {c.x(), c.y()}; }
 
@@ -74,9 +85,10 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> GridBounds(const GridInput& input) {
   }
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const FloorView& view : input.views) {
-    low = low.cwiseMin(view.camera_m);
-    high = high.cwiseMax(view.camera_m);
-    centre += view.camera_m / static_cast<double>(input.views.size());
+    const Eigen::Vector2d camera_m = view.camera_m.head<2>();
+    low = low.cwiseMin(camera_m);
+    high = high.cwiseMax(camera_m);
+    centre += camera_m / static_cast<double>(input.views.size());
   }
   if (low.x() > high.x()) return {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   if (input.views.empty()) centre = (low + high) / 2;
@@ -97,12 +109,12 @@ Eigen::Vector2d OccupancyGrid::CentreOf(int x, int y) const {
 
 FloorView FloorViewOf(const MapObservation& observation, size_t max_points) {
   FloorView view;
-  view.camera_m = observation.world_from_cam.translation().head<2>();
+  view.camera_m = observation.world_from_cam.translation();
   const size_t step =
       std::max<size_t>(1, observation.points.size() / std::max<size_t>(1, max_points));
   view.seen_m.reserve(observation.points.size() / step + 1);
   for (size_t i = 0; i < observation.points.size(); i += step)
-    view.seen_m.push_back(observation.points[i].position_world.head<2>().cast<float>());
+    view.seen_m.push_back(observation.points[i].position_world.cast<float>());
   return view;
 }
 
@@ -123,21 +135,8 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
       grid.objects.push_back(object);
     }
   }
-  // Free space: the floor plan the cameras saw across.
-  cv::Mat1b seen = cv::Mat1b::zeros(height, width);
-  for (const FloorView& view : input.views) {
-    if (!grid.Covers(view.camera_m)) continue;
-    const cv::Point from = ToPoint(grid.CellOf(view.camera_m));
-    const size_t step = std::max<size_t>(1, view.seen_m.size() / kRaysPerView);
-    for (size_t i = 0; i < view.seen_m.size(); i += step) {
-      const Eigen::Vector2d to = view.seen_m[i].cast<double>();
-      if (grid.Covers(to)) cv::line(seen, from, ToPoint(grid.CellOf(to)), 1);
-    }
-  }
-  grid.state.setTo(kFree, seen);
-  // Occupied: map points in the obstacle band, then the object footprints.
-  cv::Mat1i count = cv::Mat1i::zeros(height, width);
-  // A point belongs to the object whose views it was seen in, else to the one it lies in.
+  // The map points in the obstacle band, each with the object it belongs to: the one whose
+  // views it was seen in, else the one it lies in.
   std::unordered_map<uint64_t, int> owner;
   for (const ObjectVolume& o : grid.objects) {
     for (uint64_t id : o.point_ids) owner.emplace(id, o.id);
@@ -145,6 +144,8 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
   grid.point_objects.assign(input.points_world.size(), -1);
   std::vector<BoxMembership> near_object;
   for (const ObjectVolume& o : grid.objects) near_object.emplace_back(o.box, kBelongsMarginM);
+  std::vector<size_t> in_band;
+  cv::Mat1i heights = cv::Mat1i::zeros(height, width);  // bit k: a point kHeightBinM * k up
   for (size_t i = 0; i < input.points_world.size(); ++i) {
     const Eigen::Vector3d& p = input.points_world[i];
     int& object = grid.point_objects[i];
@@ -158,8 +159,51 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
     const double above_floor = p.z() - input.floor.HeightAt(p.head<2>());
     if (above_floor < settings.floor_clearance_m || above_floor > settings.headroom_m) continue;
     if (!grid.Covers(p.head<2>())) continue;
-    grid.obstacle_points.push_back({p.head<2>(), object});
+    in_band.push_back(i);
     const Eigen::Vector2i c = grid.CellOf(p.head<2>());
+    heights(c.y(), c.x()) |= HeightBit(above_floor);
+  }
+  // Free space: the floor plan the cameras saw across. Points that rays ran through at their
+  // height, on the way to what the camera saw beyond, are not there.
+  cv::Mat1b seen = cv::Mat1b::zeros(height, width);
+  cv::Mat1i passed = cv::Mat1i::zeros(height, width), ended = cv::Mat1i::zeros(height, width);
+  for (const FloorView& view : input.views) {
+    if (!grid.Covers(view.camera_m.head<2>())) continue;
+    const cv::Point from = ToPoint(grid.CellOf(view.camera_m.head<2>()));
+    const size_t step = std::max<size_t>(1, view.seen_m.size() / kRaysPerView);
+    for (size_t i = 0; i < view.seen_m.size(); i += step) {
+      const Eigen::Vector3d to = view.seen_m[i].cast<double>();
+      if (!grid.Covers(to.head<2>())) continue;
+      const cv::Point end = ToPoint(grid.CellOf(to.head<2>()));
+      ++ended(end);
+      cv::LineIterator line(seen, from, end, 8);
+      const int short_of_end = line.count - kRayEndCells;
+      for (int k = 0; k < line.count; ++k, ++line) {
+        const cv::Point at = line.pos();
+        seen(at) = 1;
+        if (k >= short_of_end || heights(at) == 0) continue;
+        const double along = static_cast<double>(k) / std::max(1, line.count - 1);
+        const double z = view.camera_m.z() + along * (to.z() - view.camera_m.z());
+        if (heights(at) & HeightBit(z - input.floor.HeightAt(grid.CentreOf(at.x, at.y))))
+          ++passed(at);
+      }
+    }
+  }
+  grid.state.setTo(kFree, seen);
+  // Rays that ended about a cell: a surface's points scatter over its neighbours, and rays
+  // grazing it run through them.
+  cv::Mat1i ended_near;
+  cv::boxFilter(ended, ended_near, -1, {3, 3}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  // Occupied: map points in the obstacle band, then the object footprints.
+  cv::Mat1i count = cv::Mat1i::zeros(height, width);
+  for (size_t i : in_band) {
+    const Eigen::Vector2d xy = input.points_world[i].head<2>();
+    const Eigen::Vector2i c = grid.CellOf(xy);
+    const int through = passed(c.y(), c.x());
+    if (through >= kGhostMinRays && through >= kGhostRaysPerEnd * ended_near(c.y(), c.x()))
+      continue;
+    const int object = grid.point_objects[i];
+    grid.obstacle_points.push_back({xy, object});
     if (++count(c.y(), c.x()) >= settings.min_points_per_cell) {
       grid.state(c.y(), c.x()) = kOccupied;
       if (object >= 0) grid.object(c.y(), c.x()) = object;

@@ -1,6 +1,7 @@
 // The floor plan as a 2D grid (default 5 cm cells): occupied where map points stand between
-// the floor clearance and the headroom or an object's footprint lies, free where the camera
-// saw across (rays from each camera to the points it saw), unknown elsewhere; with the
+// the floor clearance and the headroom (less those the cameras saw through at their height) or
+// an object's footprint lies, free where the camera saw across (rays from each camera to the
+// points it saw), unknown elsewhere; with the
 // clearance (distance to the nearest occupied cell) of every cell. Also the obstacles at full
 // precision, for measuring widths: the map points in the band and the object footprints,
 // each tagged with the object it belongs to (-1: structure). Widths follow the points where an
@@ -52,11 +53,10 @@ struct OccupancyGrid {
   }
 };
 
-// Where a camera stood and where the points it saw lie on the floor plan: the free space it saw
-// across.
+// Where a camera stood and the points it saw, in the world frame: the free space it saw across.
 struct FloorView {
-  Eigen::Vector2d camera_m = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2f> seen_m;
+  Eigen::Vector3d camera_m = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3f> seen_m;
 };
 
 // A view of at most max_points of the observation's points, evenly spread.
