@@ -167,6 +167,8 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
   // height, on the way to what the camera saw beyond, are not there.
   cv::Mat1b seen = cv::Mat1b::zeros(height, width);
   cv::Mat1i passed = cv::Mat1i::zeros(height, width), ended = cv::Mat1i::zeros(height, width);
+  const int* heights_of = heights[0];
+  int* passed_of = passed[0];
   for (const FloorView& view : input.views) {
     if (!grid.Covers(view.camera_m.head<2>())) continue;
     const cv::Point from = ToPoint(grid.CellOf(view.camera_m.head<2>()));
@@ -179,13 +181,16 @@ OccupancyGrid BuildOccupancyGrid(const GridInput& input, const MappingSettings& 
       cv::LineIterator line(seen, from, end, 8);
       const int short_of_end = line.count - kRayEndCells;
       for (int k = 0; k < line.count; ++k, ++line) {
-        const cv::Point at = line.pos();
-        seen(at) = 1;
-        if (k >= short_of_end || heights(at) == 0) continue;
+        **line = 1;
+        // The cell by its offset in the grids (all continuous, one row after another).
+        const auto cell = static_cast<size_t>(*line - seen.data);
+        const int bits = heights_of[cell];
+        if (k >= short_of_end || bits == 0) continue;
         const double along = static_cast<double>(k) / std::max(1, line.count - 1);
         const double z = view.camera_m.z() + along * (to.z() - view.camera_m.z());
-        if (heights(at) & HeightBit(z - input.floor.HeightAt(grid.CentreOf(at.x, at.y))))
-          ++passed(at);
+        const int x = static_cast<int>(cell % static_cast<size_t>(width));
+        const int y = static_cast<int>(cell / static_cast<size_t>(width));
+        if (bits & HeightBit(z - input.floor.HeightAt(grid.CentreOf(x, y)))) ++passed_of[cell];
       }
     }
   }

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <opencv2/core.hpp>
-#include <optional>
 #include <vector>
 
 namespace amaius {
@@ -14,6 +13,10 @@ namespace {
 // The eight neighbours of (x, y), clockwise from north.
 const std::array<cv::Point, 8> kAround = {cv::Point{0, -1}, {1, -1}, {1, 0},  {1, 1},
                                           {0, 1},           {-1, 1}, {-1, 0}, {-1, -1}};
+
+bool OnAxis(const cv::Mat1b& image, cv::Point q) {
+  return q.x >= 0 && q.y >= 0 && q.x < image.cols && q.y < image.rows && image(q) != 0;
+}
 
 struct Around {
   std::array<int, 8> set{};  // 1 where the neighbour is on the axis
@@ -24,8 +27,7 @@ struct Around {
 Around AroundOf(const cv::Mat1b& image, cv::Point at) {
   Around a;
   for (size_t i = 0; i < kAround.size(); ++i) {
-    const cv::Point q = at + kAround[i];
-    a.set[i] = q.x >= 0 && q.y >= 0 && q.x < image.cols && q.y < image.rows && image(q) ? 1 : 0;
+    a.set[i] = OnAxis(image, at + kAround[i]) ? 1 : 0;
     a.neighbours += a.set[i];
   }
   for (size_t i = 0; i < kAround.size(); ++i)
@@ -33,16 +35,17 @@ Around AroundOf(const cv::Mat1b& image, cv::Point at) {
   return a;
 }
 
-bool OnAxis(const cv::Mat1b& image, cv::Point q) {
-  return q.x >= 0 && q.y >= 0 && q.x < image.cols && q.y < image.rows && image(q) != 0;
+std::vector<cv::Point> NeighboursOnAxis(const cv::Mat1b& image, cv::Point at) {
+  std::vector<cv::Point> on;
+  for (const cv::Point& step : kAround)
+    if (OnAxis(image, at + step)) on.push_back(at + step);
+  return on;
 }
 
 // Whether the cell's two to four neighbours on the axis touch one another in one piece, so that
 // the axis stays joined without it.
 bool Redundant(const cv::Mat1b& image, cv::Point at) {
-  std::vector<cv::Point> on;
-  for (const cv::Point& step : kAround)
-    if (OnAxis(image, at + step)) on.push_back(at + step);
+  const std::vector<cv::Point> on = NeighboursOnAxis(image, at);
   if (on.size() < 2 || on.size() > 4) return false;
   std::vector<char> joined(on.size(), 0);
   joined[0] = 1;
@@ -110,12 +113,7 @@ cv::Mat1b Skeleton(const cv::Mat1b& mask) {
 
 void PruneSpurs(cv::Mat1b& axis, const cv::Mat1f& clearance_m, double cell_m, double wedge_slope) {
   const double tolerance_m = cell_m;  // the clearance's noise on a ragged grid
-  const auto around = [&](cv::Point at) {
-    std::vector<cv::Point> out;
-    for (const cv::Point& step : kAround)
-      if (OnAxis(axis, at + step)) out.push_back(at + step);
-    return out;
-  };
+  const auto around = [&](cv::Point at) { return NeighboursOnAxis(axis, at); };
   for (bool changed = true; changed;) {
     changed = false;
     ThinToOneCell(axis);
