@@ -151,11 +151,15 @@ void ExpectAMinuteWithinTheBounds(const DroneCase& drone, const std::string& sce
   const std::string amaius = AMAIUS_BINARY;
   FILE* emulator = StartEmulator(drone, source, flight_s + 8);
   ASSERT_NE(emulator, nullptr);
+  // The survey lasts the flight, rounded up: the emulator loops its recording, and its video
+  // begins 0.1-1.2 s after the survey starts, so it sees at most a few frames of the next lap.
+  // Past the end the drone seems to jump back to where it took off (a run that saw 2 s of that
+  // split its map in three, ATE 31 cm).
   const int survey_status =
       std::system((amaius + " survey --drone " + drone.drone + " --duration " +
-                   std::to_string(flight_s + 2) + " --out " + out.string() + " " +
-                   drone.link_ports + " --set server.port=" + drone.server_port +
-                   " --log-level warn > " + (dir / "survey.txt").string() + " 2>&1")
+                   std::to_string(flight_s) + " --out " + out.string() + " " + drone.link_ports +
+                   " --set server.port=" + drone.server_port + " --log-level warn > " +
+                   (dir / "survey.txt").string() + " 2>&1")
                       .c_str());
   pclose(emulator);
   ASSERT_EQ(survey_status, 0);
