@@ -111,9 +111,54 @@ cv::Mat1b Skeleton(const cv::Mat1b& mask) {
   return axis;
 }
 
+namespace {
+
+// The walk from a tip along the axis while the clearance keeps above the wedge's line, up to the
+// first cell with more than one way on: a fork.
+struct TipWalk {
+  std::vector<cv::Point> cells;
+  std::vector<double> along_m;  // from the tip
+  double peak_m = 0;            // the clearance's highest
+  bool forked = false;          // it ended at a fork (its last cell)
+};
+
+TipWalk WalkFromTip(const cv::Mat1b& axis, const cv::Mat1f& clearance_m, cv::Point tip,
+                    double cell_m, double wedge_slope, double tolerance_m) {
+  TipWalk walk{{tip}, {0}, clearance_m(tip), false};
+  while (true) {
+    std::vector<cv::Point> next = NeighboursOnAxis(axis, walk.cells.back());
+    if (walk.cells.size() > 1) std::erase(next, walk.cells[walk.cells.size() - 2]);
+    walk.forked = next.size() > 1;
+    if (next.size() != 1) return walk;
+    const cv::Point step = next[0] - walk.cells.back();
+    const double s_m = walk.along_m.back() + cell_m * std::hypot(step.x, step.y);
+    const double c = clearance_m(next[0]);
+    if (c - clearance_m(tip) < wedge_slope * s_m - tolerance_m) return walk;
+    walk.cells.push_back(next[0]);
+    walk.along_m.push_back(s_m);
+    walk.peak_m = std::max(walk.peak_m, c);
+  }
+}
+
+// How many of the walk's cells, from the tip, are spur: up to where the clearance reaches its
+// peak, where it joins a way; or all but the fork it reached, where that lies within the fork's
+// clearance (a twig, however flat, or the stub a spur would leave to keep the fork a fork).
+size_t SpurCells(const TipWalk& walk, const cv::Mat1f& clearance_m, double tolerance_m) {
+  const double fork_clearance_m = clearance_m(walk.cells.back());
+  if (walk.forked && walk.along_m.back() <= fork_clearance_m) return walk.cells.size() - 1;
+  if (walk.peak_m - clearance_m(walk.cells.front()) < 2 * tolerance_m) return 0;
+  size_t end = 0;
+  while (end < walk.cells.size() && clearance_m(walk.cells[end]) < walk.peak_m - tolerance_m) ++end;
+  const size_t last = std::min(end, walk.cells.size() - 1);
+  if (walk.forked && walk.along_m.back() - walk.along_m[last] <= fork_clearance_m)
+    return walk.cells.size() - 1;
+  return end;
+}
+
+}  // namespace
+
 void PruneSpurs(cv::Mat1b& axis, const cv::Mat1f& clearance_m, double cell_m, double wedge_slope) {
   const double tolerance_m = cell_m;  // the clearance's noise on a ragged grid
-  const auto around = [&](cv::Point at) { return NeighboursOnAxis(axis, at); };
   for (bool changed = true; changed;) {
     changed = false;
     ThinToOneCell(axis);
@@ -121,48 +166,16 @@ void PruneSpurs(cv::Mat1b& axis, const cv::Mat1f& clearance_m, double cell_m, do
       for (int x = 0; x < axis.cols; ++x) {
         const cv::Point tip{x, y};
         if (!axis(tip)) continue;
-        const size_t ways = around(tip).size();
+        const size_t ways = NeighboursOnAxis(axis, tip).size();
         if (ways == 0) {  // a cell on its own
           axis(tip) = 0;
           changed = true;
         }
         if (ways != 1) continue;
-        // Walk from the tip while the clearance keeps above the wedge's line, up to the first
-        // cell with more than one way on: a fork.
-        std::vector<cv::Point> walk = {tip};
-        std::vector<double> along_m = {0};
-        double peak_m = clearance_m(tip);
-        bool forked = false;
-        while (true) {
-          std::vector<cv::Point> next = around(walk.back());
-          if (walk.size() > 1) std::erase(next, walk[walk.size() - 2]);
-          forked = next.size() > 1;
-          if (next.size() != 1) break;
-          const double s_m = along_m.back() + cell_m * std::hypot(next[0].x - walk.back().x,
-                                                                  next[0].y - walk.back().y);
-          const double c = clearance_m(next[0]);
-          if (c - clearance_m(tip) < wedge_slope * s_m - tolerance_m) break;
-          walk.push_back(next[0]);
-          along_m.push_back(s_m);
-          peak_m = std::max(peak_m, c);
-        }
-        // A twig that reaches a fork within the fork's clearance goes whole, however flat.
-        if (forked && along_m.back() <= clearance_m(walk.back())) {
-          for (size_t i = 0; i + 1 < walk.size(); ++i) axis(walk[i]) = 0;
-          changed = true;
-          continue;
-        }
-        if (peak_m - clearance_m(tip) < 2 * tolerance_m) continue;
-        // The spur ends where the clearance reaches its peak, where it joins a way; or at the
-        // fork it reached, where that lies within the fork's clearance, so that no stub of it is
-        // left to keep the fork a fork.
-        size_t end = 0;
-        while (end < walk.size() && clearance_m(walk[end]) < peak_m - tolerance_m) ++end;
-        if (forked &&
-            along_m.back() - along_m[std::min(end, walk.size() - 1)] <= clearance_m(walk.back()))
-          end = walk.size() - 1;
-        for (size_t i = 0; i < end; ++i) axis(walk[i]) = 0;
-        changed = changed || end > 0;
+        const TipWalk walk = WalkFromTip(axis, clearance_m, tip, cell_m, wedge_slope, tolerance_m);
+        const size_t spur = SpurCells(walk, clearance_m, tolerance_m);
+        for (size_t i = 0; i < spur; ++i) axis(walk.cells[i]) = 0;
+        changed = changed || spur > 0;
       }
     }
   }
